@@ -1,0 +1,46 @@
+//! Errors the core reports instead of panicking.
+use std::fmt;
+
+/// Everything that can go wrong in the core, with enough detail to act on.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Error {
+    /// A scene or parameter field is out of range or malformed.
+    Invalid { field: String, message: String },
+    /// A state became non-finite or exploded; the last good state is kept by the caller.
+    BlowUp { step: u64, message: String },
+    /// A resistance matrix is not positive definite; names the closest pair.
+    NotPositiveDefinite { closest: (usize, usize), distance: f64 },
+}
+
+impl Error {
+    pub fn invalid(field: impl Into<String>, message: impl Into<String>) -> Self {
+        Error::Invalid { field: field.into(), message: message.into() }
+    }
+
+    /// Short machine-readable code for the page and the CLI.
+    pub fn code(&self) -> &'static str {
+        match self {
+            Error::Invalid { .. } => "invalid",
+            Error::BlowUp { .. } => "blow-up",
+            Error::NotPositiveDefinite { .. } => "not-positive-definite",
+        }
+    }
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Error::Invalid { field, message } => write!(f, "{field}: {message}"),
+            Error::BlowUp { step, message } => write!(f, "blow-up at step {step}: {message}"),
+            Error::NotPositiveDefinite { closest, distance } => write!(
+                f,
+                "resistance matrix is not positive definite (closest pair {} and {} at distance {distance:.6})",
+                closest.0, closest.1
+            ),
+        }
+    }
+}
+
+impl std::error::Error for Error {}
+
+pub type Result<T> = std::result::Result<T, Error>;

@@ -1,0 +1,16 @@
+//! stokesbed: Stokesian dynamics of fine-powder suspensions (Mortazavi 1999; MODEL.md).
+//! The physics core: plain Rust, no web dependency, driven by the CLI and the wasm worker.
+pub mod cell;
+pub mod collisions;
+pub mod error;
+pub mod hydro;
+pub mod integrate;
+pub mod scene;
+pub mod simulation;
+pub mod stats;
+
+pub use cell::Cell;
+pub use error::{Error, Result};
+pub use scene::Scene;
+pub use simulation::Simulation;
+pub use stats::Sample;

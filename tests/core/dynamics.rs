@@ -1,0 +1,143 @@
+//! Steppers and collisions against analytic solutions and conservation laws.
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
+
+use stokesbed::cell::Cell;
+use stokesbed::collisions;
+use stokesbed::integrate::thesis_exponential;
+use stokesbed::scene::{Mobile, Scene};
+use stokesbed::Simulation;
+
+fn lone_sphere(st: f64, dt: f64) -> Scene {
+    let mut s = Scene::preset("sedimentation").unwrap();
+    s.st = st;
+    s.dt = dt;
+    s.fixed.clear();
+    s.mobile = Mobile::Positions { positions: vec![[5.0, 25.0]], velocities: None };
+    s
+}
+
+#[test]
+fn free_draining_sphere_relaxes_exponentially_to_terminal_velocity() {
+    // St dU/dt = −(U − U0), U0 = (0, −1), U(0) = 0: U_z(t) = −(1 − e^(−t/St)),
+    // z(t) = z0 − t + St (1 − e^(−t/St)). The thesis update is exact for R = I at any dt.
+    for (st, dt) in [(1.0, 0.1), (10.0, 0.5), (0.05, 0.1)] {
+        let mut sim = Simulation::new(&lone_sphere(st, dt)).unwrap();
+        let n = 40;
+        for _ in 0..n {
+            sim.step().unwrap();
+        }
+        let t = n as f64 * dt;
+        let uz = -(1.0 - (-t / st).exp());
+        let z = (25.0 - t + st * (1.0 - (-t / st).exp())).rem_euclid(50.0);
+        assert!((sim.velocities()[0][1] - uz).abs() < 1e-12, "St {st}: u_z {} vs {uz}", sim.velocities()[0][1]);
+        assert!((sim.positions()[0][1] - z).abs() < 1e-10, "St {st}: z {} vs {z}", sim.positions()[0][1]);
+        assert_eq!(sim.velocities()[0][0], 0.0);
+        assert!((sim.time() - t).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn exponential_update_conserves_relaxation_integral() {
+    // Position increment equals ∫U dt of the exact relaxation for one step.
+    let (h, st) = (0.3, 2.0);
+    let mut pos = vec![[0.0, 0.0]];
+    let mut vel = vec![[0.5, 2.0]];
+    let u0 = vec![[0.1, -1.0]];
+    thesis_exponential(&mut pos, &mut vel, &u0, h, st);
+    let e = (-h / st).exp();
+    for c in 0..2 {
+        let u1 = [0.4, 3.0][c];
+        assert!((vel[0][c] - (u0[0][c] + u1 * e)).abs() < 1e-15);
+        assert!((pos[0][c] - (u0[0][c] * h + st * u1 * (1.0 - e))).abs() < 1e-15);
+    }
+}
+
+fn momentum_energy(vel: &[[f64; 2]]) -> ([f64; 2], f64) {
+    let p = vel.iter().fold([0.0, 0.0], |a, v| [a[0] + v[0], a[1] + v[1]]);
+    (p, vel.iter().map(|v| v[0] * v[0] + v[1] * v[1]).sum())
+}
+
+#[test]
+fn elastic_exchange_conserves_momentum_and_energy() {
+    let cell = Cell::new([17.5, 2.0, 50.0]).unwrap();
+    // Oblique overlapping pair, approaching, and a pair across the periodic x boundary.
+    let mut pos = vec![[5.0, 10.0], [6.2, 11.5], [0.3, 30.0], [17.0, 30.4]];
+    let mut vel = vec![[0.7, 0.2], [-0.3, -0.9], [-1.0, 0.1], [0.4, 0.0]];
+    let (p0, e0) = momentum_energy(&vel);
+    let hits = collisions::resolve(&cell, &mut pos, &mut vel, &[]);
+    let (p1, e1) = momentum_energy(&vel);
+    assert_eq!(hits, 2);
+    assert!((p0[0] - p1[0]).abs() < 1e-14 && (p0[1] - p1[1]).abs() < 1e-14);
+    assert!((e0 - e1).abs() < 1e-14 * e0);
+    // The normal components were swapped (eq 54 along the line of centres).
+    let d = cell.separation(pos[0], pos[1]);
+    let r = d[0].hypot(d[1]);
+    assert!(r >= 2.0, "pair left overlapping at r = {r}");
+    let d = cell.separation(pos[2], pos[3]);
+    assert!(d[0].hypot(d[1]) >= 2.0);
+}
+
+#[test]
+fn head_on_collision_swaps_velocities() {
+    let cell = Cell::new([17.5, 2.0, 50.0]).unwrap();
+    let mut pos = vec![[5.0, 10.0], [6.9, 10.0]];
+    let mut vel = vec![[1.0, 0.0], [-0.5, 0.0]];
+    collisions::resolve(&cell, &mut pos, &mut vel, &[]);
+    assert_eq!(vel, vec![[-0.5, 0.0], [1.0, 0.0]]);
+}
+
+#[test]
+fn fixed_sphere_reflects_normal_component() {
+    let cell = Cell::new([17.5, 2.0, 50.0]).unwrap();
+    let fixed = [[5.0, 1.0]];
+    let mut pos = vec![[5.0 + 1.9 * 0.6, 1.0 + 1.9 * 0.8]];
+    let mut vel = vec![[-0.3, -1.0]];
+    collisions::resolve(&cell, &mut pos, &mut vel, &fixed);
+    // Eq 56: v' = v − 2 (v·n) n with n = (0.6, 0.8): v·n = −0.98.
+    let expect = [-0.3 + 2.0 * 0.98 * 0.6, -1.0 + 2.0 * 0.98 * 0.8];
+    assert!((vel[0][0] - expect[0]).abs() < 1e-14 && (vel[0][1] - expect[1]).abs() < 1e-14);
+    let d = cell.separation(pos[0], fixed[0]);
+    assert!(d[0].hypot(d[1]) >= 2.0);
+}
+
+#[test]
+fn sedimentation_leaves_no_overlap_and_settles() {
+    let scene = Scene::preset("sedimentation").unwrap();
+    let mut sim = Simulation::new(&scene).unwrap();
+    let h0 = sim.sample().com_height;
+    for _ in 0..300 {
+        sim.step().unwrap();
+        let pos = sim.positions();
+        for a in 0..pos.len() {
+            for b in a + 1..pos.len() {
+                let d = sim.cell().separation(pos[a], pos[b]);
+                assert!(
+                    d[0].hypot(d[1]) >= 2.0 - 1e-9,
+                    "step {}: {a},{b} overlap r = {}",
+                    sim.steps(),
+                    d[0].hypot(d[1])
+                );
+            }
+            for f in sim.fixed() {
+                let d = sim.cell().separation(pos[a], *f);
+                assert!(d[0].hypot(d[1]) >= 2.0 - 1e-9);
+            }
+        }
+    }
+    assert!(sim.sample().com_height < h0 - 5.0, "the bed did not settle");
+}
+
+#[test]
+fn same_seed_same_trajectory() {
+    let scene = Scene::preset("sedimentation").unwrap();
+    let (mut a, mut b) = (Simulation::new(&scene).unwrap(), Simulation::new(&scene).unwrap());
+    for _ in 0..50 {
+        a.step().unwrap();
+        b.step().unwrap();
+    }
+    assert_eq!(a.positions(), b.positions());
+    let mut other = scene.clone();
+    other.seed += 1;
+    assert_ne!(Simulation::new(&other).unwrap().positions(), Simulation::new(&scene).unwrap().positions());
+}

@@ -1,0 +1,9 @@
+//! Core tests: reference numbers, analytic limits and invariants. They run natively and, on
+//! wasm32, in a dedicated browser worker, as the core does in the product.
+#[cfg(target_arch = "wasm32")]
+wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_dedicated_worker);
+
+mod dynamics;
+mod ewald;
+mod lubrication;
+mod scenes;

@@ -1,0 +1,110 @@
+//! The module web worker: owns the `Engine`, answers the page, survives panics.
+#[cfg(target_arch = "wasm32")]
+mod imp {
+    use js_sys::{Array, Float32Array, Object, Reflect};
+    use std::cell::RefCell;
+    use stokesbed::Simulation;
+    use stokesbed_web::engine::{Engine, Outgoing};
+    use stokesbed_web::protocol::{FromWorker, PROTOCOL_VERSION};
+    use wasm_bindgen::prelude::*;
+    use wasm_bindgen::JsCast;
+    use web_sys::{DedicatedWorkerGlobalScope, MessageEvent};
+
+    /// Window over which steps per second are counted.
+    const SPS_WINDOW_MS: f64 = 500.0;
+
+    thread_local! {
+        /// Taken out while a message is handled: a trap inside leaves it empty, never borrowed.
+        static ENGINE: RefCell<Option<Engine>> = const { RefCell::new(None) };
+        /// The state after the last message that completed, to resume from after a crash.
+        static LAST_GOOD: RefCell<Option<Simulation>> = const { RefCell::new(None) };
+        static CLOCK: RefCell<(f64, u64)> = const { RefCell::new((0.0, 0)) };
+    }
+
+    fn scope() -> DedicatedWorkerGlobalScope {
+        js_sys::global().unchecked_into()
+    }
+
+    fn now() -> f64 {
+        js_sys::Date::now()
+    }
+
+    fn post(out: Outgoing) {
+        let scope = scope();
+        let msg = Object::new();
+        let result = match out {
+            Outgoing::Message(m) => {
+                let _ = Reflect::set(&msg, &"header".into(), &m.to_json().into());
+                scope.post_message(&msg)
+            }
+            Outgoing::Frame(header, positions) => {
+                let array = Float32Array::from(positions.as_slice());
+                let _ = Reflect::set(&msg, &"header".into(), &FromWorker::Frame(header).to_json().into());
+                let _ = Reflect::set(&msg, &"positions".into(), &array);
+                scope.post_message_with_transfer(&msg, &Array::of1(&array.buffer()))
+            }
+        };
+        if let Err(e) = result {
+            web_sys::console::error_2(&"stokesbed worker: postMessage failed".into(), &e);
+        }
+    }
+
+    fn handle(text: &str) {
+        let mut engine = match ENGINE.with(|e| e.borrow_mut().take()) {
+            Some(engine) => engine,
+            None => match LAST_GOOD.with(|g| g.borrow().clone()) {
+                Some(sim) => {
+                    post(Outgoing::Message(FromWorker::Error {
+                        code: "recovered".into(),
+                        message: "the worker recovered from a crash; paused at the last good state".into(),
+                    }));
+                    Engine::recovered(sim)
+                }
+                None => Engine::default(),
+            },
+        };
+        let steps_before = engine.simulation().map_or(0, |s| s.steps());
+        let outgoing = engine.handle_text(text);
+        let steps_after = engine.simulation().map_or(0, |s| s.steps());
+        CLOCK.with(|c| {
+            let mut c = c.borrow_mut();
+            let t = now();
+            c.1 += steps_after.saturating_sub(steps_before);
+            if !engine.running() {
+                engine.steps_per_second = 0.0;
+                *c = (t, 0);
+            } else if t - c.0 >= SPS_WINDOW_MS {
+                engine.steps_per_second = c.1 as f64 * 1000.0 / (t - c.0);
+                *c = (t, 0);
+            }
+        });
+        LAST_GOOD.with(|g| *g.borrow_mut() = engine.simulation().cloned());
+        ENGINE.with(|e| *e.borrow_mut() = Some(engine));
+        for out in outgoing {
+            post(out);
+        }
+    }
+
+    pub fn start() {
+        std::panic::set_hook(Box::new(|info| {
+            let message = format!("panic in the worker: {info}");
+            web_sys::console::error_1(&message.clone().into());
+            post(Outgoing::Message(FromWorker::Error { code: "panic".into(), message }));
+        }));
+        let onmessage = Closure::<dyn FnMut(MessageEvent)>::new(|event: MessageEvent| match event.data().as_string() {
+            Some(text) => handle(&text),
+            None => post(Outgoing::Message(FromWorker::Error {
+                code: "bad-message".into(),
+                message: "malformed message: expected a JSON string".into(),
+            })),
+        });
+        scope().set_onmessage(Some(onmessage.as_ref().unchecked_ref()));
+        onmessage.forget();
+        post(Outgoing::Message(FromWorker::Ready { version: PROTOCOL_VERSION }));
+    }
+}
+
+fn main() {
+    #[cfg(target_arch = "wasm32")]
+    imp::start();
+}
