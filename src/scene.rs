@@ -26,12 +26,97 @@ pub enum Mobile {
     },
 }
 
-/// Hydrodynamics tier (MODEL.md; the foundation implements free-draining, R = I).
+/// Hydrodynamics tier (MODEL.md "Near field"): R = I, R = M∞⁻¹, or M∞⁻¹ + R2B − R2B∞.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Hydrodynamics {
-    #[default]
     FreeDraining,
+    FarField,
+    #[default]
+    Full,
+}
+
+/// How the far-field mobility M∞ is evaluated.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "method", rename_all = "snake_case", deny_unknown_fields)]
+pub enum FarField {
+    /// Periodic pair tensor tabulated once per cell at this grid spacing (radii).
+    Table { spacing: f64 },
+    /// Ewald sum at this absolute tolerance per entry.
+    Direct { tolerance: f64 },
+}
+
+impl Default for FarField {
+    fn default() -> Self {
+        FarField::Table { spacing: 0.25 }
+    }
+}
+
+/// Time stepper (MODEL.md "Time integration").
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Stepper {
+    /// Thesis eq 60: R replaced by I in the relaxation, as published.
+    #[default]
+    ThesisExponential,
+    /// (St I + hR) U' = St U + hR U0 on the full R.
+    BackwardEuler,
+    /// Exact step for frozen R via R = QΛQᵀ.
+    Exponential,
+    /// Explicit RK4 on the full R (the article); unstable when h λ_max(R)/St > 2.785.
+    Rk4,
+}
+
+/// Every accuracy/speed knob of a run (docs/ACCURACY.md measures each).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Fidelity {
+    pub hydrodynamics: Hydrodynamics,
+    pub far_field: FarField,
+    /// Lubrication acts on pairs with centre distance below this (radii).
+    pub lubrication_cutoff: f64,
+    /// Gaps below this are clamped in the lubrication functions.
+    pub xi_min: f64,
+    /// Lubrication of a sphere with its own y-images (MODEL.md: +0.058018 on the diagonal at L2 = 2).
+    pub self_image_lubrication: bool,
+    pub stepper: Stepper,
+}
+
+impl Default for Fidelity {
+    fn default() -> Self {
+        Fidelity {
+            hydrodynamics: Hydrodynamics::Full,
+            far_field: FarField::default(),
+            lubrication_cutoff: 4.0,
+            xi_min: 1e-4,
+            self_image_lubrication: false,
+            stepper: Stepper::ThesisExponential,
+        }
+    }
+}
+
+/// Which mobile spheres are cohesive.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum Cohesive {
+    #[default]
+    All,
+    /// A seeded random choice of this fraction of the mobile spheres.
+    Fraction(f64),
+    /// These mobile sphere indices.
+    Indices(Vec<usize>),
+}
+
+/// Lennard-Jones-like cohesion V = a/S^m − b/S^n (thesis eqs 9–15) between cohesive spheres.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CohesionSpec {
+    pub m: f64,
+    pub n: f64,
+    pub s_f0: f64,
+    pub f_max: f64,
+    #[serde(default)]
+    pub cohesive: Cohesive,
 }
 
 /// Gas velocity field u∞ (MODEL.md "Fixed particles"; thesis eq 52).
@@ -87,7 +172,9 @@ pub struct Scene {
     #[serde(default)]
     pub gas: Gas,
     #[serde(default)]
-    pub hydrodynamics: Hydrodynamics,
+    pub cohesion: Option<CohesionSpec>,
+    #[serde(default)]
+    pub fidelity: Fidelity,
     /// Seed of the initial placement.
     #[serde(default)]
     pub seed: u64,
@@ -186,7 +273,59 @@ impl Scene {
                 check_range("gas.width", width, [0.0, self.cell[0]])?;
             }
         }
+        let f = &self.fidelity;
+        check_range("fidelity.lubrication_cutoff", f.lubrication_cutoff, [2.0, 8.0])?;
+        check_range("fidelity.xi_min", f.xi_min, [1e-8, 0.1])?;
+        match f.far_field {
+            FarField::Table { spacing } => check_range("fidelity.far_field.spacing", spacing, [0.02, 1.0])?,
+            FarField::Direct { tolerance } => check_range("fidelity.far_field.tolerance", tolerance, [1e-15, 1e-2])?,
+        }
+        if let Some(c) = &self.cohesion {
+            check_range("cohesion.m", c.m, [0.1, 24.0])?;
+            check_range("cohesion.n", c.n, [0.05, 24.0])?;
+            if c.n >= c.m {
+                return Err(Error::invalid("cohesion.n", "must be smaller than m"));
+            }
+            check_range("cohesion.s_f0", c.s_f0, [1e-4, 1.0])?;
+            check_range("cohesion.f_max", c.f_max, [0.0, 1000.0])?;
+            match &c.cohesive {
+                Cohesive::All => {}
+                Cohesive::Fraction(x) => check_range("cohesion.cohesive.fraction", *x, [0.0, 1.0])?,
+                Cohesive::Indices(ix) => {
+                    if let Some(i) = ix.iter().find(|&&i| i >= mobile) {
+                        return Err(Error::invalid("cohesion.cohesive.indices", format!("{i} is not a mobile sphere")));
+                    }
+                }
+            }
+        }
         Ok(())
+    }
+
+    /// The scene with one field changed: `key` is a dotted path (`st`, `gas.u`,
+    /// `fidelity.stepper`, `cohesion.f_max`, …) and `value` JSON or a bare string.
+    pub fn with_set(&self, key: &str, value: &str) -> Result<Scene> {
+        let mut doc = serde_json::to_value(self).map_err(|e| Error::invalid("scene", e.to_string()))?;
+        let parsed: serde_json::Value =
+            serde_json::from_str(value).unwrap_or_else(|_| serde_json::Value::String(value.to_string()));
+        let mut node = &mut doc;
+        let parts: Vec<&str> = key.split('.').collect();
+        for (depth, part) in parts.iter().enumerate() {
+            let last = depth + 1 == parts.len();
+            let obj = node
+                .as_object_mut()
+                .ok_or_else(|| Error::invalid(key, format!("{} is not an object", parts[..depth].join("."))))?;
+            if !obj.contains_key(*part) && !last {
+                return Err(Error::invalid(key, format!("no field {part:?}")));
+            }
+            if last {
+                obj.insert(part.to_string(), parsed.clone());
+                break;
+            }
+            node = obj.get_mut(*part).expect("checked above");
+        }
+        let scene: Scene = serde_json::from_value(doc).map_err(|e| Error::invalid(key, e.to_string()))?;
+        scene.validate()?;
+        Ok(scene)
     }
 
     /// Initial mobile positions and velocities (seeded, no overlaps).

@@ -6,6 +6,9 @@ use crate::integrate;
 use crate::scene::{check_range, Gas, Scene, ST_RANGE};
 use crate::stats::Sample;
 
+/// Scene keys whose change needs a new initial configuration.
+pub const RESTART_KEYS: &[&str] = &["cell", "mobile", "fixed", "seed", "name", "description"];
+
 /// Speed above which a state counts as blown up (isolated terminal speed is 1).
 const BLOW_UP_SPEED: f64 = 1e4;
 
@@ -59,6 +62,23 @@ impl Simulation {
     pub fn set_st(&mut self, st: f64) -> Result<()> {
         check_range("st", st, ST_RANGE)?;
         self.scene.st = st;
+        Ok(())
+    }
+
+    /// Whether changing `key` (a dotted scene path) needs a new initial configuration.
+    pub fn needs_restart(key: &str) -> bool {
+        RESTART_KEYS.iter().any(|k| key == *k || key.starts_with(&format!("{k}.")))
+    }
+
+    /// Changes one scene parameter mid-run (`st`, `dt`, `gas.u`, `gas.width`, `cohesion.f_max`,
+    /// `fidelity.stepper`, …). Keys that change the configuration (cell, spheres, seed) are
+    /// refused with an error saying a reset is needed; on any error nothing changes.
+    pub fn set(&mut self, key: &str, value: &str) -> Result<()> {
+        if Self::needs_restart(key) {
+            return Err(Error::invalid(key, "changes the configuration: reset the run to apply it"));
+        }
+        let scene = self.scene.with_set(key, value)?;
+        self.scene = scene;
         Ok(())
     }
 
