@@ -1,10 +1,13 @@
 //! stokesbed: Stokesian dynamics of fine-powder suspensions (Mortazavi 1999; MODEL.md).
 //! The physics core: plain Rust, no web dependency, driven by the CLI and the wasm worker.
+pub mod bench;
 pub mod cell;
+pub mod cohesion;
 pub mod collisions;
 pub mod error;
 pub mod hydro;
 pub mod integrate;
+pub mod neighbors;
 pub mod scene;
 pub mod simulation;
 pub mod stats;

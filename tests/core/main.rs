@@ -3,7 +3,11 @@
 #[cfg(target_arch = "wasm32")]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_dedicated_worker);
 
+mod cohesion;
 mod dynamics;
 mod ewald;
 mod lubrication;
+mod neighbors;
+mod resistance;
 mod scenes;
+mod stats;

@@ -1,0 +1,3 @@
+//! CLI subcommands that need more than a few lines.
+pub mod plots;
+pub mod run;

@@ -1,0 +1,146 @@
+//! A terminal-velocity case for `stokesbed solve` (issue 3): cell, mobile and fixed spheres,
+//! tier and gas in; the mobile spheres' U0 (and optionally the explicit matrices) out.
+//! Gravity (0, −1) acts on every mobile sphere. Errors name the offending field.
+use crate::cell::Cell;
+use crate::error::{Error, Result};
+use crate::hydro::resistance::{self as res, check_in, Hydro, HydroConfig};
+use crate::hydro::table::DEFAULT_SPACING;
+use crate::scene::{FarField, Gas, Hydrodynamics};
+use serde::{Deserialize, Serialize};
+
+/// Default absolute tolerance of the direct Ewald sum (`"table": false`).
+pub const DEFAULT_TOLERANCE: f64 = 1e-10;
+
+fn yes() -> bool {
+    true
+}
+fn default_cutoff() -> f64 {
+    4.0
+}
+fn default_xi_min() -> f64 {
+    1e-4
+}
+
+/// The input of `stokesbed solve`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Case {
+    /// Cell sides [L1, L2, L3] (radii).
+    pub cell: [f64; 3],
+    /// Mobile sphere centres [x, z], inside [0, L1] × [0, L3].
+    pub particles: Vec<[f64; 2]>,
+    /// Fixed sphere centres (held at rest).
+    #[serde(default)]
+    pub fixed: Vec<[f64; 2]>,
+    pub hydrodynamics: Hydrodynamics,
+    #[serde(default)]
+    pub gas: Gas,
+    #[serde(default)]
+    pub self_image_lubrication: bool,
+    /// Far field from the pair table (default) or the direct Ewald sum.
+    #[serde(default = "yes")]
+    pub table: bool,
+    /// Pair-table spacing (only with `"table": true`; default 0.25).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spacing: Option<f64>,
+    /// Direct-sum tolerance (only with `"table": false`; default 1e-10).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tolerance: Option<f64>,
+    /// Lubrication cutoff (centre distance, default 4).
+    #[serde(default = "default_cutoff")]
+    pub cutoff: f64,
+    /// Gap clamp ξ_min (default 1e-4).
+    #[serde(default = "default_xi_min")]
+    pub xi_min: f64,
+}
+
+/// The output of `stokesbed solve`; matrices row by row, mobile first, then fixed.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Solution {
+    pub velocities: Vec<[f64; 2]>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mobility: Option<Vec<Vec<f64>>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub resistance: Option<Vec<Vec<f64>>>,
+}
+
+fn rows(m: Vec<f64>, n: usize) -> Vec<Vec<f64>> {
+    m.chunks_exact(n.max(1)).map(<[f64]>::to_vec).collect()
+}
+
+impl Case {
+    /// Parses and validates; the error names the field (`particles[3]`, `gas.u`, …).
+    pub fn from_json(json: &str) -> Result<Case> {
+        let de = &mut serde_json::Deserializer::from_str(json);
+        let case: Case = serde_path_to_error::deserialize(de).map_err(|e| {
+            let path = e.path().to_string();
+            let field = if path == "." { "case".to_string() } else { path };
+            Error::invalid(field, e.into_inner().to_string())
+        })?;
+        case.validate()?;
+        Ok(case)
+    }
+
+    /// Ranges and geometry (every sphere inside the cell).
+    pub fn validate(&self) -> Result<()> {
+        let cell = Cell::new(self.cell)?;
+        for (name, pts) in [("particles", &self.particles), ("fixed", &self.fixed)] {
+            for (i, p) in pts.iter().enumerate() {
+                if !(p[0].is_finite() && p[1].is_finite() && cell.contains(*p)) {
+                    return Err(Error::invalid(
+                        format!("{name}[{i}]"),
+                        format!("[{}, {}] is not a finite point inside the cell [0, L1] × [0, L3]", p[0], p[1]),
+                    ));
+                }
+            }
+        }
+        check_in("cutoff", self.cutoff, res::CUTOFF_RANGE)?;
+        check_in("xi_min", self.xi_min, res::XI_MIN_RANGE)?;
+        if let Some(s) = self.spacing {
+            check_in("spacing", s, res::SPACING_RANGE)?;
+        }
+        if let Some(t) = self.tolerance {
+            check_in("tolerance", t, res::TOLERANCE_RANGE)?;
+        }
+        res::check_gas(&self.gas)?;
+        match (self.table, self.spacing, self.tolerance) {
+            (true, _, Some(_)) => return Err(Error::invalid("tolerance", "applies only with \"table\": false")),
+            (false, Some(_), _) => return Err(Error::invalid("spacing", "applies only with \"table\": true")),
+            _ => {}
+        }
+        Ok(())
+    }
+
+    pub fn config(&self) -> HydroConfig {
+        let far_field = if self.table {
+            FarField::Table { spacing: self.spacing.unwrap_or(DEFAULT_SPACING) }
+        } else {
+            FarField::Direct { tolerance: self.tolerance.unwrap_or(DEFAULT_TOLERANCE) }
+        };
+        HydroConfig {
+            tier: self.hydrodynamics,
+            far_field,
+            cutoff: self.cutoff,
+            xi_min: self.xi_min,
+            self_image_lubrication: self.self_image_lubrication,
+        }
+    }
+
+    /// Builds the per-cell precomputation and solves; adds the explicit matrices on request.
+    pub fn solve(&self, mobility: bool, resistance: bool) -> Result<Solution> {
+        self.validate()?;
+        let hydro = Hydro::new(Cell::new(self.cell)?, self.config())?;
+        let gravity = vec![[0.0, -1.0]; self.particles.len()];
+        let velocities = hydro.solve(&self.particles, &self.fixed, &gravity, &self.gas)?;
+        let n = 2 * (self.particles.len() + self.fixed.len());
+        let mobility = match mobility {
+            true => Some(rows(hydro.mobility_matrix(&self.particles, &self.fixed)?, n)),
+            false => None,
+        };
+        let resistance = match resistance {
+            true => Some(rows(hydro.resistance_matrix(&self.particles, &self.fixed)?, n)),
+            false => None,
+        };
+        Ok(Solution { velocities, mobility, resistance })
+    }
+}
