@@ -1,4 +1,6 @@
 //! Time steppers for St dU/dt = −R (U − U0) (MODEL.md "Time integration", thesis eqs 57–60).
+use crate::error::{Error, Result};
+use crate::hydro::dense;
 
 /// Thesis exponential update with R replaced by I in the relaxation (thesis eq 60) and its exact
 /// position integral (MODEL.md):
@@ -13,4 +15,151 @@ pub fn thesis_exponential(pos: &mut [[f64; 2]], vel: &mut [[f64; 2]], u0: &[[f64
             u[c] = u0[c] + decay * u1;
         }
     }
+}
+
+/// Explicit RK4 of a linear mode with eigenvalue −μ is stable for hμ below this
+/// (MODEL.md: unstable when h λ_max(R)/St > 2.785).
+pub const RK4_STABILITY_LIMIT: f64 = 2.785;
+
+fn matvec(a: &[f64], x: &[f64]) -> Vec<f64> {
+    let n = x.len();
+    (0..n).map(|i| a[i * n..(i + 1) * n].iter().zip(x).map(|(a, x)| a * x).sum()).collect()
+}
+
+fn flat(v: &[[f64; 2]]) -> Vec<f64> {
+    v.iter().flat_map(|p| *p).collect()
+}
+
+fn unflat(src: &[f64], dst: &mut [[f64; 2]]) {
+    for (d, s) in dst.iter_mut().zip(src.chunks_exact(2)) {
+        *d = [s[0], s[1]];
+    }
+}
+
+/// Largest eigenvalue of the SPD matrix `r` (n × n, row-major) by power iteration; an upper
+/// estimate (×1.02) good enough for a stability test.
+pub fn largest_eigenvalue(r: &[f64], n: usize) -> f64 {
+    let mut x: Vec<f64> = (0..n).map(|i| 1.0 + 0.1 * ((i * 7919) % 13) as f64).collect();
+    let mut lambda = 0.0;
+    for _ in 0..60 {
+        let y = matvec(r, &x);
+        let norm = y.iter().map(|v| v * v).sum::<f64>().sqrt();
+        if norm == 0.0 || !norm.is_finite() {
+            return norm;
+        }
+        let next = y.iter().zip(&x).map(|(a, b)| a * b).sum::<f64>() / x.iter().map(|v| v * v).sum::<f64>();
+        x = y.into_iter().map(|v| v / norm).collect();
+        if (next - lambda).abs() <= 1e-6 * next.abs() {
+            lambda = next;
+            break;
+        }
+        lambda = next;
+    }
+    1.02 * lambda
+}
+
+/// Backward Euler on the full R (MODEL.md): (St I + hR) U' = St U + hR U0, X' = X + h U'.
+/// `r` is R_mm (2N × 2N, row-major, mobile spheres); one Cholesky per step.
+pub fn backward_euler(
+    pos: &mut [[f64; 2]],
+    vel: &mut [[f64; 2]],
+    u0: &[[f64; 2]],
+    r: &[f64],
+    h: f64,
+    st: f64,
+) -> Result<()> {
+    let n = 2 * vel.len();
+    let (u, u0f) = (flat(vel), flat(u0));
+    let ru0 = matvec(r, &u0f);
+    let mut rhs: Vec<f64> = u.iter().zip(&ru0).map(|(u, ru)| st * u + h * ru).collect();
+    let mut a: Vec<f64> = r.iter().map(|x| h * x).collect();
+    for i in 0..n {
+        a[i * n + i] += st;
+    }
+    if !dense::cholesky(&mut a, n) {
+        return Err(Error::BlowUp { step: 0, message: "St I + hR is not positive definite".into() });
+    }
+    dense::cholesky_solve(&a, n, &mut rhs);
+    unflat(&rhs, vel);
+    for (x, u) in pos.iter_mut().zip(vel.iter()) {
+        x[0] += h * u[0];
+        x[1] += h * u[1];
+    }
+    Ok(())
+}
+
+/// Exact step for frozen R (MODEL.md): R = QΛQᵀ, U' = U0 + Q e^(−hΛ/St) Qᵀ (U − U0),
+/// X' = X + h U0 + Q [St (1 − e^(−hλ/St))/λ] Qᵀ (U − U0). One eigendecomposition per step.
+pub fn exponential(
+    pos: &mut [[f64; 2]],
+    vel: &mut [[f64; 2]],
+    u0: &[[f64; 2]],
+    r: &[f64],
+    h: f64,
+    st: f64,
+) -> Result<()> {
+    let n = 2 * vel.len();
+    let m = faer::Mat::<f64>::from_fn(n, n, |i, j| r[i * n + j]);
+    let eig = m
+        .self_adjoint_eigen(faer::Side::Lower)
+        .map_err(|e| Error::BlowUp { step: 0, message: format!("eigendecomposition of R failed: {e:?}") })?;
+    let (q, s) = (eig.U(), eig.S().column_vector());
+    let w: Vec<f64> = vel.iter().zip(u0).flat_map(|(u, u0)| [u[0] - u0[0], u[1] - u0[1]]).collect();
+    let c: Vec<f64> = (0..n).map(|k| (0..n).map(|i| q[(i, k)] * w[i]).sum()).collect();
+    let (mut du, mut dx) = (vec![0.0; n], vec![0.0; n]);
+    for k in 0..n {
+        let lambda = s[k];
+        let decay = (-h * lambda / st).exp();
+        let drift = if lambda.abs() * h / st > 1e-8 { st * (1.0 - decay) / lambda } else { h };
+        for i in 0..n {
+            du[i] += q[(i, k)] * decay * c[k];
+            dx[i] += q[(i, k)] * drift * c[k];
+        }
+    }
+    for (a, (x, u)) in pos.iter_mut().zip(vel.iter_mut()).enumerate() {
+        for comp in 0..2 {
+            x[comp] += h * u0[a][comp] + dx[2 * a + comp];
+            u[comp] = u0[a][comp] + du[2 * a + comp];
+        }
+    }
+    Ok(())
+}
+
+/// Explicit RK4 on St dU/dt = −R (U − U0), dX/dt = U with R and U0 frozen over the step (the
+/// article's scheme). Refuses the step, with the reason, when h λ_max(R)/St exceeds the RK4
+/// stability limit instead of blowing up.
+pub fn rk4(pos: &mut [[f64; 2]], vel: &mut [[f64; 2]], u0: &[[f64; 2]], r: &[f64], h: f64, st: f64) -> Result<()> {
+    let n = 2 * vel.len();
+    let ratio = h * largest_eigenvalue(r, n) / st;
+    if ratio > RK4_STABILITY_LIMIT {
+        return Err(Error::BlowUp {
+            step: 0,
+            message: format!(
+                "RK4 is unstable here: h·λ_max(R)/St = {ratio:.3} > {RK4_STABILITY_LIMIT} (lubrication stiffens R near \
+                 contact); use the backward-euler or exponential stepper, or a smaller dt"
+            ),
+        });
+    }
+    let (u, u0f) = (flat(vel), flat(u0));
+    let accel = |u: &[f64]| -> Vec<f64> {
+        let w: Vec<f64> = u.iter().zip(&u0f).map(|(a, b)| a - b).collect();
+        matvec(r, &w).into_iter().map(|v| -v / st).collect()
+    };
+    let add = |a: &[f64], b: &[f64], s: f64| -> Vec<f64> { a.iter().zip(b).map(|(a, b)| a + s * b).collect() };
+    let k1 = accel(&u);
+    let u2 = add(&u, &k1, 0.5 * h);
+    let k2 = accel(&u2);
+    let u3 = add(&u, &k2, 0.5 * h);
+    let k3 = accel(&u3);
+    let u4 = add(&u, &k3, h);
+    let k4 = accel(&u4);
+    let mut unew = u.clone();
+    for i in 0..n {
+        unew[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        // Position: X' = X + h/6 (U1 + 2U2 + 2U3 + U4) with the stage velocities.
+        let dx = h / 6.0 * (u[i] + 2.0 * u2[i] + 2.0 * u3[i] + u4[i]);
+        pos[i / 2][i % 2] += dx;
+    }
+    unflat(&unew, vel);
+    Ok(())
 }

@@ -3,7 +3,10 @@ use clap::{Parser, Subcommand};
 use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
-use stokesbed::{Scene, Simulation};
+use stokesbed::Scene;
+
+#[path = "cli/mod.rs"]
+mod cli;
 
 #[derive(Parser)]
 #[command(name = "stokesbed", version, about = "Stokesian dynamics of fine-powder suspensions")]
@@ -21,71 +24,106 @@ enum Command {
         /// Preset name or path to a scene JSON file.
         scene: String,
     },
-    /// Run a scene and write the time series (t, kinetic_energy, com_height, std_ux, std_uz, std_speed) as CSV.
+    /// Run a scene; stream DIR/series.csv (t, kinetic_energy, com_height, std_ux, std_uz, std_speed,
+    /// running means, probe volume fraction, slug height, porosity, bubbles) and write the profile,
+    /// histograms, spectrum, G(r), bubbles, summary.json, final.json (resumable) and PNG plots.
+    /// Ctrl-C stops and keeps everything written so far.
     Run {
-        /// Preset name or path to a scene JSON file.
+        /// Preset name (see `scenes`), a scene JSON file, or - for stdin.
         scene: String,
-        /// Simulated time to run to.
+        /// Change one scene field, a dotted path: --set st=1 --set gas.u=0.3 --set fidelity.stepper=exponential.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+        /// Simulated time to run to (in a/u_t).
         #[arg(long, default_value_t = 100.0)]
         until: f64,
         /// Seed of the initial placement (overrides the scene's).
         #[arg(long)]
         seed: Option<u64>,
-        /// Output directory (series.csv, final.json); prints the series to stdout when absent.
+        /// Output directory [default: runs/<scene name>].
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Terminal velocities of a case (JSON file or - for stdin): prints {"velocities": [[ux, uz], …]}.
+    Solve {
+        /// Case JSON: cell, particles, fixed, hydrodynamics, gas, self_image_lubrication, … (issue 3).
+        case: String,
+        /// Also print the far-field mobility of all spheres (mobile first, then fixed).
+        #[arg(long)]
+        mobility: bool,
+        /// Also print the resistance of all spheres (mobile first, then fixed).
+        #[arg(long)]
+        resistance: bool,
+    },
+    /// Time the stages of one terminal-velocity evaluation for N = 25 … 400 (+5 fixed).
+    Bench {
+        /// Print the report as JSON.
+        #[arg(long)]
+        json: bool,
+        /// Evaluations per size.
+        #[arg(long, default_value_t = 30)]
+        repeats: usize,
+        /// Seed of the random placements.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+    },
 }
 
-fn load_scene(arg: &str) -> Result<Scene, String> {
-    if let Ok(scene) = Scene::preset(arg) {
-        return Ok(scene);
-    }
-    let text = if arg == "-" {
+fn solve(case: &str, mobility: bool, resistance: bool) -> Result<(), String> {
+    let text = if case == "-" {
         std::io::read_to_string(std::io::stdin()).map_err(|e| format!("stdin: {e}"))?
-    } else if std::path::Path::new(arg).exists() {
-        std::fs::read_to_string(arg).map_err(|e| format!("{arg}: {e}"))?
     } else {
-        return Err(Scene::preset(arg).unwrap_err().to_string());
+        std::fs::read_to_string(case).map_err(|e| format!("{case}: {e}"))?
     };
-    Scene::from_json(&text).map_err(|e| format!("{arg}: {e}"))
+    let case = stokesbed::hydro::case::Case::from_json(&text).map_err(|e| e.to_string())?;
+    let solution = case.solve(mobility, resistance).map_err(|e| e.to_string())?;
+    println!("{}", serde_json::to_string(&solution).map_err(|e| e.to_string())?);
+    Ok(())
 }
 
-fn run(scene: &str, until: f64, seed: Option<u64>, out: Option<PathBuf>) -> Result<(), String> {
-    let mut scene = load_scene(scene)?;
-    if let Some(seed) = seed {
-        scene.seed = seed;
+fn bench(json: bool, repeats: usize, seed: u64) -> Result<(), String> {
+    let t0 = std::time::Instant::now();
+    let now_ms = move || t0.elapsed().as_secs_f64() * 1e3;
+    if !json {
+        println!(
+            "{:>5} {:>3} {:>6} {:>10} {:>9} {:>7} {:>7} {:>7} {:>8} {:>8} {:>8} {:>7} {:>6}",
+            "N",
+            "Nf",
+            "L3",
+            "direct_ms",
+            "table_ms",
+            "lub_ms",
+            "fact_ms",
+            "solve_ms",
+            "total_ms",
+            "best_ms",
+            "naive_ms",
+            "Mflop",
+            "GF/s"
+        );
     }
-    if !(until.is_finite() && until >= 0.0) {
-        return Err(format!("--until must be a non-negative number, got {until}"));
+    let mut print =
+        |r: &stokesbed::bench::Row| {
+            if !json {
+                println!(
+                "{:>5} {:>3} {:>6} {:>10.2} {:>9.3} {:>7.3} {:>7.3} {:>8.3} {:>8.3} {:>8.3} {:>8.2} {:>7.1} {:>6.1}",
+                r.mobile, r.fixed, r.cell[2], r.far_field_direct_ms, r.far_field_table_ms, r.lubrication_ms,
+                r.factorisation_ms, r.solve_ms, r.total_ms, r.total_best_ms, r.naive_total_ms, r.dense_mflop,
+                r.dense_gflops
+            );
+            }
+        };
+    let report = stokesbed::bench::run(repeats, seed, &now_ms, &mut print).map_err(|e| e.to_string())?;
+    if json {
+        println!("{}", serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?);
+    } else {
+        println!(
+            "peak (single-thread faer matmul, n = {}): {:.1} GFLOP/s",
+            stokesbed::bench::PEAK_N,
+            report.peak_gflops
+        );
     }
-    let mut sim = Simulation::new(&scene).map_err(|e| e.to_string())?;
-    let mut csv = String::from("t,kinetic_energy,com_height,std_ux,std_uz,std_speed\n");
-    let mut push = |s: stokesbed::Sample| {
-        csv.push_str(&format!(
-            "{},{},{},{},{},{}\n",
-            s.t, s.kinetic_energy, s.com_height, s.std_ux, s.std_uz, s.std_speed
-        ))
-    };
-    push(sim.sample());
-    let result = loop {
-        if sim.time() >= until - 1e-12 {
-            break Ok(());
-        }
-        if let Err(e) = sim.step() {
-            break Err(e.to_string());
-        }
-        push(sim.sample());
-    };
-    match out {
-        None => print!("{csv}"),
-        Some(dir) => {
-            std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-            std::fs::write(dir.join("series.csv"), &csv).map_err(|e| e.to_string())?;
-            eprintln!("wrote {}", dir.join("series.csv").display());
-        }
-    }
-    result
+    Ok(())
 }
 
 fn main() -> ExitCode {
@@ -98,8 +136,11 @@ fn main() -> ExitCode {
             }
             Ok(())
         }
-        Command::Show { scene } => load_scene(&scene).map(|s| println!("{}", s.to_json())),
-        Command::Run { scene, until, seed, out } => run(&scene, until, seed, out),
+        Command::Show { scene } => cli::run::load_scene(&scene).map(|s| println!("{}", s.to_json())),
+        Command::Run { scene, sets, until, seed, out } => cli::run::run(cli::run::RunOptions { scene, sets, until, seed, out })
+            .map(|dir| eprintln!("wrote {}", dir.display())),
+        Command::Solve { case, mobility, resistance } => solve(&case, mobility, resistance),
+        Command::Bench { json, repeats, seed } => bench(json, repeats, seed),
     };
     match result {
         Ok(()) => {

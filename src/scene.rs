@@ -185,7 +185,18 @@ fn default_dt() -> f64 {
 }
 
 /// Preset scenes shipped in `assets/scenes/`, shared by the CLI and the page.
-pub const PRESETS: &[(&str, &str)] = &[("sedimentation", include_str!("../assets/scenes/sedimentation.json"))];
+pub const PRESETS: &[(&str, &str)] = &[
+    ("sedimentation", include_str!("../assets/scenes/sedimentation.json")),
+    ("cohesive-sedimentation", include_str!("../assets/scenes/cohesive-sedimentation.json")),
+    ("channeling", include_str!("../assets/scenes/channeling.json")),
+    ("bubbling", include_str!("../assets/scenes/bubbling.json")),
+    ("slugging", include_str!("../assets/scenes/slugging.json")),
+    ("spouted-bed", include_str!("../assets/scenes/spouted-bed.json")),
+    ("mixed-cohesive", include_str!("../assets/scenes/mixed-cohesive.json")),
+    ("fcc-riser", include_str!("../assets/scenes/fcc-riser.json")),
+    ("fcc-distributor-031", include_str!("../assets/scenes/fcc-distributor-031.json")),
+    ("fcc-distributor-021", include_str!("../assets/scenes/fcc-distributor-021.json")),
+];
 
 /// Largest number of spheres a scene may hold (mobile + fixed).
 pub const MAX_SPHERES: usize = 2000;

@@ -1,16 +1,32 @@
-//! A running simulation: state, one time step, parameter changes mid-run.
+//! A running simulation: state, one time step (forces → terminal velocities → stepper →
+//! collisions), parameter changes mid-run. Only what the scene needs is computed: no cohesion
+//! without cohesion, no gas terms without gas, no hydrodynamic algebra when free-draining.
 use crate::cell::Cell;
+use crate::cohesion::{self, Cohesion, CohesionParams};
 use crate::collisions;
 use crate::error::{Error, Result};
+use crate::hydro::resistance::{Hydro, HydroConfig};
 use crate::integrate;
-use crate::scene::{check_range, Gas, Scene, ST_RANGE};
+use crate::neighbors;
+use crate::scene::{check_range, Cohesive, Gas, Hydrodynamics, Mobile, Scene, Stepper, ST_RANGE};
 use crate::stats::Sample;
+use rand::seq::SliceRandom;
+use rand::SeedableRng;
+use rand_pcg::Pcg64;
+use std::sync::Arc;
 
 /// Scene keys whose change needs a new initial configuration.
 pub const RESTART_KEYS: &[&str] = &["cell", "mobile", "fixed", "seed", "name", "description"];
 
 /// Speed above which a state counts as blown up (isolated terminal speed is 1).
 const BLOW_UP_SPEED: f64 = 1e4;
+
+/// Cohesion law and which mobile spheres carry it.
+#[derive(Clone, Debug)]
+struct CohesionState {
+    law: Cohesion,
+    cohesive: Vec<bool>,
+}
 
 /// The state of a run and the scene it came from.
 #[derive(Clone, Debug)]
@@ -22,6 +38,9 @@ pub struct Simulation {
     pos: Vec<[f64; 2]>,
     vel: Vec<[f64; 2]>,
     u0: Vec<[f64; 2]>,
+    /// Per-cell hydrodynamic precomputation, shared by clones (the worker keeps a last good copy).
+    hydro: Option<Arc<Hydro>>,
+    cohesion: Option<CohesionState>,
 }
 
 impl Simulation {
@@ -30,7 +49,52 @@ impl Simulation {
         let cell = Cell::new(scene.cell)?;
         let (pos, vel) = scene.initial_state()?;
         let n = pos.len();
-        Ok(Simulation { scene: scene.clone(), cell, t: 0.0, step: 0, pos, vel, u0: vec![[0.0; 2]; n] })
+        let mut sim = Simulation {
+            scene: scene.clone(),
+            cell,
+            t: 0.0,
+            step: 0,
+            pos,
+            vel,
+            u0: vec![[0.0; 2]; n],
+            hydro: None,
+            cohesion: None,
+        };
+        sim.rebuild_hydro()?;
+        sim.rebuild_cohesion()?;
+        Ok(sim)
+    }
+
+    fn rebuild_hydro(&mut self) -> Result<()> {
+        self.hydro = match self.scene.fidelity.hydrodynamics {
+            Hydrodynamics::FreeDraining => None,
+            _ => Some(Arc::new(Hydro::new(self.cell, HydroConfig::from(&self.scene.fidelity))?)),
+        };
+        Ok(())
+    }
+
+    fn rebuild_cohesion(&mut self) -> Result<()> {
+        self.cohesion = match &self.scene.cohesion {
+            None => None,
+            Some(c) => {
+                let law = Cohesion::new(CohesionParams { m: c.m, n: c.n, s_f0: c.s_f0, f_max: c.f_max })?;
+                let n = self.pos.len();
+                let cohesive = match &c.cohesive {
+                    Cohesive::All => vec![true; n],
+                    Cohesive::Indices(ix) => (0..n).map(|i| ix.contains(&i)).collect(),
+                    Cohesive::Fraction(f) => {
+                        let mut order: Vec<usize> = (0..n).collect();
+                        order.shuffle(&mut Pcg64::seed_from_u64(self.scene.seed ^ 0xC0E5_10E5));
+                        let k = (f * n as f64).round() as usize;
+                        let mut flags = vec![false; n];
+                        order[..k].iter().for_each(|&i| flags[i] = true);
+                        flags
+                    }
+                };
+                (law.params().f_max > 0.0 && cohesive.iter().any(|&c| c)).then_some(CohesionState { law, cohesive })
+            }
+        };
+        Ok(())
     }
 
     pub fn scene(&self) -> &Scene {
@@ -54,6 +118,22 @@ impl Simulation {
     pub fn fixed(&self) -> &[[f64; 2]] {
         &self.scene.fixed
     }
+    /// Which mobile spheres are cohesive (empty without cohesion).
+    pub fn cohesive(&self) -> &[bool] {
+        self.cohesion.as_ref().map_or(&[], |c| &c.cohesive)
+    }
+    /// Terminal velocities of the last step.
+    pub fn terminal_velocities(&self) -> &[[f64; 2]] {
+        &self.u0
+    }
+
+    /// The scene with the current positions and velocities: resumes this state.
+    pub fn state_scene(&self) -> Scene {
+        let mut scene = self.scene.clone();
+        scene.mobile = Mobile::Positions { positions: self.pos.clone(), velocities: Some(self.vel.clone()) };
+        scene
+    }
+
     pub fn sample(&self) -> Sample {
         Sample::of(self.t, &self.pos, &self.vel)
     }
@@ -77,37 +157,100 @@ impl Simulation {
         if Self::needs_restart(key) {
             return Err(Error::invalid(key, "changes the configuration: reset the run to apply it"));
         }
-        let scene = self.scene.with_set(key, value)?;
-        self.scene = scene;
+        let mut next = self.clone();
+        next.scene = self.scene.with_set(key, value)?;
+        if next.scene.fidelity != self.scene.fidelity {
+            next.rebuild_hydro()?;
+        }
+        if next.scene.cohesion != self.scene.cohesion {
+            next.rebuild_cohesion()?;
+        }
+        *self = next;
         Ok(())
     }
 
-    /// Terminal velocities U0 = u∞ + M F with free-draining hydrodynamics (M = I, thesis eq 52)
-    /// and gravity F = (0, −1).
-    fn terminal_velocities(&mut self) {
-        let gas = self.scene.gas;
-        for (u0, p) in self.u0.iter_mut().zip(&self.pos) {
-            let up = if matches!(gas, Gas::None) { 0.0 } else { gas.velocity(p[0], &self.cell) };
-            *u0 = [0.0, up - 1.0];
+    /// Direct forces on the mobile spheres: gravity (0, −1) plus cohesion (thesis eqs 8, 10).
+    fn forces(&self) -> Result<Vec<[f64; 2]>> {
+        let mut f = vec![[0.0, -1.0]; self.pos.len()];
+        if let Some(c) = &self.cohesion {
+            let pairs = neighbors::pairs_within(&self.cell, &self.pos, c.law.cutoff())?;
+            cohesion::add_forces(&c.law, &c.cohesive, pairs.iter().map(|p| (p.i, p.j, p.d)), &mut f);
+        }
+        Ok(f)
+    }
+
+    /// Terminal velocities U0 (thesis eq 52) for the scene's tier.
+    fn update_terminal_velocities(&mut self) -> Result<()> {
+        let forces = self.forces()?;
+        self.u0 = match &self.hydro {
+            Some(h) => h.solve(&self.pos, &self.scene.fixed, &forces, &self.scene.gas)?,
+            None => {
+                let gas = self.scene.gas;
+                let cell = self.cell;
+                forces
+                    .iter()
+                    .zip(&self.pos)
+                    .map(|(f, p)| match gas {
+                        Gas::None => *f,
+                        _ => [f[0], f[1] + gas.velocity(p[0], &cell)],
+                    })
+                    .collect()
+            }
+        };
+        Ok(())
+    }
+
+    /// R_mm for the full-R steppers (identity when free-draining).
+    fn mobile_resistance(&self) -> Result<Vec<f64>> {
+        let nm = 2 * self.pos.len();
+        match &self.hydro {
+            None => Ok((0..nm * nm).map(|k| if k / nm == k % nm { 1.0 } else { 0.0 }).collect()),
+            Some(h) => {
+                let r = h.resistance_matrix(&self.pos, &self.scene.fixed)?;
+                let n = nm + 2 * self.scene.fixed.len();
+                Ok((0..nm).flat_map(|i| r[i * n..i * n + nm].to_vec()).collect())
+            }
         }
     }
 
-    /// Advances one time step; on a blow-up the state is left as it was before the step.
+    /// Advances one time step; on any error the state is left as it was before the step.
     pub fn step(&mut self) -> Result<()> {
-        let (pos0, vel0) = (self.pos.clone(), self.vel.clone());
-        self.terminal_velocities();
-        integrate::thesis_exponential(&mut self.pos, &mut self.vel, &self.u0, self.scene.dt, self.scene.st);
-        collisions::resolve(&self.cell, &mut self.pos, &mut self.vel, &self.scene.fixed);
-        if let Some(i) =
-            self.vel.iter().position(|v| v[0].hypot(v[1]).partial_cmp(&BLOW_UP_SPEED) != Some(std::cmp::Ordering::Less))
-        {
-            let message = format!("sphere {i} reached velocity {:?}", self.vel[i]);
-            self.pos = pos0;
-            self.vel = vel0;
-            return Err(Error::BlowUp { step: self.step, message });
+        let (pos0, vel0, u00) = (self.pos.clone(), self.vel.clone(), self.u0.clone());
+        let result = self.try_step();
+        if let Err(e) = result {
+            (self.pos, self.vel, self.u0) = (pos0, vel0, u00);
+            return Err(match e {
+                Error::BlowUp { message, .. } => Error::BlowUp { step: self.step, message },
+                other => other,
+            });
         }
         self.step += 1;
         self.t = self.step as f64 * self.scene.dt;
+        Ok(())
+    }
+
+    fn try_step(&mut self) -> Result<()> {
+        self.update_terminal_velocities()?;
+        let (h, st) = (self.scene.dt, self.scene.st);
+        match self.scene.fidelity.stepper {
+            Stepper::ThesisExponential => integrate::thesis_exponential(&mut self.pos, &mut self.vel, &self.u0, h, st),
+            stepper => {
+                let r = self.mobile_resistance()?;
+                let f = match stepper {
+                    Stepper::BackwardEuler => integrate::backward_euler,
+                    Stepper::Exponential => integrate::exponential,
+                    _ => integrate::rk4,
+                };
+                f(&mut self.pos, &mut self.vel, &self.u0, &r, h, st)?;
+            }
+        }
+        collisions::resolve(&self.cell, &mut self.pos, &mut self.vel, &self.scene.fixed);
+        if let Some(i) = self.vel.iter().zip(&self.pos).position(|(v, p)| {
+            !(v[0].is_finite() && v[1].is_finite() && p[0].is_finite() && p[1].is_finite())
+                || v[0].hypot(v[1]) > BLOW_UP_SPEED
+        }) {
+            return Err(Error::BlowUp { step: 0, message: format!("sphere {i} reached velocity {:?}", self.vel[i]) });
+        }
         Ok(())
     }
 

@@ -5,7 +5,7 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 use stokesbed::cell::Cell;
 use stokesbed::collisions;
 use stokesbed::integrate::thesis_exponential;
-use stokesbed::scene::{Mobile, Scene};
+use stokesbed::scene::{Hydrodynamics, Mobile, Scene};
 use stokesbed::Simulation;
 
 fn lone_sphere(st: f64, dt: f64) -> Scene {
@@ -14,6 +14,7 @@ fn lone_sphere(st: f64, dt: f64) -> Scene {
     s.dt = dt;
     s.fixed.clear();
     s.mobile = Mobile::Positions { positions: vec![[5.0, 25.0]], velocities: None };
+    s.fidelity.hydrodynamics = Hydrodynamics::FreeDraining;
     s
 }
 
@@ -103,7 +104,8 @@ fn fixed_sphere_reflects_normal_component() {
 
 #[test]
 fn sedimentation_leaves_no_overlap_and_settles() {
-    let scene = Scene::preset("sedimentation").unwrap();
+    let mut scene = Scene::preset("sedimentation").unwrap();
+    scene.fidelity.hydrodynamics = Hydrodynamics::FreeDraining;
     let mut sim = Simulation::new(&scene).unwrap();
     let h0 = sim.sample().com_height;
     for _ in 0..300 {

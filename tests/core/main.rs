@@ -10,4 +10,5 @@ mod lubrication;
 mod neighbors;
 mod resistance;
 mod scenes;
+mod steppers;
 mod stats;

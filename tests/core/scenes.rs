@@ -6,6 +6,49 @@ use stokesbed::scene::{Scene, PRESETS};
 use stokesbed::{Error, Simulation};
 
 #[test]
+fn every_thesis_case_is_a_preset() {
+    let names: Vec<&str> = PRESETS.iter().map(|(n, _)| *n).collect();
+    for name in [
+        "sedimentation",
+        "cohesive-sedimentation",
+        "channeling",
+        "bubbling",
+        "slugging",
+        "spouted-bed",
+        "mixed-cohesive",
+        "fcc-riser",
+        "fcc-distributor-031",
+        "fcc-distributor-021",
+    ] {
+        assert!(names.contains(&name), "missing preset {name}");
+        assert_eq!(Scene::preset(name).unwrap().name, name);
+    }
+    let bubbling = Scene::preset("bubbling").unwrap();
+    assert_eq!((bubbling.st, bubbling.fixed.len()), (10.0, 5));
+    assert_eq!(bubbling.gas, stokesbed::scene::Gas::Uniform { u: 0.2 });
+    let spout = Scene::preset("spouted-bed").unwrap();
+    assert_eq!(spout.gas, stokesbed::scene::Gas::Spout { u: 1.0, width: 3.5 });
+    assert!(Scene::preset("slugging").unwrap().fixed.is_empty());
+    let c = Scene::preset("mixed-cohesive").unwrap().cohesion.unwrap();
+    assert_eq!((c.m, c.n, c.s_f0, c.f_max), (1.0, 0.5, 0.05, 20.0));
+}
+
+#[test]
+fn set_changes_one_field_and_validates() {
+    let s = Scene::preset("bubbling").unwrap();
+    assert_eq!(s.with_set("gas.u", "0.3").unwrap().gas, stokesbed::scene::Gas::Uniform { u: 0.3 });
+    assert_eq!(s.with_set("st", "2.5").unwrap().st, 2.5);
+    assert_eq!(
+        s.with_set("fidelity.stepper", "backward-euler").unwrap().fidelity.stepper,
+        stokesbed::scene::Stepper::BackwardEuler
+    );
+    assert!(s.with_set("cohesion", "null").unwrap().cohesion.is_none());
+    assert!(s.with_set("st", "-3").unwrap_err().to_string().starts_with("st:"));
+    assert!(s.with_set("gas.nope.x", "1").is_err());
+    assert!(s.with_set("fidelity.stepper", "leapfrog").is_err());
+}
+
+#[test]
 fn presets_parse_and_place_without_overlap() {
     for (name, _) in PRESETS {
         let scene = Scene::preset(name).unwrap();

@@ -1,0 +1,167 @@
+//! `stokesbed run`: a scene from a preset or a JSON file, streamed to DIR as CSV, a resumable
+//! final scene, a summary and PNG plots. Ctrl-C stops cleanly and keeps everything written.
+use super::plots;
+use indicatif::{ProgressBar, ProgressStyle};
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use stokesbed::stats::{Observer, ObserverConfig, Row};
+use stokesbed::{Scene, Simulation};
+
+/// Options of one run.
+pub struct RunOptions {
+    pub scene: String,
+    pub sets: Vec<String>,
+    pub until: f64,
+    pub seed: Option<u64>,
+    pub out: Option<PathBuf>,
+}
+
+/// A preset name, a scene file, or `-` for stdin.
+pub fn load_scene(arg: &str) -> Result<Scene, String> {
+    if let Ok(scene) = Scene::preset(arg) {
+        return Ok(scene);
+    }
+    let text = if arg == "-" {
+        std::io::read_to_string(std::io::stdin()).map_err(|e| format!("stdin: {e}"))?
+    } else if Path::new(arg).exists() {
+        std::fs::read_to_string(arg).map_err(|e| format!("{arg}: {e}"))?
+    } else {
+        return Err(Scene::preset(arg).unwrap_err().to_string());
+    };
+    Scene::from_json(&text).map_err(|e| format!("{arg}: {e}"))
+}
+
+/// The scene with `--seed` and every `--set key=value` applied, in order.
+pub fn configured_scene(opts: &RunOptions) -> Result<Scene, String> {
+    let mut scene = load_scene(&opts.scene)?;
+    for set in &opts.sets {
+        let (key, value) = set.split_once('=').ok_or_else(|| format!("--set {set:?}: expected key=value"))?;
+        scene = scene.with_set(key.trim(), value.trim()).map_err(|e| format!("--set {set:?}: {e}"))?;
+    }
+    if let Some(seed) = opts.seed {
+        scene.seed = seed;
+    }
+    Ok(scene)
+}
+
+fn create(dir: &Path, name: &str) -> Result<BufWriter<File>, String> {
+    File::create(dir.join(name)).map(BufWriter::new).map_err(|e| format!("{}: {e}", dir.join(name).display()))
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> Result<(), String> {
+    std::fs::write(dir.join(name), text).map_err(|e| format!("{}: {e}", dir.join(name).display()))
+}
+
+/// Runs to `until`, writing as it goes; returns the output directory.
+pub fn run(opts: RunOptions) -> Result<PathBuf, String> {
+    let scene = configured_scene(&opts)?;
+    if !(opts.until.is_finite() && opts.until >= 0.0) {
+        return Err(format!("--until must be a non-negative number, got {}", opts.until));
+    }
+    let dir = opts.out.clone().unwrap_or_else(|| PathBuf::from("runs").join(&scene.name));
+    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    write(&dir, "scene.json", &scene.to_json())?;
+    let mut sim = Simulation::new(&scene).map_err(|e| e.to_string())?;
+    let mut observer = Observer::new(ObserverConfig::default(), scene.cell, &scene.fixed);
+    let mut series = create(&dir, "series.csv")?;
+    let io = |e: std::io::Error| format!("series.csv: {e}");
+    writeln!(series, "{}", Row::HEADER).map_err(io)?;
+
+    let stop = Arc::new(AtomicBool::new(false));
+    let flag = stop.clone();
+    // A second handler cannot be installed in the same process (tests); running without one is fine.
+    let _ = ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst));
+
+    let steps = (opts.until / scene.dt).round() as u64;
+    let bar = ProgressBar::new(steps);
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} t = {msg} [{bar:40}] {pos}/{len} steps, {per_sec}, ETA {eta}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let mut rows: Vec<Row> = Vec::new();
+    let keep_every = (steps / 2000).max(1);
+    let mut outcome = Ok(());
+    let row = observer.record(sim.time(), sim.positions(), sim.velocities());
+    writeln!(series, "{}", row.to_csv_line()).map_err(io)?;
+    rows.push(row);
+    for i in 0..steps {
+        if stop.load(Ordering::SeqCst) {
+            outcome = Err(format!("interrupted at t = {}", sim.time()));
+            break;
+        }
+        if let Err(e) = sim.step() {
+            outcome = Err(e.to_string());
+            break;
+        }
+        let row = observer.record(sim.time(), sim.positions(), sim.velocities());
+        writeln!(series, "{}", row.to_csv_line()).map_err(io)?;
+        if (i + 1) % keep_every == 0 {
+            rows.push(row);
+        }
+        if i % 50 == 0 {
+            bar.set_position(i + 1);
+            bar.set_message(format!("{:.1}", sim.time()));
+            series.flush().map_err(io)?;
+        }
+    }
+    bar.finish_and_clear();
+    series.flush().map_err(io)?;
+    finish(&dir, &sim, &observer, &rows)?;
+    outcome.map(|_| dir)
+}
+
+/// Distributions, the final state, a summary and the plots.
+fn finish(dir: &Path, sim: &Simulation, obs: &Observer, rows: &[Row]) -> Result<(), String> {
+    write(dir, "profile.csv", &obs.profile().to_csv())?;
+    write(dir, "velocity_histograms.csv", &obs.velocity_distributions().to_csv())?;
+    write(dir, "spectrum.csv", &obs.spectrum().to_csv())?;
+    write(dir, "pair_distribution.csv", &obs.pair_distribution().to_csv())?;
+    write(dir, "bubbles.csv", &obs.bubbles().to_csv())?;
+    write(dir, "final.json", &sim.state_scene().to_json())?;
+    let (ke, com) = (obs.kinetic_energy(), obs.com_height());
+    let summary = serde_json::json!({
+        "t": sim.time(),
+        "steps": sim.steps(),
+        "kinetic_energy": {"mean": ke.mean(), "std": ke.std()},
+        "com_height": {"mean": com.mean(), "std": com.std()},
+        "slug_velocity": obs.slug().velocity(),
+        "porosity": {"mean": obs.porosity().stats().mean(), "std": obs.porosity().stats().std()},
+        "bubble_diameter": {"mean": obs.bubbles().diameter().mean(), "count": obs.bubbles().diameter().count()},
+        "bubble_rise_velocity": {"mean": obs.bubbles().rise_velocity().mean(), "count": obs.bubbles().rise_velocity().count()},
+    });
+    write(dir, "summary.json", &serde_json::to_string_pretty(&summary).expect("json"))?;
+    let col = |f: fn(&Row) -> f64| rows.iter().map(|r| (r.sample.t, f(r))).collect::<Vec<_>>();
+    plots::lines(
+        &dir.join("kinetic_energy.png"),
+        "kinetic energy per particle",
+        "t",
+        "E",
+        &[("E(t)", col(|r| r.sample.kinetic_energy))],
+    )?;
+    plots::lines(
+        &dir.join("com_height.png"),
+        "centre-of-mass height",
+        "t",
+        "h",
+        &[("h(t)", col(|r| r.sample.com_height))],
+    )?;
+    plots::lines(
+        &dir.join("velocity_spread.png"),
+        "standard deviation of velocities",
+        "t",
+        "std",
+        &[("u_x", col(|r| r.sample.std_ux)), ("u_z", col(|r| r.sample.std_uz)), ("|u|", col(|r| r.sample.std_speed))],
+    )?;
+    let profile: Vec<(f64, f64)> = obs.profile().heights().into_iter().zip(obs.profile().mean()).collect();
+    plots::lines(
+        &dir.join("profile.png"),
+        "time-averaged volume fraction",
+        "h",
+        "volume fraction",
+        &[("VF(h)", profile)],
+    )?;
+    Ok(())
+}
