@@ -17,7 +17,7 @@ import time
 import urllib.request
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-DIST = os.path.join(ROOT, "dist")
+DIST = os.environ.get("STOKESBED_DIST", os.path.join(ROOT, "dist"))
 OUT = os.path.join(ROOT, "target", "e2e")
 CHROMEDRIVER = os.environ.get("CHROMEDRIVER", "/usr/bin/chromedriver")
 CHROMIUM = os.environ.get("CHROMIUM", "/usr/bin/chromium")
@@ -72,6 +72,9 @@ class Driver:
     def go(self, url):
         self.s("POST", "/url", {"url": url})
 
+    def size(self, w, h):
+        self.s("POST", "/window/rect", {"width": w, "height": h})
+
     def js(self, script, *args):
         return self.s("POST", "/execute/sync", {"script": script, "args": list(args)})
 
@@ -95,8 +98,40 @@ class Driver:
             shutil.rmtree(self.profile, ignore_errors=True)
 
 
+def text(d, id):
+    return d.js("const e = document.getElementById(arguments[0]); return e ? e.textContent : '';", id) or ""
+
+
 def status(d):
-    return d.js("const e = document.getElementById('status'); return e ? e.textContent : '';") or ""
+    return text(d, "status")
+
+
+def params(d):
+    """What the worker says it runs with (#params, echoed in every frame header)."""
+    return text(d, "params")
+
+
+SET = """
+const e = document.getElementById(arguments[0]);
+e.value = arguments[1];
+for (const t of arguments[2]) e.dispatchEvent(new Event(t, {bubbles: true}));"""
+
+
+def set_value(d, id, value, events=("input", "change")):
+    d.js(SET, id, str(value), list(events))
+
+
+def click(d, id):
+    d.js("document.getElementById(arguments[0]).click();", id)
+
+
+def key(d, k):
+    d.js("document.body.dispatchEvent(new KeyboardEvent('keydown', {key: arguments[0], bubbles: true}));", k)
+
+
+def share_fragment(obj):
+    data = base64.urlsafe_b64encode(json.dumps(obj).encode()).decode().rstrip("=")
+    return "#s=" + data
 
 
 def sim_time(text):
@@ -158,6 +193,9 @@ def main():
             d.go(url)
             wait_for(lambda: (sim_time(status(d)) or 0) > 0, 20, "#status to show t > 0")
             print(f"    first t > 0 after {time.time() - t0:.2f}s: {status(d)!r}")
+            first = d.js("return window.stokesbedFirstFrameMs || null;")
+            print(f"    first frame drawn {first:.0f} ms after navigation start")
+            assert first < 2000, f"first frame after {first:.0f} ms (want < 2000)"
             assert "steps/s" in status(d), status(d)
             time.sleep(0.3)
             print("    screenshot while settling:", d.screenshot("page-settling.png"))
@@ -170,7 +208,7 @@ def main():
             ink = d.js(CHART_INK, "cell")
             assert ink > 2000, f"the cell is nearly blank ({ink} pixels)"
             time.sleep(1.0)
-            print("    screenshot:", d.screenshot("page.png"))
+            print("    screenshot:", d.screenshot("page-start.png"))
 
         def pause_stops_time():
             d.js("document.getElementById('play').click();")
@@ -196,11 +234,182 @@ def main():
             d.js("document.getElementById('play').click();")  # run again: the worker recovers
             wait_for(lambda: (sim_time(status(d)) or 0) > a + 0.5, 15, "the worker to run again after the panic")
 
+        def sliders_apply():
+            set_value(d, "in-st", "2.5", ["change"])
+            wait_for(lambda: " St 2.5 " in params(d), 10, "the worker to echo St 2.5")
+            # The u* slider (range input) applies mid-run: position 500 of 1000 is u* 1.5.
+            set_value(d, "range-u", "500")
+            wait_for(lambda: "u* 1.5" in params(d), 10, "the worker to echo u* 1.5")
+            set_value(d, "in-width", "3.5", ["change"])
+            wait_for(lambda: "spout 3.5" in params(d), 10, "the worker to echo the spout width")
+            set_value(d, "in-fmax", "20", ["change"])
+            wait_for(lambda: "F_max 20" in params(d), 10, "the worker to echo F_max")
+            set_value(d, "in-dt", "0.05", ["change"])
+            wait_for(lambda: " dt 0.05 " in params(d), 10, "the worker to echo dt")
+            set_value(d, "tier", "far-field", ["change"])
+            set_value(d, "stepper", "backward-euler", ["change"])
+            wait_for(lambda: "far-field · backward-euler" in params(d), 10, "the tier and stepper echo")
+            set_value(d, "in-speed", "20", ["change"])
+            wait_for(lambda: "20 steps/frame" in params(d), 10, "the speed echo")
+            # Out of range: a message beside the control and in #status; the run keeps St 2.5.
+            set_value(d, "in-st", "5000", ["change"])
+            wait_for(lambda: "between" in text(d, "msg-st"), 5, "the range message beside St")
+            assert "St must be between 0.01 and 1000" in status(d), status(d)
+            time.sleep(0.3)
+            assert " St 2.5 " in params(d), params(d)
+            # The worker refuses a bad value sent past the page's checks and keeps the last good one.
+            d.js("window.stokesbedSend(JSON.stringify({type: 'Set', key: 'st', value: '-3'}));")
+            wait_for(lambda: "kept the last good value" in status(d), 10, "the worker's refusal")
+            assert " St 2.5 " in params(d), params(d)
+            # A configuration change asks first, then restarts.
+            set_value(d, "in-seed", "7", ["change"])
+            wait_for(lambda: d.js("return !document.getElementById('confirm').hidden;"), 5, "the confirm prompt")
+            assert "restart" in text(d, "confirm-text").lower(), text(d, "confirm-text")
+            click(d, "confirm-yes")
+            wait_for(lambda: "seed 7" in params(d) and (sim_time(status(d)) or 0) > 0, 15, "the restart with seed 7")
+            assert " St 2.5 " in params(d), "a restart keeps the mid-run settings: " + params(d)
+
+        def keyboard_shortcuts():
+            wait_for(lambda: "running" in status(d), 10, "running")
+            key(d, " ")
+            wait_for(lambda: "paused" in status(d), 10, "space to pause")
+            a = sim_time(status(d))
+            key(d, "s")
+            wait_for(lambda: sim_time(status(d)) > a, 10, "s to step")
+            key(d, "r")
+            wait_for(lambda: sim_time(status(d)) == 0, 10, "r to reset")
+            key(d, " ")
+            wait_for(lambda: (sim_time(status(d)) or 0) > 0 and "running" in status(d), 10, "space to run")
+
+        def every_preset_runs():
+            names = d.js("return [...document.getElementById('preset').options].map(o => o.value);")
+            assert names, "no presets in the selector"
+            for name in names:
+                set_value(d, "preset", name, ["change"])
+                wait_for(lambda: d.js("return !document.getElementById('confirm').hidden;"), 5, "the confirm prompt")
+                click(d, "confirm-yes")
+                wait_for(lambda: params(d).startswith(name + " ") and (sim_time(status(d)) or 0) > 0, 20,
+                         f"{name} to run")
+                a = sim_time(status(d))
+                wait_for(lambda: sim_time(status(d)) > a, 20, f"{name}: t to advance")
+                assert "error" not in status(d), f"{name}: {status(d)}"
+            print(f"    {len(names)} presets ran: {', '.join(names)}")
+            files = len([f for f in os.listdir(os.path.join(ROOT, "assets", "scenes")) if f.endswith(".json")])
+            if len(names) < files:
+                print(f"    NOTE: the core's scene::PRESETS lists {len(names)} of the {files} scenes in assets/scenes/")
+
+        def share_link_reproduces():
+            set_value(d, "in-st", "3.3", ["change"])
+            set_value(d, "in-u", "0.8", ["change"])
+            set_value(d, "in-width", "5", ["change"])
+            wait_for(lambda: " St 3.3 " in params(d) and "spout 5" in params(d), 10, "St 3.3 and a spout")
+            click(d, "play")
+            wait_for(lambda: "paused" in status(d), 10, "paused")
+            want = params(d)
+            click(d, "share")
+            link = d.js("return document.getElementById('share-url').value;")
+            assert "#s=" in link, link
+            d.go("about:blank")
+            d.go(link)
+            wait_for(lambda: params(d) == want, 15, f"the shared parameters {want!r} (got {params(d)!r})")
+            assert "paused" in status(d) and "shared" in status(d), status(d)
+            # Same seed, same trajectory: step the shared run twice over; the cells drawn match.
+            cell = "return document.getElementById('cell').toDataURL();"
+
+            def stepped():
+                for _ in range(3):
+                    a = sim_time(status(d)) or 0
+                    click(d, "step")
+                    wait_for(lambda: (sim_time(status(d)) or 0) > a, 10, "a step")
+                time.sleep(0.3)
+                return sim_time(status(d)), d.js(cell)
+            first = stepped()
+            d.go("about:blank")
+            d.go(link)
+            wait_for(lambda: params(d) == want, 15, "the shared parameters again")
+            assert stepped() == first, "the shared link did not reproduce the trajectory"
+
+        def bad_share_links_open_defaults():
+            for fragment, words in [("#s=@@not-base64@@", "damaged"),
+                                    (share_fragment({"version": 1, "scene": {}, "paused": False}), "older version"),
+                                    ("#whatever", "not one of ours")]:
+                d.go("about:blank")
+                d.go(url + fragment)
+                wait_for(lambda: words in status(d) and (sim_time(status(d)) or 0) > 0, 15,
+                         f"the message {words!r} and the defaults running (status {status(d)!r})")
+                assert params(d).startswith("sedimentation ") and " St 10 " in params(d), params(d)
+
+        def exports_and_import():
+            last = "return window.stokesbedLastExport || null;"
+            wait_for(lambda: len(d.js("return document.getElementById('status').textContent;")) > 0, 5, "status")
+            time.sleep(0.5)
+            click(d, "export-csv")
+            e = d.js(last)
+            assert e and e["name"].endswith(".csv") and e["head"].startswith("t,kinetic_energy"), e
+            click(d, "export-scene")
+            wait_for(lambda: (d.js(last) or {}).get("name", "").endswith(".json"), 10, "the scene JSON")
+            e = d.js(last)
+            assert '"positions"' in e["head"] or e["size"] > 1000, e
+            for kind in ["cell", "plots"]:
+                click(d, f"export-{kind}")
+                e = d.js(last)
+                assert e and e["head"].startswith("data:image/png") and e["size"] > 2000, (kind, e)
+            d.js("window.stokesbedImport('{not a scene');")
+            wait_for(lambda: "import failed" in status(d), 5, "the import error")
+            assert "import failed" in text(d, "msg-import")
+            scene = open(os.path.join(ROOT, "assets", "scenes", "bubbling.json")).read()
+            d.js("window.stokesbedImport(arguments[0]);", scene)
+            wait_for(lambda: params(d).startswith("bubbling ") and "imported" in status(d), 10, "the imported scene")
+
+        def units_panel():
+            set_value(d, "unit-a", "5", ["input"])
+            assert text(d, "unit-st") == "0.507", text(d, "unit-st")
+            assert text(d, "unit-ut").startswith("4.98"), text(d, "unit-ut")
+            set_value(d, "unit-a", "30", ["input"])
+            assert text(d, "unit-st").startswith("109"), text(d, "unit-st")
+            set_value(d, "unit-a", "200", ["input"])
+            assert "outside the Stokes regime" in text(d, "units-flag"), text(d, "units-flag")
+            set_value(d, "unit-a", "10", ["input"])
+            click(d, "apply-st")
+            # 10 µm: St 4.058 (MODEL.md rounds it to 4.05), applied to 3 significant digits.
+            wait_for(lambda: " St 4.06 " in params(d), 10, "the computed St applied")
+
+        def screenshots():
+            d.go("about:blank")
+            d.go(url)
+            wait_for(lambda: (sim_time(status(d)) or 0) > 0, 15, "t > 0")
+            for box in ["show-hist", "show-probe", "trails", "arrows"]:
+                d.js("const e = document.getElementById(arguments[0]); if (!e.checked) e.click();", box)
+            time.sleep(2.5)
+            print("    desktop:", d.screenshot("page.png"))
+            set_value(d, "colour", "speed", ["change"])
+            d.js("document.getElementById('ghosts').click();")
+            time.sleep(0.5)
+            print("    by speed, ghosts:", d.screenshot("page-speed.png"))
+            click(d, "large")
+            time.sleep(0.6)
+            print("    large mode:", d.screenshot("page-large.png"))
+            click(d, "large")
+            d.size(390, 844)
+            time.sleep(0.8)
+            print("    phone:", d.screenshot("page-phone.png"))
+            wide = d.js("return document.documentElement.scrollWidth;")
+            d.size(1280, 900)
+            assert wide <= 400, f"the phone layout scrolls sideways ({wide}px wide)"
+
         check("first_frame", first_frame)
         check("time_advances", time_advances)
         check("pause_stops_time", pause_stops_time)
         check("malformed_message_reported", malformed_message_reported)
         check("panic_reported_and_survived", panic_reported_and_survived)
+        check("sliders_apply", sliders_apply)
+        check("keyboard_shortcuts", keyboard_shortcuts)
+        check("every_preset_runs", every_preset_runs)
+        check("share_link_reproduces", share_link_reproduces)
+        check("bad_share_links_open_defaults", bad_share_links_open_defaults)
+        check("exports_and_import", exports_and_import)
+        check("units_panel", units_panel)
+        check("screenshots", screenshots)
         severe = [e for e in d.console() if e.get("level") == "SEVERE" and "favicon" not in e.get("message", "")
                   and "injected panic" not in e.get("message", "") and "unreachable" not in e.get("message", "")]
         if severe:

@@ -1,29 +1,34 @@
 //! The worker's state machine: owns one `Simulation`, answers `ToWorker` messages with
 //! `Outgoing` frames and errors. Keeps at most one frame in flight.
-use crate::protocol::{FrameHeader, FromWorker, ToWorker, MAX_STEPS_PER_FRAME, PROTOCOL_VERSION};
+use crate::protocol::{FrameHeader, FromWorker, Params, ToWorker, MAX_STEPS_PER_FRAME, PROTOCOL_VERSION};
+use stokesbed::scene::{Cohesive, Mobile};
 use stokesbed::{Sample, Scene, Simulation};
 
-/// A message for the page; frames carry their positions beside the header.
+/// A message for the page; frames carry positions and velocities beside the header.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Outgoing {
     Message(FromWorker),
-    Frame(FrameHeader, Vec<f32>),
+    Frame(Box<FrameHeader>, Vec<f32>, Vec<f32>),
 }
 
 /// Worker state between messages.
 #[derive(Clone, Debug)]
 pub struct Engine {
     sim: Option<Simulation>,
+    /// The scene a reset returns to: the initial configuration with every mid-run change applied.
     initial: Option<Scene>,
     running: bool,
     in_flight: bool,
     frame_due: bool,
+    fresh: bool,
+    cohesion_changed: bool,
     steps_per_frame: u32,
     seq: u64,
     samples: Vec<Sample>,
     panic_next: bool,
-    /// Steps per second of wall time, measured by the caller's clock.
+    /// Steps per second and ms per step of wall time, measured by the caller's clock.
     pub steps_per_second: f64,
+    pub ms_per_step: f64,
 }
 
 impl Default for Engine {
@@ -34,11 +39,14 @@ impl Default for Engine {
             running: false,
             in_flight: false,
             frame_due: false,
+            fresh: false,
+            cohesion_changed: false,
             steps_per_frame: 10,
             seq: 0,
             samples: Vec::new(),
             panic_next: false,
             steps_per_second: 0.0,
+            ms_per_step: 0.0,
         }
     }
 }
@@ -49,6 +57,28 @@ fn error(code: &str, message: impl Into<String>) -> Outgoing {
 
 fn step_error(e: &stokesbed::Error) -> Outgoing {
     error(e.code(), format!("{e}; paused at the last good state"))
+}
+
+/// Indices of the cohesive mobile spheres. `Fraction` is the page's own seeded pick (the core's
+/// pick is not exposed yet), so with a fraction the colours may differ from the core's choice.
+pub fn cohesive_indices(scene: &Scene, n: usize) -> Vec<u32> {
+    let Some(c) = &scene.cohesion else { return Vec::new() };
+    match &c.cohesive {
+        Cohesive::All => (0..n as u32).collect(),
+        Cohesive::Indices(ix) => ix.iter().filter(|&&i| i < n).map(|&i| i as u32).collect(),
+        Cohesive::Fraction(f) => {
+            let k = (f * n as f64).round() as usize;
+            let mut order: Vec<u32> = (0..n as u32).collect();
+            let mut state = scene.seed ^ 0x9E37_79B9_7F4A_7C15;
+            for i in (1..n).rev() {
+                state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                order.swap(i, ((state >> 33) % (i as u64 + 1)) as usize);
+            }
+            order.truncate(k);
+            order.sort_unstable();
+            order
+        }
+    }
 }
 
 impl Engine {
@@ -62,7 +92,7 @@ impl Engine {
 
     /// Rebuilds an engine from a last good simulation after a crash, paused.
     pub fn recovered(sim: Simulation) -> Engine {
-        Engine { initial: Some(sim.scene().clone()), sim: Some(sim), frame_due: true, ..Engine::default() }
+        Engine { initial: Some(sim.scene().clone()), sim: Some(sim), frame_due: true, fresh: true, ..Engine::default() }
     }
 
     /// Handles one raw message from the page.
@@ -71,6 +101,16 @@ impl Engine {
             Ok(msg) => self.handle(msg),
             Err(e) => vec![error("bad-message", e)],
         }
+    }
+
+    fn start(&mut self, scene: Scene) -> Result<(), stokesbed::Error> {
+        let sim = Simulation::new(&scene)?;
+        self.initial = Some(scene);
+        self.sim = Some(sim);
+        self.samples.clear();
+        self.frame_due = true;
+        self.fresh = true;
+        Ok(())
     }
 
     /// Handles one message; returns what to post, in order.
@@ -86,7 +126,7 @@ impl Engine {
                     return out;
                 }
                 let scene = match (scene, preset) {
-                    (Some(s), _) => Ok(*s),
+                    (Some(s), _) => s.validate().map(|_| *s),
                     (None, Some(name)) => Scene::preset(&name),
                     (None, None) => Scene::preset("sedimentation"),
                 };
@@ -94,17 +134,11 @@ impl Engine {
                     if let Some(seed) = seed {
                         s.seed = seed;
                     }
-                    Simulation::new(&s).map(|sim| (s, sim))
+                    self.start(s)
                 });
                 match result {
-                    Ok((s, sim)) => {
-                        self.initial = Some(s);
-                        self.sim = Some(sim);
-                        self.samples.clear();
-                        self.running = false;
-                        self.frame_due = true;
-                    }
-                    Err(e) => out.push(error(e.code(), e.to_string())),
+                    Ok(()) => self.running = false,
+                    Err(e) => out.push(error(e.code(), format!("{e}; the previous run is kept"))),
                 }
             }
             ToWorker::Run | ToWorker::Pause => {
@@ -113,7 +147,7 @@ impl Engine {
             }
             ToWorker::Step { n } => {
                 self.running = false;
-                if let Err(e) = self.advance(n.min(MAX_STEPS_PER_FRAME)) {
+                if let Err(e) = self.advance(n.clamp(1, MAX_STEPS_PER_FRAME)) {
                     out.push(step_error(&e));
                 }
                 self.frame_due = true;
@@ -123,34 +157,49 @@ impl Engine {
                     if let Some(seed) = seed {
                         s.seed = seed;
                     }
-                    match Simulation::new(&s) {
-                        Ok(sim) => {
-                            self.initial = Some(s);
-                            self.sim = Some(sim);
-                            self.samples.clear();
-                            self.frame_due = true;
-                        }
-                        Err(e) => out.push(error(e.code(), e.to_string())),
+                    if let Err(e) = self.start(s) {
+                        out.push(error(e.code(), e.to_string()));
                     }
                 }
                 None => out.push(error("not-initialised", "reset before init")),
             },
-            ToWorker::Set { st } => {
-                if let (Some(st), Some(sim)) = (st, self.sim.as_mut()) {
-                    if let Err(e) = sim.set_st(st) {
-                        out.push(error(e.code(), e.to_string()));
+            ToWorker::Set { key, value } => {
+                if let Some(sim) = self.sim.as_mut() {
+                    if Simulation::needs_restart(&key) {
+                        out.push(error(
+                            "restart-needed",
+                            format!("{key} changes the configuration: reset to apply it"),
+                        ));
+                    } else {
+                        match sim.set(&key, &value) {
+                            Ok(()) => {
+                                if let Some(s) = self.initial.as_mut() {
+                                    if let Ok(next) = s.with_set(&key, &value) {
+                                        *s = next;
+                                    }
+                                }
+                                self.cohesion_changed |= key.starts_with("cohesion");
+                            }
+                            Err(e) => out.push(error(e.code(), format!("{e}; kept the last good value"))),
+                        }
                     }
                 }
                 self.frame_due = true;
             }
             ToWorker::SetBudget { steps_per_frame } => {
                 if steps_per_frame == 0 || steps_per_frame > MAX_STEPS_PER_FRAME {
-                    out.push(error("invalid", format!("steps_per_frame must be in 1..={MAX_STEPS_PER_FRAME}")));
+                    out.push(error("invalid", format!("steps per frame must be in 1..={MAX_STEPS_PER_FRAME}")));
                 } else {
                     self.steps_per_frame = steps_per_frame;
                 }
+                self.frame_due = true;
             }
             ToWorker::FrameAck => self.in_flight = false,
+            ToWorker::Snapshot => {
+                if let Some(sim) = &self.sim {
+                    out.push(Outgoing::Message(FromWorker::Snapshot { t: sim.time(), scene: Box::new(snapshot(sim)) }));
+                }
+            }
             ToWorker::InjectPanic => self.panic_next = true,
         }
         if self.sim.is_none() && !matches!(out.last(), Some(Outgoing::Message(FromWorker::Error { .. }))) {
@@ -174,7 +223,7 @@ impl Engine {
             self.frame_due = true;
         }
         if self.frame_due {
-            out.push(self.frame());
+            out.extend(self.frame());
         }
         out
     }
@@ -196,16 +245,19 @@ impl Engine {
         Ok(())
     }
 
-    fn frame(&mut self) -> Outgoing {
-        let sim = self.sim.as_ref().expect("frame needs a simulation");
+    fn frame(&mut self) -> Option<Outgoing> {
+        let sim = self.sim.as_ref()?;
         let mut positions = Vec::with_capacity(2 * (sim.positions().len() + sim.fixed().len()));
         for p in sim.positions().iter().chain(sim.fixed()) {
             positions.push(p[0] as f32);
             positions.push(p[1] as f32);
         }
+        let velocities: Vec<f32> = sim.velocities().iter().flat_map(|v| [v[0] as f32, v[1] as f32]).collect();
         if self.samples.is_empty() {
             self.samples.push(sim.sample());
         }
+        let cohesive =
+            (self.fresh || self.cohesion_changed).then(|| cohesive_indices(sim.scene(), sim.positions().len()));
         self.seq += 1;
         self.in_flight = true;
         self.frame_due = false;
@@ -218,8 +270,21 @@ impl Engine {
             n_fixed: sim.fixed().len(),
             running: self.running,
             steps_per_second: self.steps_per_second,
+            ms_per_step: self.ms_per_step,
+            fresh: std::mem::take(&mut self.fresh),
+            cohesive,
+            params: Params::of(sim.scene(), self.steps_per_frame),
             samples: std::mem::take(&mut self.samples),
         };
-        Outgoing::Frame(header, positions)
+        self.cohesion_changed = false;
+        Some(Outgoing::Frame(Box::new(header), positions, velocities))
     }
+}
+
+/// The simulation's scene with the mobile spheres where they are now (a resumable scene).
+pub fn snapshot(sim: &Simulation) -> Scene {
+    let mut scene = sim.scene().clone();
+    scene.mobile =
+        Mobile::Positions { positions: sim.positions().to_vec(), velocities: Some(sim.velocities().to_vec()) };
+    scene
 }

@@ -1,10 +1,21 @@
 //! stokesbed-web: the page (main thread) and the module worker around the core.
-//! `protocol` is the message format, `engine` the worker's state machine (pure Rust, testable),
-//! `render` and `chart` draw on the page's canvases.
+//! Pure Rust (tested natively too): `protocol` (messages), `engine` (the worker's state machine),
+//! `controls` (slider ranges and what a change does), `share` (URL-fragment state), `units`
+//! (physical units). Page only (wasm32): `dom`, `ui` (control panel DOM), `render` (the cell),
+//! `chart` (plotters), `export` (downloads).
+pub mod controls;
 pub mod engine;
 pub mod protocol;
+pub mod share;
+pub mod units;
 
 #[cfg(target_arch = "wasm32")]
 pub mod chart;
 #[cfg(target_arch = "wasm32")]
+pub mod dom;
+#[cfg(target_arch = "wasm32")]
+pub mod export;
+#[cfg(target_arch = "wasm32")]
 pub mod render;
+#[cfg(target_arch = "wasm32")]
+pub mod ui;

@@ -1,10 +1,11 @@
-//! Worker protocol (DESIGN.md): small JSON headers; positions travel as a transferred
-//! Float32Array beside the header.
+//! Worker protocol (DESIGN.md): small JSON headers; positions and velocities travel as
+//! transferred Float32Arrays beside the header.
 use serde::{Deserialize, Serialize};
+use stokesbed::scene::{CohesionSpec, Gas, Hydrodynamics, Stepper};
 use stokesbed::{Sample, Scene};
 
-/// Bumped whenever a message changes shape; share links carry it too.
-pub const PROTOCOL_VERSION: u32 = 1;
+/// Bumped whenever a message or a share link changes shape.
+pub const PROTOCOL_VERSION: u32 = 2;
 
 /// Page → worker.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -31,10 +32,11 @@ pub enum ToWorker {
         #[serde(default)]
         seed: Option<u64>,
     },
-    /// Parameters that apply mid-run.
+    /// One scene parameter mid-run: a dotted key (`st`, `gas`, `cohesion`, `fidelity.stepper`, …)
+    /// and its value as JSON (`Simulation::set`). Keys that need a new configuration are refused.
     Set {
-        #[serde(default)]
-        st: Option<f64>,
+        key: String,
+        value: String,
     },
     /// Steps per frame while running.
     SetBudget {
@@ -42,6 +44,8 @@ pub enum ToWorker {
     },
     /// The page has taken the last frame; the worker may send the next.
     FrameAck,
+    /// Ask for the current state as a resumable scene (answered by `Snapshot`).
+    Snapshot,
     /// Test hook: the next step panics, to show that a panic reaches the page and is survived.
     InjectPanic,
 }
@@ -50,13 +54,54 @@ pub enum ToWorker {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "type")]
 pub enum FromWorker {
-    Ready { version: u32 },
-    Frame(FrameHeader),
-    Error { code: String, message: String },
+    Ready {
+        version: u32,
+    },
+    Frame(Box<FrameHeader>),
+    /// The current state as a scene whose mobile spheres start where they are now.
+    Snapshot {
+        t: f64,
+        scene: Box<Scene>,
+    },
+    Error {
+        code: String,
+        message: String,
+    },
 }
 
-/// Header of a frame; `positions` (x, z of the mobile spheres, then the fixed ones) follow as a
-/// Float32Array.
+/// The parameters the worker is running with, echoed in every frame so the page shows what was
+/// applied, not what was asked for.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Params {
+    pub name: String,
+    pub st: f64,
+    pub dt: f64,
+    pub gas: Gas,
+    pub cohesion: Option<CohesionSpec>,
+    pub hydrodynamics: Hydrodynamics,
+    pub stepper: Stepper,
+    pub seed: u64,
+    pub steps_per_frame: u32,
+}
+
+impl Params {
+    pub fn of(scene: &Scene, steps_per_frame: u32) -> Params {
+        Params {
+            name: scene.name.clone(),
+            st: scene.st,
+            dt: scene.dt,
+            gas: scene.gas,
+            cohesion: scene.cohesion.clone(),
+            hydrodynamics: scene.fidelity.hydrodynamics,
+            stepper: scene.fidelity.stepper,
+            seed: scene.seed,
+            steps_per_frame,
+        }
+    }
+}
+
+/// Header of a frame; `positions` (x, z of the mobile spheres, then the fixed ones) and
+/// `velocities` (ux, uz of the mobile spheres) follow as Float32Arrays.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct FrameHeader {
     pub seq: u64,
@@ -67,6 +112,14 @@ pub struct FrameHeader {
     pub n_fixed: usize,
     pub running: bool,
     pub steps_per_second: f64,
+    /// Wall time per step in the worker (its own clock), averaged over the last window.
+    pub ms_per_step: f64,
+    /// First frame of a new configuration (init, reset, recovery): the page clears its history.
+    pub fresh: bool,
+    /// Indices of the cohesive mobile spheres; sent on fresh frames and when cohesion changes.
+    #[serde(default)]
+    pub cohesive: Option<Vec<u32>>,
+    pub params: Params,
     /// One sample per step since the previous frame.
     pub samples: Vec<Sample>,
 }
@@ -81,13 +134,13 @@ impl ToWorker {
     }
 
     pub fn to_json(&self) -> String {
-        serde_json::to_string(self).expect("messages serialise")
+        serde_json::to_string(self).unwrap_or_default()
     }
 }
 
 impl FromWorker {
     pub fn to_json(&self) -> String {
-        serde_json::to_string(self).expect("messages serialise")
+        serde_json::to_string(self).unwrap_or_default()
     }
 
     pub fn parse(text: &str) -> Result<FromWorker, String> {

@@ -1,47 +1,182 @@
-//! Draws the periodic cell and its spheres on a 2-D canvas.
+//! Draws the periodic cell and its spheres on a 2-D canvas: colour by role or by speed, ghost
+//! images of the neighbouring cells, velocity arrows, short trails, the gas and its spout band.
+use stokesbed::scene::Gas;
 use web_sys::CanvasRenderingContext2d;
 
-/// Colour-blind-safe palette (Okabe–Ito).
+/// Colour-blind-safe role colours (Okabe–Ito).
 pub const MOBILE: &str = "#0072B2";
-pub const FIXED: &str = "#7f7f7f";
+pub const COHESIVE: &str = "#D55E00";
+pub const FIXED: &str = "#6b6b6b";
 
-/// Draws the cell `[L1, L2, L3]` scaled into the canvas, z up, with spheres of radius 1 wrapped
-/// across the periodic edges. `positions` holds x, z of the mobile spheres then the fixed ones.
-pub fn draw_cell(
-    ctx: &CanvasRenderingContext2d,
-    width: f64,
-    height: f64,
-    cell: [f64; 3],
-    positions: &[f32],
-    n_mobile: usize,
-) {
-    let (l1, l3) = (cell[0], cell[2]);
+/// What to draw and how.
+pub struct View<'a> {
+    pub cell: [f64; 3],
+    /// x, z of the mobile spheres, then the fixed ones.
+    pub positions: &'a [f32],
+    /// ux, uz of the mobile spheres.
+    pub velocities: &'a [f32],
+    pub n_mobile: usize,
+    /// Per mobile sphere: cohesive or not.
+    pub cohesive: &'a [bool],
+    pub gas: Gas,
+    pub by_speed: bool,
+    pub ghosts: bool,
+    pub arrows: bool,
+    /// Earlier positions of the mobile spheres, oldest first (empty: no trails).
+    pub trails: &'a [Vec<f32>],
+}
+
+/// Viridis-like ramp (perceptually uniform, colour-blind safe), `f` in [0, 1].
+pub fn speed_colour(f: f64) -> String {
+    const STOPS: [[f64; 3]; 5] =
+        [[68.0, 1.0, 84.0], [59.0, 82.0, 139.0], [33.0, 145.0, 140.0], [94.0, 201.0, 98.0], [253.0, 231.0, 37.0]];
+    let x = f.clamp(0.0, 1.0) * 4.0;
+    let i = (x.floor() as usize).min(3);
+    let t = x - i as f64;
+    let c: Vec<u8> = (0..3).map(|k| (STOPS[i][k] + t * (STOPS[i + 1][k] - STOPS[i][k])).round() as u8).collect();
+    format!("#{:02x}{:02x}{:02x}", c[0], c[1], c[2])
+}
+
+/// Speed mapped to the full ramp.
+pub const SPEED_SCALE: f64 = 1.2;
+
+/// Draws `view` scaled into the canvas, z up. Spheres (radius 1) wrap across the periodic edges.
+pub fn draw_cell(ctx: &CanvasRenderingContext2d, width: f64, height: f64, view: &View) {
+    let (l1, l3) = (view.cell[0], view.cell[2]);
     let pad = 8.0;
-    let scale = ((width - 2.0 * pad) / l1).min((height - 2.0 * pad) / l3);
+    // With ghosts, show this many radii of the neighbouring cells around the cell.
+    let margin = if view.ghosts { (0.25 * l1).min(6.0) } else { 0.0 };
+    let scale = ((width - 2.0 * pad) / (l1 + 2.0 * margin)).min((height - 2.0 * pad) / (l3 + 2.0 * margin));
     let (ox, oy) = ((width - scale * l1) / 2.0, (height - scale * l3) / 2.0);
+    let px = |x: f64| ox + scale * x;
+    let py = |z: f64| oy + scale * (l3 - z);
     ctx.set_fill_style_str("#ffffff");
     ctx.fill_rect(0.0, 0.0, width, height);
     ctx.save();
     ctx.begin_path();
-    ctx.rect(ox, oy, scale * l1, scale * l3);
+    ctx.rect(px(-margin), py(l3 + margin), scale * (l1 + 2.0 * margin), scale * (l3 + 2.0 * margin));
     ctx.clip();
-    for (i, p) in positions.chunks_exact(2).enumerate() {
-        ctx.set_fill_style_str(if i < n_mobile { MOBILE } else { FIXED });
+    draw_gas(ctx, view, scale, &px, &py);
+    if !view.trails.is_empty() {
+        draw_trails(ctx, view, &px, &py);
+    }
+    let images: &[f64] = &[-1.0, 0.0, 1.0];
+    for (i, p) in view.positions.chunks_exact(2).enumerate() {
+        let colour = if i >= view.n_mobile {
+            FIXED.to_string()
+        } else if view.by_speed {
+            let v = view.velocities.get(2 * i..2 * i + 2).map_or(0.0, |v| (v[0] as f64).hypot(v[1] as f64));
+            speed_colour(v / SPEED_SCALE)
+        } else if view.cohesive.get(i).copied().unwrap_or(false) {
+            COHESIVE.to_string()
+        } else {
+            MOBILE.to_string()
+        };
+        ctx.set_fill_style_str(&colour);
         let (x, z) = (p[0] as f64, p[1] as f64);
-        for sx in [-l1, 0.0, l1] {
-            for sz in [-l3, 0.0, l3] {
-                let (cx, cz) = (x + sx, z + sz);
-                if cx < -1.0 || cx > l1 + 1.0 || cz < -1.0 || cz > l3 + 1.0 {
+        for &sx in images {
+            for &sz in images {
+                let (cx, cz) = (x + sx * l1, z + sz * l3);
+                if cx < -1.0 - margin || cx > l1 + 1.0 + margin || cz < -1.0 - margin || cz > l3 + 1.0 + margin {
                     continue;
                 }
+                let inside = (0.0..=l1).contains(&cx) && (0.0..=l3).contains(&cz);
+                ctx.set_global_alpha(if inside || (sx == 0.0 && sz == 0.0) { 1.0 } else { 0.35 });
                 ctx.begin_path();
-                let _ = ctx.arc(ox + scale * cx, oy + scale * (l3 - cz), scale, 0.0, std::f64::consts::TAU);
+                let _ = ctx.arc(px(cx), py(cz), scale, 0.0, std::f64::consts::TAU);
                 ctx.fill();
             }
         }
     }
+    ctx.set_global_alpha(1.0);
+    if view.arrows {
+        draw_arrows(ctx, view, scale, &px, &py);
+    }
     ctx.restore();
     ctx.set_stroke_style_str("#222222");
     ctx.set_line_width(1.5);
-    ctx.stroke_rect(ox, oy, scale * l1, scale * l3);
+    ctx.stroke_rect(px(0.0), py(l3), scale * l1, scale * l3);
+}
+
+/// The gas: a tinted band where it blows (the spout, or the whole width) and upward chevrons.
+fn draw_gas(ctx: &CanvasRenderingContext2d, view: &View, scale: f64, px: &dyn Fn(f64) -> f64, py: &dyn Fn(f64) -> f64) {
+    let (l1, l3) = (view.cell[0], view.cell[2]);
+    let (u, lo, hi) = match view.gas {
+        Gas::None => return,
+        Gas::Uniform { u } => (u, 0.0, l1),
+        Gas::Spout { u, width } => (u, 0.5 * (l1 - width), 0.5 * (l1 + width)),
+    };
+    if u <= 0.0 {
+        return;
+    }
+    ctx.set_fill_style_str("rgba(86, 180, 233, 0.18)");
+    ctx.fill_rect(px(lo), py(l3), scale * (hi - lo), scale * l3);
+    ctx.set_stroke_style_str("rgba(0, 114, 178, 0.55)");
+    ctx.set_line_width(1.5);
+    let x = 0.5 * (lo + hi);
+    let mut z = 4.0;
+    while z < l3 {
+        ctx.begin_path();
+        ctx.move_to(px(x - 0.8), py(z - 0.6));
+        ctx.line_to(px(x), py(z));
+        ctx.line_to(px(x + 0.8), py(z - 0.6));
+        ctx.stroke();
+        z += 8.0;
+    }
+}
+
+/// Short trails: the mobile spheres' recent path, broken where a sphere wrapped around.
+fn draw_trails(ctx: &CanvasRenderingContext2d, view: &View, px: &dyn Fn(f64) -> f64, py: &dyn Fn(f64) -> f64) {
+    let (l1, l3) = (view.cell[0], view.cell[2]);
+    ctx.set_stroke_style_str("rgba(0, 0, 0, 0.28)");
+    ctx.set_line_width(1.0);
+    ctx.begin_path();
+    for i in 0..view.n_mobile {
+        let mut prev: Option<(f64, f64)> = None;
+        for frame in view.trails.iter().map(|f| f.as_slice()).chain(std::iter::once(view.positions)) {
+            let Some(p) = frame.get(2 * i..2 * i + 2) else {
+                prev = None;
+                continue;
+            };
+            let (x, z) = (p[0] as f64, p[1] as f64);
+            match prev {
+                Some((x0, z0)) if (x - x0).abs() < 0.5 * l1 && (z - z0).abs() < 0.5 * l3 => ctx.line_to(px(x), py(z)),
+                _ => ctx.move_to(px(x), py(z)),
+            }
+            prev = Some((x, z));
+        }
+    }
+    ctx.stroke();
+}
+
+/// Velocity arrows: one radius of length per u_t, dark on a light halo (visible on every colour).
+fn draw_arrows(
+    ctx: &CanvasRenderingContext2d,
+    view: &View,
+    scale: f64,
+    px: &dyn Fn(f64) -> f64,
+    py: &dyn Fn(f64) -> f64,
+) {
+    ctx.begin_path();
+    for (p, v) in view.positions.chunks_exact(2).zip(view.velocities.chunks_exact(2)).take(view.n_mobile) {
+        let (x, z, ux, uz) = (p[0] as f64, p[1] as f64, v[0] as f64, v[1] as f64);
+        let speed = ux.hypot(uz);
+        if speed < 1e-3 {
+            continue;
+        }
+        let (x1, z1) = (x + ux, z + uz);
+        ctx.move_to(px(x), py(z));
+        ctx.line_to(px(x1), py(z1));
+        let head = (0.35 * scale).clamp(2.0, 8.0) / scale;
+        let (dx, dz) = (ux / speed, uz / speed);
+        ctx.move_to(px(x1 - head * (dx + 0.6 * dz)), py(z1 - head * (dz - 0.6 * dx)));
+        ctx.line_to(px(x1), py(z1));
+        ctx.line_to(px(x1 - head * (dx - 0.6 * dz)), py(z1 - head * (dz + 0.6 * dx)));
+    }
+    ctx.set_stroke_style_str("rgba(255, 255, 255, 0.85)");
+    ctx.set_line_width(3.0);
+    ctx.stroke();
+    ctx.set_stroke_style_str("#111111");
+    ctx.set_line_width(1.2);
+    ctx.stroke();
 }

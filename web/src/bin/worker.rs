@@ -18,15 +18,20 @@ mod imp {
         static ENGINE: RefCell<Option<Engine>> = const { RefCell::new(None) };
         /// The state after the last message that completed, to resume from after a crash.
         static LAST_GOOD: RefCell<Option<Simulation>> = const { RefCell::new(None) };
-        static CLOCK: RefCell<(f64, u64)> = const { RefCell::new((0.0, 0)) };
+        /// Window start, steps in the window, and ms spent stepping in it.
+        static CLOCK: RefCell<(f64, u64, f64)> = const { RefCell::new((0.0, 0, 0.0)) };
     }
 
     fn scope() -> DedicatedWorkerGlobalScope {
         js_sys::global().unchecked_into()
     }
 
+    /// performance.now() (sub-millisecond), or Date.now() where it is missing.
     fn now() -> f64 {
-        js_sys::Date::now()
+        Reflect::get(&js_sys::global(), &"performance".into())
+            .ok()
+            .and_then(|p| p.dyn_into::<web_sys::Performance>().ok())
+            .map_or_else(js_sys::Date::now, |p| p.now())
     }
 
     fn post(out: Outgoing) {
@@ -37,11 +42,13 @@ mod imp {
                 let _ = Reflect::set(&msg, &"header".into(), &m.to_json().into());
                 scope.post_message(&msg)
             }
-            Outgoing::Frame(header, positions) => {
-                let array = Float32Array::from(positions.as_slice());
+            Outgoing::Frame(header, positions, velocities) => {
+                let p = Float32Array::from(positions.as_slice());
+                let v = Float32Array::from(velocities.as_slice());
                 let _ = Reflect::set(&msg, &"header".into(), &FromWorker::Frame(header).to_json().into());
-                let _ = Reflect::set(&msg, &"positions".into(), &array);
-                scope.post_message_with_transfer(&msg, &Array::of1(&array.buffer()))
+                let _ = Reflect::set(&msg, &"positions".into(), &p);
+                let _ = Reflect::set(&msg, &"velocities".into(), &v);
+                scope.post_message_with_transfer(&msg, &Array::of2(&p.buffer(), &v.buffer()))
             }
         };
         if let Err(e) = result {
@@ -64,18 +71,30 @@ mod imp {
             },
         };
         let steps_before = engine.simulation().map_or(0, |s| s.steps());
+        let started = now();
         let outgoing = engine.handle_text(text);
+        let busy = now() - started;
         let steps_after = engine.simulation().map_or(0, |s| s.steps());
         CLOCK.with(|c| {
             let mut c = c.borrow_mut();
             let t = now();
-            c.1 += steps_after.saturating_sub(steps_before);
+            let steps = steps_after.saturating_sub(steps_before);
+            c.1 += steps;
+            if steps > 0 {
+                c.2 += busy;
+            }
             if !engine.running() {
                 engine.steps_per_second = 0.0;
-                *c = (t, 0);
+                if c.1 > 0 {
+                    engine.ms_per_step = c.2 / c.1 as f64;
+                }
+                *c = (t, 0, 0.0);
             } else if t - c.0 >= SPS_WINDOW_MS {
                 engine.steps_per_second = c.1 as f64 * 1000.0 / (t - c.0);
-                *c = (t, 0);
+                if c.1 > 0 {
+                    engine.ms_per_step = c.2 / c.1 as f64;
+                }
+                *c = (t, 0, 0.0);
             }
         });
         LAST_GOOD.with(|g| *g.borrow_mut() = engine.simulation().cloned());
