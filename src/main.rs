@@ -137,8 +137,10 @@ fn main() -> ExitCode {
             Ok(())
         }
         Command::Show { scene } => cli::run::load_scene(&scene).map(|s| println!("{}", s.to_json())),
-        Command::Run { scene, sets, until, seed, out } => cli::run::run(cli::run::RunOptions { scene, sets, until, seed, out })
-            .map(|dir| eprintln!("wrote {}", dir.display())),
+        Command::Run { scene, sets, until, seed, out } => {
+            cli::run::run(cli::run::RunOptions { scene, sets, until, seed, out })
+                .map(|dir| eprintln!("wrote {}", dir.display()))
+        }
         Command::Solve { case, mobility, resistance } => solve(&case, mobility, resistance),
         Command::Bench { json, repeats, seed } => bench(json, repeats, seed),
     };

@@ -10,5 +10,5 @@ mod lubrication;
 mod neighbors;
 mod resistance;
 mod scenes;
-mod steppers;
 mod stats;
+mod steppers;
