@@ -24,6 +24,8 @@ impl Pair {
     }
 }
 
+/// Largest number of periodic images within the cutoff of one pair (bounds the work).
+const MAX_IMAGES: f64 = 1e5;
 /// Largest number of bins per direction (bounds memory for huge cells).
 const MAX_BINS: usize = 1024;
 
@@ -48,6 +50,10 @@ fn neighbour_bins(b: usize, n: usize) -> impl Iterator<Item = usize> {
 pub fn pairs_within(cell: &Cell, pos: &[[f64; 2]], cutoff: f64) -> Result<Vec<Pair>> {
     if !(cutoff.is_finite() && cutoff > 0.0) {
         return Err(Error::invalid("cutoff", format!("must be a positive finite distance, got {cutoff}")));
+    }
+    let images: f64 = cell.l.iter().map(|l| 2.0 * cutoff / l + 1.0).product();
+    if images > MAX_IMAGES {
+        return Err(Error::invalid("cutoff", format!("{cutoff} spans {images:.0} cell images (at most {MAX_IMAGES})")));
     }
     if let Some(i) = pos.iter().position(|p| !(p[0].is_finite() && p[1].is_finite())) {
         return Err(Error::invalid(format!("positions[{i}]"), "must be finite"));

@@ -40,7 +40,7 @@ pub const SPACING_RANGE: [f64; 2] = [0.01, 2.0];
 pub const TOLERANCE_RANGE: [f64; 2] = [1e-15, 1e-2];
 /// Accepted cell sides for the hydrodynamic tiers (the Ewald setup cost grows without bound
 /// outside).
-pub const SIDE_RANGE: [f64; 2] = [0.5, 1e4];
+pub const SIDE_RANGE: [f64; 2] = [1.0, 1e3];
 
 /// Everything that selects the model and its accuracy (MODEL.md; defaults as the thesis).
 #[derive(Clone, Copy, Debug, PartialEq)]
