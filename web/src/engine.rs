@@ -201,6 +201,8 @@ impl Engine {
                 }
             }
             ToWorker::InjectPanic => self.panic_next = true,
+            // Timed by the worker, which owns a clock.
+            ToWorker::Bench { .. } => self.running = false,
         }
         if self.sim.is_none() && !matches!(out.last(), Some(Outgoing::Message(FromWorker::Error { .. }))) {
             out.push(error("not-initialised", "send Init first"));

@@ -48,6 +48,11 @@ pub enum ToWorker {
     Snapshot,
     /// Test hook: the next step panics, to show that a panic reaches the page and is survived.
     InjectPanic,
+    /// Time the hydrodynamic stages in this worker (`stokesbed::bench`), `repeats` per size;
+    /// answered by `Bench`. The run pauses while it works.
+    Bench {
+        repeats: u32,
+    },
 }
 
 /// Worker → page.
@@ -66,6 +71,10 @@ pub enum FromWorker {
     Error {
         code: String,
         message: String,
+    },
+    /// The benchmark table, one line per size (the CLI's `stokesbed bench` columns).
+    Bench {
+        text: String,
     },
 }
 

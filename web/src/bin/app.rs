@@ -462,6 +462,13 @@ mod imp {
                 }
                 set_status(app);
             }
+            Ok(FromWorker::Bench { text }) => {
+                if let Some(el) = dom::by_id("bench-out") {
+                    el.set_text_content(Some(&text));
+                }
+                app.notice = Some("benchmark done".into());
+                set_status(app);
+            }
             Ok(FromWorker::Error { code, message }) => {
                 if code == "invalid" || code == "restart-needed" {
                     app.resync = true;
@@ -884,6 +891,14 @@ mod imp {
             });
         });
         listen_id("share", "click", |_| on_share());
+        listen_id("bench-run", "click", |_| {
+            with_app(|app| {
+                if let Some(el) = dom::by_id("bench-out") {
+                    el.set_text_content(Some("running the benchmark in the worker (N = 25 … 400 + 5)…"));
+                }
+                send(app, &ToWorker::Bench { repeats: 5 });
+            });
+        });
         for kind in ["scene", "csv", "cell", "plots"] {
             listen_id(&format!("export-{kind}"), "click", move |_| on_export(kind));
         }

@@ -5,7 +5,7 @@ mod imp {
     use std::cell::RefCell;
     use stokesbed::Simulation;
     use stokesbed_web::engine::{Engine, Outgoing};
-    use stokesbed_web::protocol::{FromWorker, PROTOCOL_VERSION};
+    use stokesbed_web::protocol::{FromWorker, ToWorker, PROTOCOL_VERSION};
     use wasm_bindgen::prelude::*;
     use wasm_bindgen::JsCast;
     use web_sys::{DedicatedWorkerGlobalScope, MessageEvent};
@@ -56,7 +56,39 @@ mod imp {
         }
     }
 
+    /// Runs `stokesbed::bench` with this worker's clock and formats the table.
+    fn bench(repeats: u32) -> Outgoing {
+        let mut text =
+            String::from("  N+Nf  direct_ms  table_ms  lub_ms  fact_ms  solve_ms  total_ms  naive_ms  Mflop  GF/s\n");
+        let result = stokesbed::bench::run(repeats.clamp(1, 50) as usize, 1, &now, &mut |r| {
+            text.push_str(&format!(
+                "{:>4}+{:<2} {:>9.2} {:>9.3} {:>7.3} {:>8.3} {:>9.3} {:>9.3} {:>9.2} {:>6.1} {:>5.1}\n",
+                r.mobile,
+                r.fixed,
+                r.far_field_direct_ms,
+                r.far_field_table_ms,
+                r.lubrication_ms,
+                r.factorisation_ms,
+                r.solve_ms,
+                r.total_ms,
+                r.naive_total_ms,
+                r.dense_mflop,
+                r.dense_gflops
+            ));
+        });
+        match result {
+            Ok(report) => {
+                text.push_str(&format!("peak (single-thread faer matmul, wasm): {:.1} GFLOP/s\n", report.peak_gflops));
+                Outgoing::Message(FromWorker::Bench { text })
+            }
+            Err(e) => Outgoing::Message(FromWorker::Error { code: e.code().into(), message: e.to_string() }),
+        }
+    }
+
     fn handle(text: &str) {
+        if let Ok(ToWorker::Bench { repeats }) = ToWorker::parse(text) {
+            post(bench(repeats));
+        }
         let mut engine = match ENGINE.with(|e| e.borrow_mut().take()) {
             Some(engine) => engine,
             None => match LAST_GOOD.with(|g| g.borrow().clone()) {
