@@ -11,6 +11,7 @@ pub mod neighbors;
 pub mod scene;
 pub mod simulation;
 pub mod stats;
+pub mod study;
 
 pub use cell::Cell;
 pub use error::{Error, Result};

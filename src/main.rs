@@ -67,6 +67,16 @@ enum Command {
         #[arg(long, default_value_t = 1)]
         seed: u64,
     },
+    /// Measure error against cost for every fidelity knob (docs/ACCURACY.md): DIR/study.md, .json,
+    /// .csv and pareto.png.
+    Study {
+        /// A fast pass: fewer configurations, seeds and shorter runs.
+        #[arg(long)]
+        quick: bool,
+        /// Output directory.
+        #[arg(long, default_value = "runs/study")]
+        out: PathBuf,
+    },
 }
 
 fn solve(case: &str, mobility: bool, resistance: bool) -> Result<(), String> {
@@ -143,6 +153,9 @@ fn main() -> ExitCode {
         }
         Command::Solve { case, mobility, resistance } => solve(&case, mobility, resistance),
         Command::Bench { json, repeats, seed } => bench(json, repeats, seed),
+        Command::Study { quick, out } => {
+            cli::study::study(cli::study::StudyOptions { quick, out }).map(|dir| eprintln!("wrote {}", dir.display()))
+        }
     };
     match result {
         Ok(()) => {

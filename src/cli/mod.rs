@@ -1,3 +1,4 @@
 //! CLI subcommands that need more than a few lines.
 pub mod plots;
 pub mod run;
+pub mod study;

@@ -10,5 +10,6 @@ mod lubrication;
 mod neighbors;
 mod resistance;
 mod scenes;
+mod stability;
 mod stats;
 mod steppers;

@@ -1,0 +1,73 @@
+//! `stokesbed study`: the speed/accuracy table of docs/ACCURACY.md (issue 6) as markdown, JSON and
+//! CSV, and the Pareto plot (error against native cost). The measuring is in `stokesbed::study`.
+use super::plots::{self, Point};
+use std::path::{Path, PathBuf};
+use stokesbed::study::{self, Report, StudyConfig};
+
+/// Options of `stokesbed study`.
+pub struct StudyOptions {
+    pub quick: bool,
+    pub out: PathBuf,
+}
+
+/// CPU model and core count (Linux), for the record.
+fn machine() -> String {
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("model name"))
+                .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string())
+        })
+        .unwrap_or_else(|| "unknown CPU".into());
+    let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
+    format!("{cpu}, {cores} cores available, single-threaded, {} {}", std::env::consts::OS, std::env::consts::ARCH)
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> Result<(), String> {
+    std::fs::write(dir.join(name), text).map_err(|e| format!("{}: {e}", dir.join(name).display()))
+}
+
+/// Runs the study and writes study.md, study.json, study.csv and pareto.png to `out`.
+pub fn study(opts: StudyOptions) -> Result<PathBuf, String> {
+    let config = if opts.quick { StudyConfig::quick() } else { StudyConfig::full() };
+    std::fs::create_dir_all(&opts.out).map_err(|e| format!("{}: {e}", opts.out.display()))?;
+    let t0 = std::time::Instant::now();
+    let now_ms = move || t0.elapsed().as_secs_f64() * 1e3;
+    let settings = study::settings();
+    let report: Report =
+        study::run(&config, &settings, &now_ms, &mut |line| eprintln!("[{:7.1} s] {line}", now_ms() / 1e3))
+            .map_err(|e| e.to_string())?;
+    let machine = machine();
+    let mut md = format!(
+        "Measured by `stokesbed study{}` in {:.0} s on {machine}.\n\n",
+        if opts.quick { " --quick" } else { "" },
+        now_ms() / 1e3
+    );
+    md += &report.to_markdown();
+    write(&opts.out, "study.md", &md)?;
+    let json = serde_json::json!({ "machine": machine, "report": report });
+    write(&opts.out, "study.json", &serde_json::to_string_pretty(&json).map_err(|e| e.to_string())?)?;
+    write(&opts.out, "study.csv", &report.to_csv())?;
+    let points: Vec<Point> = report
+        .rows
+        .iter()
+        .filter_map(|r| {
+            r.trajectory.map(|e| Point {
+                label: r.setting.label.clone(),
+                x: r.ms_per_time,
+                y: e.max(1e-6),
+                front: r.pareto,
+            })
+        })
+        .collect();
+    plots::scatter(
+        &opts.out.join("pareto.png"),
+        &format!("trajectory error (t ≤ {}) against cost", report.config.trajectory_time),
+        "native ms per unit of simulated time (a/u_t)",
+        "RMS centre deviation from the reference (radii)",
+        &points,
+    )?;
+    print!("{md}");
+    Ok(opts.out)
+}
