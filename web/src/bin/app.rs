@@ -896,7 +896,12 @@ mod imp {
                 if let Some(el) = dom::by_id("bench-out") {
                     el.set_text_content(Some("running the benchmark in the worker (N = 25 … 400 + 5)…"));
                 }
-                send(app, &ToWorker::Bench { repeats: 5 });
+                let repeats = dom::input("bench-repeats")
+                    .map(|e| e.value())
+                    .and_then(|v| v.trim().parse::<u32>().ok())
+                    .unwrap_or(5)
+                    .clamp(1, 50);
+                send(app, &ToWorker::Bench { repeats });
             });
         });
         for kind in ["scene", "csv", "cell", "plots"] {
