@@ -1,75 +1,160 @@
 //! End-of-step elastic collisions (thesis eqs 55–56) and overlap removal.
 use crate::cell::Cell;
+use crate::neighbors;
 
 /// Contact distance of two unit spheres.
 const CONTACT: f64 = 2.0;
 /// Sweeps of the overlap removal; each sweep separates every overlapping pair it finds.
-const MAX_SWEEPS: usize = 500;
+const MAX_SWEEPS: usize = 200;
 /// Pairs are pushed to this distance, a hair beyond contact, so round-off leaves none overlapping.
 const SEPARATED: f64 = CONTACT * (1.0 + 1e-9);
+/// Candidate pairs of a sweep: centre distance below contact plus this margin at the sweep's start.
+const MARGIN: f64 = 0.5;
+/// Overlap tolerated by the fallback's test (round-off of packings built at exact contact).
+const ROUND_OFF: f64 = 1e-12;
+/// Bisection steps of the fallback line search (resolves 2⁻⁴⁰ of the step).
+const BISECTIONS: usize = 40;
 
 /// Exchanges the normal velocity components of approaching touching or overlapping pairs (eq 55),
 /// reflects mobile spheres off fixed ones (eq 56), then pushes overlapping pairs apart along the
 /// line of centres (mobile–mobile: half each, momentum-neutral; mobile–fixed: the mobile one) until
-/// no pair overlaps, sweeping at most `MAX_SWEEPS` times. Returns the number of collisions.
-pub fn resolve(cell: &Cell, pos: &mut [[f64; 2]], vel: &mut [[f64; 2]], fixed: &[[f64; 2]]) -> usize {
+/// no pair overlaps. Candidate pairs come from the cell lists of neighbors.rs, so a sweep is O(N).
+///
+/// Jammed packings (no relative motion fits) can defeat pairwise pushes; when `MAX_SWEEPS` sweeps
+/// leave an overlap and the positions `before` the step had none, the step's displacement is cut
+/// back to the largest fraction that leaves no overlap (bisection), so no step ever ends with
+/// overlapping spheres. Returns the number of collisions.
+pub fn resolve(
+    cell: &Cell,
+    pos: &mut [[f64; 2]],
+    vel: &mut [[f64; 2]],
+    fixed: &[[f64; 2]],
+    before: &[[f64; 2]],
+) -> usize {
     let mut collisions = 0;
     for sweep in 0..MAX_SWEEPS {
+        let Some(candidates) = candidate_pairs(cell, pos, CONTACT + MARGIN) else { return collisions };
         let mut overlaps = 0;
+        let mut next = candidates.iter().peekable();
         for a in 0..pos.len() {
-            for b in a + 1..pos.len() {
-                let d = cell.separation(pos[a], pos[b]);
-                let r2 = d[0] * d[0] + d[1] * d[1];
-                if r2 >= CONTACT * CONTACT {
-                    continue;
-                }
-                overlaps += 1;
-                let r = r2.sqrt().max(1e-12);
-                let n = [d[0] / r, d[1] / r];
-                // Eq 55: B = (vA − vB)·r̂ > 0 when approaching; swap the normal components.
-                let b_n = (vel[a][0] - vel[b][0]) * n[0] + (vel[a][1] - vel[b][1]) * n[1];
-                if sweep == 0 && b_n > 0.0 {
-                    collisions += 1;
-                    for c in 0..2 {
-                        vel[a][c] -= b_n * n[c];
-                        vel[b][c] += b_n * n[c];
-                    }
-                }
-                let push = 0.5 * (SEPARATED - r);
-                for c in 0..2 {
-                    pos[a][c] -= push * n[c];
-                    pos[b][c] += push * n[c];
-                }
+            while let Some(&(_, b)) = next.next_if(|(i, _)| *i == a) {
+                overlaps += separate_pair(cell, pos, vel, a, b, sweep == 0, &mut collisions);
             }
             for f in fixed {
-                let d = cell.separation(pos[a], *f);
-                let r2 = d[0] * d[0] + d[1] * d[1];
-                if r2 >= CONTACT * CONTACT {
-                    continue;
-                }
-                overlaps += 1;
-                let r = r2.sqrt().max(1e-12);
-                let n = [d[0] / r, d[1] / r];
-                // Eq 56: reflect the normal component of a sphere moving into a fixed one.
-                let b_n = vel[a][0] * n[0] + vel[a][1] * n[1];
-                if sweep == 0 && b_n > 0.0 {
-                    collisions += 1;
-                    for c in 0..2 {
-                        vel[a][c] -= 2.0 * b_n * n[c];
-                    }
-                }
-                let push = SEPARATED - r;
-                for c in 0..2 {
-                    pos[a][c] -= push * n[c];
-                }
+                overlaps += separate_fixed(cell, &mut pos[a], &mut vel[a], *f, sweep == 0, &mut collisions);
             }
         }
         for p in pos.iter_mut() {
             *p = cell.wrap(*p);
         }
         if overlaps == 0 {
-            break;
+            return collisions;
         }
     }
+    if before.len() == pos.len() && !overlaps_any(cell, before, fixed) {
+        cut_back(cell, pos, fixed, before);
+    }
     collisions
+}
+
+/// Distinct pairs (i < j) closer than `range` (any periodic image), sorted; None if a position is
+/// not finite (the step's blow-up check reports that).
+fn candidate_pairs(cell: &Cell, pos: &[[f64; 2]], range: f64) -> Option<Vec<(usize, usize)>> {
+    let mut pairs: Vec<(usize, usize)> =
+        neighbors::pairs_within(cell, pos, range).ok()?.iter().map(|p| (p.i, p.j)).collect();
+    pairs.sort_unstable();
+    pairs.dedup();
+    Some(pairs)
+}
+
+/// Eq 55 for one mobile pair, then the push apart; returns 1 if the pair overlapped.
+fn separate_pair(
+    cell: &Cell,
+    pos: &mut [[f64; 2]],
+    vel: &mut [[f64; 2]],
+    a: usize,
+    b: usize,
+    first_sweep: bool,
+    collisions: &mut usize,
+) -> usize {
+    let d = cell.separation(pos[a], pos[b]);
+    let r2 = d[0] * d[0] + d[1] * d[1];
+    if r2 >= CONTACT * CONTACT {
+        return 0;
+    }
+    let r = r2.sqrt().max(1e-12);
+    let n = [d[0] / r, d[1] / r];
+    // Eq 55: B = (vA − vB)·r̂ > 0 when approaching; swap the normal components.
+    let b_n = (vel[a][0] - vel[b][0]) * n[0] + (vel[a][1] - vel[b][1]) * n[1];
+    if first_sweep && b_n > 0.0 {
+        *collisions += 1;
+        for c in 0..2 {
+            vel[a][c] -= b_n * n[c];
+            vel[b][c] += b_n * n[c];
+        }
+    }
+    let push = 0.5 * (SEPARATED - r);
+    for c in 0..2 {
+        pos[a][c] -= push * n[c];
+        pos[b][c] += push * n[c];
+    }
+    1
+}
+
+/// Eq 56 for a mobile sphere against a fixed one, then the push out; returns 1 if they overlapped.
+fn separate_fixed(
+    cell: &Cell,
+    p: &mut [f64; 2],
+    v: &mut [f64; 2],
+    f: [f64; 2],
+    first_sweep: bool,
+    collisions: &mut usize,
+) -> usize {
+    let d = cell.separation(*p, f);
+    let r2 = d[0] * d[0] + d[1] * d[1];
+    if r2 >= CONTACT * CONTACT {
+        return 0;
+    }
+    let r = r2.sqrt().max(1e-12);
+    let n = [d[0] / r, d[1] / r];
+    // Eq 56: reflect the normal component of a sphere moving into a fixed one.
+    let b_n = v[0] * n[0] + v[1] * n[1];
+    if first_sweep && b_n > 0.0 {
+        *collisions += 1;
+        for c in 0..2 {
+            v[c] -= 2.0 * b_n * n[c];
+        }
+    }
+    let push = SEPARATED - r;
+    for c in 0..2 {
+        p[c] -= push * n[c];
+    }
+    1
+}
+
+/// Whether any mobile–mobile or mobile–fixed pair is closer than contact (less round-off).
+pub fn overlaps_any(cell: &Cell, pos: &[[f64; 2]], fixed: &[[f64; 2]]) -> bool {
+    let limit = CONTACT - ROUND_OFF;
+    let close = |d: [f64; 2]| d[0] * d[0] + d[1] * d[1] < limit * limit;
+    let Some(pairs) = candidate_pairs(cell, pos, limit) else { return true };
+    !pairs.is_empty() || pos.iter().any(|p| fixed.iter().any(|f| close(cell.separation(*p, *f))))
+}
+
+/// Moves every sphere from `before` along its step displacement by the largest fraction that leaves
+/// no overlap (`before` itself has none).
+fn cut_back(cell: &Cell, pos: &mut [[f64; 2]], fixed: &[[f64; 2]], before: &[[f64; 2]]) {
+    let step: Vec<[f64; 2]> = before.iter().zip(pos.iter()).map(|(a, b)| cell.separation(*a, *b)).collect();
+    let at = |alpha: f64| -> Vec<[f64; 2]> {
+        before.iter().zip(&step).map(|(a, d)| cell.wrap([a[0] + alpha * d[0], a[1] + alpha * d[1]])).collect()
+    };
+    let (mut lo, mut hi) = (0.0, 1.0);
+    for _ in 0..BISECTIONS {
+        let mid = 0.5 * (lo + hi);
+        if overlaps_any(cell, &at(mid), fixed) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    pos.copy_from_slice(&at(lo));
 }

@@ -216,7 +216,7 @@ impl Simulation {
     /// Advances one time step; on any error the state is left as it was before the step.
     pub fn step(&mut self) -> Result<()> {
         let (pos0, vel0, u00) = (self.pos.clone(), self.vel.clone(), self.u0.clone());
-        let result = self.try_step();
+        let result = self.try_step(&pos0);
         if let Err(e) = result {
             (self.pos, self.vel, self.u0) = (pos0, vel0, u00);
             return Err(match e {
@@ -229,7 +229,7 @@ impl Simulation {
         Ok(())
     }
 
-    fn try_step(&mut self) -> Result<()> {
+    fn try_step(&mut self, before: &[[f64; 2]]) -> Result<()> {
         self.update_terminal_velocities()?;
         let (h, st) = (self.scene.dt, self.scene.st);
         match self.scene.fidelity.stepper {
@@ -244,7 +244,7 @@ impl Simulation {
                 f(&mut self.pos, &mut self.vel, &self.u0, &r, h, st)?;
             }
         }
-        collisions::resolve(&self.cell, &mut self.pos, &mut self.vel, &self.scene.fixed);
+        collisions::resolve(&self.cell, &mut self.pos, &mut self.vel, &self.scene.fixed, before);
         if let Some(i) = self.vel.iter().zip(&self.pos).position(|(v, p)| {
             !(v[0].is_finite() && v[1].is_finite() && p[0].is_finite() && p[1].is_finite())
                 || v[0].hypot(v[1]) > BLOW_UP_SPEED

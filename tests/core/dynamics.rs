@@ -66,7 +66,7 @@ fn elastic_exchange_conserves_momentum_and_energy() {
     let mut pos = vec![[5.0, 10.0], [6.2, 11.5], [0.3, 30.0], [17.0, 30.4]];
     let mut vel = vec![[0.7, 0.2], [-0.3, -0.9], [-1.0, 0.1], [0.4, 0.0]];
     let (p0, e0) = momentum_energy(&vel);
-    let hits = collisions::resolve(&cell, &mut pos, &mut vel, &[]);
+    let hits = collisions::resolve(&cell, &mut pos, &mut vel, &[], &[]);
     let (p1, e1) = momentum_energy(&vel);
     assert_eq!(hits, 2);
     assert!((p0[0] - p1[0]).abs() < 1e-14 && (p0[1] - p1[1]).abs() < 1e-14);
@@ -84,7 +84,7 @@ fn head_on_collision_swaps_velocities() {
     let cell = Cell::new([17.5, 2.0, 50.0]).unwrap();
     let mut pos = vec![[5.0, 10.0], [6.9, 10.0]];
     let mut vel = vec![[1.0, 0.0], [-0.5, 0.0]];
-    collisions::resolve(&cell, &mut pos, &mut vel, &[]);
+    collisions::resolve(&cell, &mut pos, &mut vel, &[], &[]);
     assert_eq!(vel, vec![[-0.5, 0.0], [1.0, 0.0]]);
 }
 
@@ -94,7 +94,7 @@ fn fixed_sphere_reflects_normal_component() {
     let fixed = [[5.0, 1.0]];
     let mut pos = vec![[5.0 + 1.9 * 0.6, 1.0 + 1.9 * 0.8]];
     let mut vel = vec![[-0.3, -1.0]];
-    collisions::resolve(&cell, &mut pos, &mut vel, &fixed);
+    collisions::resolve(&cell, &mut pos, &mut vel, &fixed, &[]);
     // Eq 56: v' = v − 2 (v·n) n with n = (0.6, 0.8): v·n = −0.98.
     let expect = [-0.3 + 2.0 * 0.98 * 0.6, -1.0 + 2.0 * 0.98 * 0.8];
     assert!((vel[0][0] - expect[0]).abs() < 1e-14 && (vel[0][1] - expect[1]).abs() < 1e-14);
@@ -142,4 +142,22 @@ fn same_seed_same_trajectory() {
     let mut other = scene.clone();
     other.seed += 1;
     assert_ne!(Simulation::new(&other).unwrap().positions(), Simulation::new(&scene).unwrap().positions());
+}
+
+#[test]
+fn jammed_sphere_is_cut_back_instead_of_left_overlapping() {
+    // A sphere touching two fixed spheres 4 apart cannot move sideways: each push out of one fixed
+    // sphere pushes it into the other. The step is cut back, leaving no overlap at all.
+    let cell = Cell::new([17.5, 2.0, 50.0]).unwrap();
+    let fixed = [[1.0, 5.0], [5.0, 5.0]];
+    let before = vec![[3.0, 5.0]];
+    let mut pos = vec![[3.3, 5.0]];
+    let mut vel = vec![[0.5, 0.1]];
+    collisions::resolve(&cell, &mut pos, &mut vel, &fixed, &before);
+    for f in fixed {
+        let d = cell.separation(pos[0], f);
+        assert!(d[0].hypot(d[1]) >= 2.0 - 1e-12, "overlap left: {pos:?}");
+    }
+    assert!((pos[0][0] - 3.0).abs() < 1e-9, "{pos:?}");
+    assert!(!collisions::overlaps_any(&cell, &pos, &fixed));
 }

@@ -12,7 +12,7 @@ const STEPPERS: [Stepper; 4] = [Stepper::ThesisExponential, Stepper::BackwardEul
 const ST_GRID: [f64; 7] = [0.01, 0.1, 0.5, 1.0, 10.0, 100.0, 1000.0];
 const DT_GRID: [f64; 3] = [0.01, 0.1, 0.5];
 /// Centre distance every pair (mobile–mobile and mobile–fixed) keeps after a step.
-const MIN_DISTANCE: f64 = 2.0 - 1e-9;
+const MIN_DISTANCE: f64 = 2.0 - 1e-12;
 
 /// `STOKESBED_LONG=1` runs the longer sweep (more spheres, more steps); unset on wasm32.
 fn long() -> bool {
@@ -208,12 +208,10 @@ fn dense_packings_touching_everywhere() {
     // periodic boundaries.
     let steps = if long() { 100 } else { 5 };
     let square = ([4.0, 2.0, 4.0], vec![[1.0, 1.0], [3.0, 1.0], [1.0, 3.0], [3.0, 3.0]]);
-    // Packings at contact are jammed: no relative motion fits, and the pairwise overlap removal
-    // (collisions.rs) leaves overlaps of a few 1e-9 radii there (measured below 1e-8; in the 4-wide
-    // cell each pair touches through both periodic sides, which the minimum image sees only once).
-    let jammed = 2.0 - 1e-8;
-    let cases = [(hexagonal(6, 6, 2.001), MIN_DISTANCE), (square, jammed), (hexagonal(6, 6, 2.0), jammed)];
-    for ((cell, positions), min_distance) in cases {
+    // Packings at contact are jammed: no relative motion fits, so pairwise pushes alone cannot
+    // clear every overlap; collisions.rs then cuts the step back, and no overlap may remain.
+    let cases = [hexagonal(6, 6, 2.001), square, hexagonal(6, 6, 2.0)];
+    for (cell, positions) in cases {
         for stepper in STEPPERS {
             for (st, gas) in [(0.1, Gas::None), (10.0, Gas::Uniform { u: 1.0 }), (1000.0, Gas::Uniform { u: 3.0 })] {
                 let mobile = Mobile::Positions { positions: positions.clone(), velocities: None };
@@ -221,7 +219,7 @@ fn dense_packings_touching_everywhere() {
                 s.st = st;
                 let label = format!("{stepper:?} packing in {cell:?} St {st}");
                 let mut sim = Simulation::new(&s).unwrap();
-                let outcome = run_with(&mut sim, steps, 60.0, min_distance, &label);
+                let outcome = run_with(&mut sim, steps, 60.0, MIN_DISTANCE, &label);
                 if stepper != Stepper::Rk4 {
                     assert_eq!(outcome, Outcome::Completed, "{label}");
                 }
