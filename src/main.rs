@@ -73,6 +73,13 @@ enum Command {
         /// A fast pass: fewer configurations, seeds and shorter runs.
         #[arg(long)]
         quick: bool,
+        /// Only the cost of every setting: STEPS timed steps of the bubbling preset each, as the
+        /// page's "Measure cost here" does in wasm; prints a table, writes nothing.
+        #[arg(long)]
+        cost: bool,
+        /// Timed steps per setting with --cost.
+        #[arg(long, default_value_t = stokesbed::study::COST_STEPS)]
+        steps: usize,
         /// Output directory.
         #[arg(long, default_value = "runs/study")]
         out: PathBuf,
@@ -153,7 +160,8 @@ fn main() -> ExitCode {
         }
         Command::Solve { case, mobility, resistance } => solve(&case, mobility, resistance),
         Command::Bench { json, repeats, seed } => bench(json, repeats, seed),
-        Command::Study { quick, out } => {
+        Command::Study { cost: true, steps, .. } => cli::study::cost(steps),
+        Command::Study { quick, out, .. } => {
             cli::study::study(cli::study::StudyOptions { quick, out }).map(|dir| eprintln!("wrote {}", dir.display()))
         }
     };

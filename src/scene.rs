@@ -285,7 +285,7 @@ impl Scene {
             }
         }
         let f = &self.fidelity;
-        check_range("fidelity.lubrication_cutoff", f.lubrication_cutoff, [2.0, 8.0])?;
+        check_range("fidelity.lubrication_cutoff", f.lubrication_cutoff, [2.0, 16.0])?;
         check_range("fidelity.xi_min", f.xi_min, [1e-8, 0.1])?;
         match f.far_field {
             FarField::Table { spacing } => check_range("fidelity.far_field.spacing", spacing, [0.02, 1.0])?,

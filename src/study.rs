@@ -1,13 +1,24 @@
 //! Speed against accuracy (issue 6): every fidelity knob of MODEL.md varied one at a time from the
 //! default, measured against a reference (full SD, direct Ewald at 1e-12, the widest lubrication
 //! cutoff, the exact exponential stepper of MODEL.md "Time integration", a small dt). The clock is a
-//! callback (`now_ms`), so the library never touches `std::time` (it panics on wasm32).
+//! callback (`now_ms`), so the library never touches `std::time` (it panics on wasm32), and the
+//! page's worker runs [`cost`] with its own clock to measure the wasm cost of every setting.
 use crate::error::Result;
 use crate::hydro::resistance::{Hydro, HydroConfig};
 use crate::scene::{FarField, Fidelity, Hydrodynamics, Scene, Stepper};
+use crate::stats::profile::{profile, ProfileMode};
 use crate::stats::Welford;
 use crate::Simulation;
 use serde::{Deserialize, Serialize};
+
+/// Lubrication cutoff of the reference. U0 converges slowly in the cutoff c (the pair corrections
+/// R2B − R2B∞ of the many spheres and y-images within c add up; measured ≈ 8/c² relative), so the
+/// reference takes the widest cutoff the study can afford and ACCURACY.md states what is left.
+pub const REFERENCE_CUTOFF: f64 = 12.0;
+/// Cutoffs studied.
+pub const CUTOFFS: [f64; 5] = [3.0, 4.0, 6.0, 8.0, 12.0];
+/// Height of the bins of the volume-fraction profile in the long-run statistics (radii).
+pub const PROFILE_BIN: f64 = 5.0;
 
 /// One point of the study: a fidelity and a time step.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -25,12 +36,13 @@ impl Setting {
         Setting { knob: "default".into(), label: "default".into(), fidelity: Fidelity::default(), dt: 0.1 }
     }
 
-    /// The reference: full SD, direct Ewald at 1e-12, cutoff 6, exponential stepper, dt 0.01.
+    /// The reference: full SD, direct Ewald at 1e-12, cutoff [`REFERENCE_CUTOFF`], exponential
+    /// stepper, dt 0.01.
     pub fn reference() -> Setting {
         let fidelity = Fidelity {
             hydrodynamics: Hydrodynamics::Full,
             far_field: FarField::Direct { tolerance: 1e-12 },
-            lubrication_cutoff: 6.0,
+            lubrication_cutoff: REFERENCE_CUTOFF,
             stepper: Stepper::Exponential,
             ..Fidelity::default()
         };
@@ -71,7 +83,7 @@ pub fn settings() -> Vec<Setting> {
     for spacing in [0.1, 0.25, 0.5] {
         push("far-field", format!("table {spacing}"), &|s| s.fidelity.far_field = FarField::Table { spacing });
     }
-    for cutoff in [3.0, 4.0, 6.0] {
+    for cutoff in CUTOFFS {
         push("cutoff", format!("cutoff {cutoff}"), &|s| s.fidelity.lubrication_cutoff = cutoff);
     }
     for stepper in [Stepper::BackwardEuler, Stepper::Exponential, Stepper::Rk4] {
@@ -179,6 +191,10 @@ pub struct SceneStats {
     /// Mean kinetic energy per sphere and mean centre-of-mass height over [warm-up, end].
     pub kinetic_energy: Estimate,
     pub com_height: Estimate,
+    /// Mean volume-fraction profile over [warm-up, end], bins of [`PROFILE_BIN`] from z = 0
+    /// (exact sphere–slab volumes, stats/profile.rs), one estimate per bin over the seeds.
+    #[serde(default)]
+    pub volume_fraction: Vec<Estimate>,
     /// Why a run stopped early (an RK4 refusal, a blow-up), if one did.
     pub failure: Option<String>,
 }
@@ -289,15 +305,21 @@ fn long_runs(
     cost: &mut (u64, f64),
 ) -> SceneStats {
     let (mut ke, mut com, mut failure) = (Vec::new(), Vec::new(), None);
+    let bins = ((base.cell[2] / PROFILE_BIN).round() as usize).max(1);
+    let mut profiles: Vec<Vec<f64>> = Vec::new();
     for seed in 0..config.stats_seeds as u64 {
         let scene = Scene { seed: base.seed + seed, ..apply(base, setting) };
         let (mut k, mut h) = (Welford::new(), Welford::new());
+        let (mut phi, mut samples) = (vec![0.0; bins], 0usize);
         let outcome = Simulation::new(&scene).map_err(|e| e.to_string()).and_then(|mut sim| {
             timed_run(&mut sim, config.stats_time, now_ms, &mut |sim| {
                 if sim.time() >= config.stats_warmup - 1e-9 {
                     let s = sim.sample();
                     k.push(s.kinetic_energy);
                     h.push(s.com_height);
+                    let p = profile(sim.positions(), sim.scene().cell, bins, ProfileMode::Slab);
+                    phi.iter_mut().zip(p).for_each(|(a, b)| *a += b);
+                    samples += 1;
                 }
             })
         });
@@ -306,6 +328,7 @@ fn long_runs(
                 (cost.0, cost.1) = (cost.0 + steps, cost.1 + ms);
                 ke.push(k.mean());
                 com.push(h.mean());
+                profiles.push(phi.iter().map(|v| v / samples.max(1) as f64).collect());
             }
             Err(e) => {
                 failure = Some(format!("seed {}: {e}", scene.seed));
@@ -313,7 +336,14 @@ fn long_runs(
             }
         }
     }
-    SceneStats { scene: base.name.clone(), kinetic_energy: Estimate::of(&ke), com_height: Estimate::of(&com), failure }
+    let volume_fraction = (0..bins).map(|b| Estimate::of(&profiles.iter().map(|p| p[b]).collect::<Vec<_>>())).collect();
+    SceneStats {
+        scene: base.name.clone(),
+        kinetic_energy: Estimate::of(&ke),
+        com_height: Estimate::of(&com),
+        volume_fraction,
+        failure,
+    }
 }
 
 /// Measures every setting (and the reference) and marks the Pareto front. `progress` receives a
@@ -379,10 +409,12 @@ pub fn run(
         })
     };
     // The long runs of the reference use the pair table (its U0 error, measured above, is ~1e-6,
-    // far below the statistical spread) and dt = `stats_reference_dt`: direct Ewald at dt 0.01
-    // would cost ~40 ms × 20 000 steps per run.
+    // far below the statistical spread), backward Euler (unconditionally stable, within 0.01 radii
+    // of the exponential step's trajectories) and dt = `stats_reference_dt`: the exponential step
+    // with direct Ewald at dt 0.01 would cost ~40 ms × 20 000 steps per run.
     let mut stats_reference = Setting { dt: config.stats_reference_dt, ..reference.clone() };
     stats_reference.fidelity.far_field = FarField::default();
+    stats_reference.fidelity.stepper = Stepper::BackwardEuler;
     let reference_row = measure(&reference, &stats_reference)?;
     progress(&format!("reference: {:.2} ms/step", reference_row.ms_per_step));
     let mut rows = Vec::new();
@@ -416,12 +448,28 @@ fn fmt_estimate(e: &Estimate) -> String {
     }
 }
 
-fn stats_cells(row: &Row) -> Vec<String> {
+/// Largest difference over the bins between two mean volume-fraction profiles, and the largest
+/// combined 95 % half-width √(ci² + ci_ref²) (NaN when a run failed or the bins differ).
+pub fn profile_deviation(a: &SceneStats, reference: &SceneStats) -> (f64, f64) {
+    if a.failure.is_some() || a.volume_fraction.len() != reference.volume_fraction.len() {
+        return (f64::NAN, f64::NAN);
+    }
+    a.volume_fraction.iter().zip(&reference.volume_fraction).fold((0.0, 0.0), |(d, c), (x, r)| {
+        let ci = (x.ci95.powi(2) + r.ci95.powi(2)).sqrt();
+        (f64::max(d, (x.mean - r.mean).abs()), if ci.is_finite() { f64::max(c, ci) } else { c })
+    })
+}
+
+fn stats_cells(row: &Row, reference: &Row) -> Vec<String> {
     row.stats
         .iter()
-        .flat_map(|s| match &s.failure {
-            Some(_) => vec!["fails".to_string(), "fails".to_string()],
-            None => vec![fmt_estimate(&s.kinetic_energy), fmt_estimate(&s.com_height)],
+        .zip(&reference.stats)
+        .flat_map(|(s, r)| match &s.failure {
+            Some(_) => vec!["fails".to_string(); 3],
+            None => {
+                let (dev, ci) = profile_deviation(s, r);
+                vec![fmt_estimate(&s.kinetic_energy), fmt_estimate(&s.com_height), format!("{dev:.3} (±{ci:.3})")]
+            }
         })
         .collect()
 }
@@ -440,8 +488,9 @@ impl Report {
         for s in &self.config.scenes {
             head.push(format!("{s} KE"));
             head.push(format!("{s} h_cm"));
+            head.push(format!("{s} φ(z) dev"));
         }
-        head.extend(["ms/step".into(), "ms per t_p".into(), "Pareto".into()]);
+        head.extend(["ms/step".into(), "steps/s".into(), "ms per t_p".into(), "Pareto".into()]);
         let mut out = format!("| {} |\n|{}\n", head.join(" | "), "---|".repeat(head.len()));
         for r in self.all_rows() {
             let traj = match (&r.trajectory, &r.trajectory_failure) {
@@ -457,8 +506,9 @@ impl Report {
                 format!("{:.1e} / {:.1e}", r.terminal_velocity_gas.median, r.terminal_velocity_gas.worst),
                 traj,
             ];
-            cells.extend(stats_cells(r));
+            cells.extend(stats_cells(r, &self.reference));
             cells.push(format!("{:.2}", r.ms_per_step));
+            cells.push(format!("{:.0}", 1e3 / r.ms_per_step));
             cells.push(format!("{:.1}", r.ms_per_time));
             cells.push(if r.pareto { "●".into() } else { String::new() });
             out += &format!("| {} |\n", cells.join(" | "));
@@ -494,11 +544,11 @@ impl Report {
         .map(String::from)
         .collect::<Vec<_>>();
         for s in &self.config.scenes {
-            for q in ["ke_mean", "ke_ci95", "com_mean", "com_ci95"] {
+            for q in ["ke_mean", "ke_ci95", "com_mean", "com_ci95", "phi_dev", "phi_dev_ci95"] {
                 head.push(format!("{s}_{q}"));
             }
         }
-        head.extend(["ms_per_step".into(), "ms_per_time".into(), "pareto".into()]);
+        head.extend(["ms_per_step".into(), "steps_per_second".into(), "ms_per_time".into(), "pareto".into()]);
         let mut out = head.join(",") + "\n";
         for r in self.all_rows() {
             let mut cells = vec![
@@ -510,25 +560,138 @@ impl Report {
                 r.terminal_velocity_gas.worst.to_string(),
                 r.trajectory.map_or("".into(), |e| e.to_string()),
             ];
-            for s in &r.stats {
+            for (s, reference) in r.stats.iter().zip(&self.reference.stats) {
                 let ok = s.failure.is_none();
-                for v in [s.kinetic_energy.mean, s.kinetic_energy.ci95, s.com_height.mean, s.com_height.ci95] {
+                let (dev, ci) = profile_deviation(s, reference);
+                for v in [s.kinetic_energy.mean, s.kinetic_energy.ci95, s.com_height.mean, s.com_height.ci95, dev, ci] {
                     cells.push(if ok { v.to_string() } else { String::new() });
                 }
             }
-            cells.extend([r.ms_per_step.to_string(), r.ms_per_time.to_string(), r.pareto.to_string()]);
+            cells.extend([
+                r.ms_per_step.to_string(),
+                (1e3 / r.ms_per_step).to_string(),
+                r.ms_per_time.to_string(),
+                r.pareto.to_string(),
+            ]);
             out += &(cells.join(",") + "\n");
         }
         out
     }
 
-    /// The cheapest setting (per simulated time) whose trajectory error is at most `target`.
-    pub fn cheapest_within(&self, target: f64) -> Option<&Row> {
+    /// The cheapest setting (native ms per simulated time) whose error by `measure` is at most
+    /// `target`; settings whose runs failed are never chosen.
+    pub fn cheapest_within(&self, measure: Measure, target: f64) -> Option<&Row> {
         self.rows
             .iter()
-            .filter(|r| r.trajectory.is_some_and(|e| e <= target) && r.ms_per_time.is_finite())
+            .filter(|r| r.error(measure).is_some_and(|e| e <= target) && r.ms_per_time.is_finite())
             .min_by(|a, b| a.ms_per_time.total_cmp(&b.ms_per_time))
     }
+
+    /// The studied row with exactly this fidelity and time step (the reference included).
+    pub fn row_for(&self, fidelity: &Fidelity, dt: f64) -> Option<&Row> {
+        self.all_rows().find(|r| r.setting.fidelity == *fidelity && r.setting.dt == dt)
+    }
+}
+
+/// The error axis of an automatic choice.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Measure {
+    /// Largest RMS centre deviation from the reference for t ≤ 5 (radii).
+    Trajectory,
+    /// Median relative 2-norm error of the terminal velocities U0.
+    TerminalVelocity,
+}
+
+impl Row {
+    /// This row's error by `measure`; None when its trajectory run was refused.
+    pub fn error(&self, measure: Measure) -> Option<f64> {
+        match measure {
+            Measure::Trajectory => self.trajectory,
+            Measure::TerminalVelocity => Some(self.terminal_velocity.median).filter(|e| e.is_finite()),
+        }
+    }
+}
+
+/// What `stokesbed study` writes to study.json (and the page embeds from docs/accuracy/).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StudyFile {
+    pub machine: String,
+    pub report: Report,
+}
+
+/// Scene, untimed warm-up steps and timed steps of [`cost`] (the CLI's `study --cost` and the page).
+pub const COST_SCENE: &str = "bubbling";
+pub const COST_WARMUP: usize = 5;
+pub const COST_STEPS: usize = 20;
+
+/// Cost of one setting measured by [`cost`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Cost {
+    pub label: String,
+    pub ms_per_step: f64,
+    pub steps_per_second: f64,
+    /// ms per unit of simulated time (ms/step ÷ dt).
+    pub ms_per_time: f64,
+    /// Why the run stopped (an RK4 refusal), if it did.
+    pub failure: Option<String>,
+}
+
+impl Cost {
+    /// Column names of [`Cost::line`].
+    pub const HEADER: &'static str = "setting           ms/step   steps/s  ms per t_p";
+
+    /// One table line; a failed run shows its reason.
+    pub fn line(&self) -> String {
+        match &self.failure {
+            Some(f) => format!("{:<16} refused: {f}", self.label),
+            None => format!(
+                "{:<16} {:>8.3} {:>9.0} {:>11.1}",
+                self.label, self.ms_per_step, self.steps_per_second, self.ms_per_time
+            ),
+        }
+    }
+}
+
+/// Times `steps` steps of `scene` under every setting, after `warmup` untimed steps (set-up of the
+/// pair table and the first collisions excluded). The same code runs natively and in the page's
+/// worker, so its figures compare the two as ratios.
+pub fn cost(
+    scene: &Scene,
+    settings: &[Setting],
+    warmup: usize,
+    steps: usize,
+    now_ms: &dyn Fn() -> f64,
+    progress: &mut dyn FnMut(&Cost),
+) -> Vec<Cost> {
+    settings
+        .iter()
+        .map(|setting| {
+            let outcome = Simulation::new(&apply(scene, setting)).map_err(|e| e.to_string()).and_then(|mut sim| {
+                for _ in 0..warmup {
+                    sim.step().map_err(|e| e.to_string())?;
+                }
+                let t0 = now_ms();
+                for _ in 0..steps {
+                    sim.step().map_err(|e| e.to_string())?;
+                }
+                Ok((now_ms() - t0) / steps.max(1) as f64)
+            });
+            let (ms, failure) = match outcome {
+                Ok(ms) => (ms, None),
+                Err(e) => (f64::NAN, Some(e)),
+            };
+            let c = Cost {
+                label: setting.label.clone(),
+                ms_per_step: ms,
+                steps_per_second: 1e3 / ms,
+                ms_per_time: ms / setting.dt,
+                failure,
+            };
+            progress(&c);
+            c
+        })
+        .collect()
 }
 
 #[cfg(test)]
@@ -539,7 +702,7 @@ mod tests {
     fn settings_vary_one_knob_each_and_are_distinct() {
         let s = settings();
         assert_eq!(s[0], Setting::default_setting());
-        assert_eq!(s.len(), 16);
+        assert_eq!(s.len(), 18);
         for (i, a) in s.iter().enumerate() {
             assert!(s[i + 1..].iter().all(|b| (a.fidelity, a.dt) != (b.fidelity, b.dt)), "{} repeated", a.label);
         }
@@ -567,8 +730,10 @@ mod tests {
         mark_pareto(&mut rows);
         assert_eq!(rows.iter().map(|r| r.pareto).collect::<Vec<_>>(), [true, true, false, false]);
         let report = Report { config: StudyConfig::quick(), reference: row(9.0, Some(0.0)), rows };
-        assert_eq!(report.cheapest_within(0.3).map(|r| r.ms_per_time), Some(2.0));
-        assert!(report.cheapest_within(0.01).is_none());
+        assert_eq!(report.cheapest_within(Measure::Trajectory, 0.3).map(|r| r.ms_per_time), Some(2.0));
+        assert!(report.cheapest_within(Measure::Trajectory, 0.01).is_none());
+        // U0 errors are all 0 here: the cheapest row with a finite cost wins.
+        assert_eq!(report.cheapest_within(Measure::TerminalVelocity, 0.0).map(|r| r.ms_per_time), Some(0.5));
         assert_eq!(report.to_csv().lines().count(), 6); // header, reference, 4 rows
     }
 }

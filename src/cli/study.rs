@@ -46,8 +46,8 @@ pub fn study(opts: StudyOptions) -> Result<PathBuf, String> {
     );
     md += &report.to_markdown();
     write(&opts.out, "study.md", &md)?;
-    let json = serde_json::json!({ "machine": machine, "report": report });
-    write(&opts.out, "study.json", &serde_json::to_string_pretty(&json).map_err(|e| e.to_string())?)?;
+    let file = study::StudyFile { machine: machine.clone(), report: report.clone() };
+    write(&opts.out, "study.json", &serde_json::to_string_pretty(&file).map_err(|e| e.to_string())?)?;
     write(&opts.out, "study.csv", &report.to_csv())?;
     let points: Vec<Point> = report
         .rows
@@ -70,4 +70,20 @@ pub fn study(opts: StudyOptions) -> Result<PathBuf, String> {
     )?;
     print!("{md}");
     Ok(opts.out)
+}
+
+/// `stokesbed study --cost`: the cost of every setting, natively, as the page measures it in wasm.
+pub fn cost(steps: usize) -> Result<(), String> {
+    let scene = stokesbed::Scene::preset(study::COST_SCENE).map_err(|e| e.to_string())?;
+    let t0 = std::time::Instant::now();
+    let now_ms = move || t0.elapsed().as_secs_f64() * 1e3;
+    println!("{}", study::Cost::HEADER);
+    study::cost(&scene, &study::settings(), study::COST_WARMUP, steps, &now_ms, &mut |c| println!("{}", c.line()));
+    println!(
+        "{} preset, {} warm-up + {steps} timed steps per setting; {}",
+        study::COST_SCENE,
+        study::COST_WARMUP,
+        machine()
+    );
+    Ok(())
 }
