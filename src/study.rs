@@ -20,6 +20,24 @@ pub const CUTOFFS: [f64; 5] = [3.0, 4.0, 6.0, 8.0, 12.0];
 /// Height of the bins of the volume-fraction profile in the long-run statistics (radii).
 pub const PROFILE_BIN: f64 = 5.0;
 
+/// f64 fields that may be NaN (a failed run, a single seed's CI) travel as JSON null (what
+/// serde_json writes for NaN) and come back as NaN, so study.json and worker messages round-trip.
+mod nan_as_null {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
+        if v.is_finite() {
+            s.serialize_f64(*v)
+        } else {
+            s.serialize_none()
+        }
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+    }
+}
+
 /// One point of the study: a fidelity and a time step.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Setting {
@@ -145,7 +163,9 @@ impl StudyConfig {
 /// Median and worst of a set of relative errors.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Spread {
+    #[serde(with = "nan_as_null")]
     pub median: f64,
+    #[serde(with = "nan_as_null")]
     pub worst: f64,
 }
 
@@ -164,7 +184,9 @@ impl Spread {
 /// Mean over seeds with a 95 % confidence half-width (Student t).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Estimate {
+    #[serde(with = "nan_as_null")]
     pub mean: f64,
+    #[serde(with = "nan_as_null")]
     pub ci95: f64,
 }
 
@@ -213,7 +235,9 @@ pub struct Row {
     pub trajectory_failure: Option<String>,
     pub stats: Vec<SceneStats>,
     /// Native cost: mean wall time per step, and per unit of simulated time (ms / t_p).
+    #[serde(with = "nan_as_null")]
     pub ms_per_step: f64,
+    #[serde(with = "nan_as_null")]
     pub ms_per_time: f64,
     /// On the Pareto front of (ms per time unit, trajectory error).
     pub pareto: bool,
@@ -451,7 +475,8 @@ fn fmt_estimate(e: &Estimate) -> String {
 /// Largest difference over the bins between two mean volume-fraction profiles, and the largest
 /// combined 95 % half-width √(ci² + ci_ref²) (NaN when a run failed or the bins differ).
 pub fn profile_deviation(a: &SceneStats, reference: &SceneStats) -> (f64, f64) {
-    if a.failure.is_some() || a.volume_fraction.len() != reference.volume_fraction.len() {
+    if a.failure.is_some() || a.volume_fraction.is_empty() || a.volume_fraction.len() != reference.volume_fraction.len()
+    {
         return (f64::NAN, f64::NAN);
     }
     a.volume_fraction.iter().zip(&reference.volume_fraction).fold((0.0, 0.0), |(d, c), (x, r)| {
@@ -629,9 +654,12 @@ pub const COST_STEPS: usize = 20;
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Cost {
     pub label: String,
+    #[serde(with = "nan_as_null")]
     pub ms_per_step: f64,
+    #[serde(with = "nan_as_null")]
     pub steps_per_second: f64,
     /// ms per unit of simulated time (ms/step ÷ dt).
+    #[serde(with = "nan_as_null")]
     pub ms_per_time: f64,
     /// Why the run stopped (an RK4 refusal), if it did.
     pub failure: Option<String>,
@@ -735,5 +763,12 @@ mod tests {
         // U0 errors are all 0 here: the cheapest row with a finite cost wins.
         assert_eq!(report.cheapest_within(Measure::TerminalVelocity, 0.0).map(|r| r.ms_per_time), Some(0.5));
         assert_eq!(report.to_csv().lines().count(), 6); // header, reference, 4 rows
+        // NaN (a failed run) survives JSON as null.
+        let json = serde_json::to_string(&report).unwrap();
+        let back: Report = serde_json::from_str(&json).unwrap();
+        assert!(back.rows[3].trajectory.is_none() && back.reference.ms_per_step == 9.0);
+        let failed = Cost { label: "rk4".into(), ms_per_step: f64::NAN, steps_per_second: f64::NAN, ms_per_time: f64::NAN, failure: Some("refused".into()) };
+        let back: Cost = serde_json::from_str(&serde_json::to_string(&failed).unwrap()).unwrap();
+        assert!(back.ms_per_step.is_nan() && back.failure.is_some());
     }
 }

@@ -7,6 +7,7 @@ import functools
 import http.server
 import json
 import os
+import re
 import shutil
 import socket
 import subprocess
@@ -374,6 +375,57 @@ def main():
             # 10 µm: St 4.058 (MODEL.md rounds it to 4.05), applied to 3 significant digits.
             wait_for(lambda: " St 4.06 " in params(d), 10, "the computed St applied")
 
+        def fidelity_panel():
+            d.go("about:blank")
+            d.go(url)
+            wait_for(lambda: (sim_time(status(d)) or 0) > 0, 15, "t > 0")
+            m = text(d, "fidelity-measured")
+            assert m.startswith("Measured setting “default”") and "U0 error" in m and "ms/step" in m, m
+            set_value(d, "far-field", "direct 1e-8", ["change"])
+            wait_for(lambda: "direct 1e-8" in params(d), 20, "the worker to echo the direct far field")
+            assert "“direct 1e-8”" in text(d, "fidelity-measured"), text(d, "fidelity-measured")
+            set_value(d, "cutoff", "6", ["change"])
+            wait_for(lambda: "cutoff 6" in params(d), 20, "the worker to echo cutoff 6")
+            # Two knobs away from the default: the study did not measure it, and says so.
+            assert text(d, "fidelity-measured").startswith("Not measured"), text(d, "fidelity-measured")
+            set_value(d, "stepper", "rk4", ["change"])
+            wait_for(lambda: "· rk4 ·" in params(d), 10, "the worker to echo rk4")
+            assert d.js("return !document.getElementById('fidelity-warning').hidden;"), "no RK4 warning"
+            assert "RK4 is explicit" in text(d, "fidelity-warning"), text(d, "fidelity-warning")
+            # Automatic choice: the cheapest studied setting within 0.05 radii of trajectory error.
+            set_value(d, "auto-measure", "trajectory", ["change"])
+            set_value(d, "auto-target", "0.05", ["input"])
+            click(d, "auto-choose")
+            wait_for(lambda: "chose “" in status(d), 5, "the automatic choice in #status")
+            label = re.search(r"chose “([^”]+)”", status(d)).group(1)
+            print(f"    chose {label!r}: {status(d)!r}")
+            assert f"“{label}”" in text(d, "fidelity-measured"), text(d, "fidelity-measured")
+            wait_for(lambda: "table 0.25 · cutoff 4" in params(d) and "· rk4 ·" not in params(d), 10,
+                     "the worker to echo the chosen setting")
+            assert d.js("return document.getElementById('fidelity-warning').hidden;"), "stale RK4 warning"
+            set_value(d, "auto-target", "1e-9", ["input"])
+            click(d, "auto-choose")
+            wait_for(lambda: "no studied setting" in text(d, "msg-auto"), 5, "the message for an unreachable target")
+            # This browser's cost of every studied setting (wasm in the worker).
+            click(d, "cost-run")
+            wait_for(lambda: "wasm in this browser" in text(d, "cost-out"), 300, "the wasm cost table")
+            table = text(d, "cost-out").splitlines()
+            print("    " + "\n    ".join(table))
+            # Header, one line per studied setting (18: the default and 17 one-knob changes), footer.
+            assert len(table) == 20 and table[0].startswith("setting"), table
+            default = next(l for l in table if l.startswith("default "))
+            assert float(default.split()[1]) > 0, default
+            assert "this browser (wasm)" in text(d, "fidelity-measured"), text(d, "fidelity-measured")
+
+        def bench_in_worker():
+            set_value(d, "bench-repeats", "1", ["input"])
+            click(d, "bench-run")
+            wait_for(lambda: "total_ms" in text(d, "bench-out"), 120, "the benchmark table")
+            rows = [l.split() for l in text(d, "bench-out").splitlines()[1:] if "+" in l]
+            assert [r[0] for r in rows] == ["25+5", "50+5", "100+5", "200+5", "400+5"], rows
+            assert all(float(r[6]) > 0 for r in rows), rows
+            print("    N = 100 + 5 total (1 repeat):", rows[2][6], "ms")
+
         def screenshots():
             d.go("about:blank")
             d.go(url)
@@ -409,6 +461,8 @@ def main():
         check("bad_share_links_open_defaults", bad_share_links_open_defaults)
         check("exports_and_import", exports_and_import)
         check("units_panel", units_panel)
+        check("fidelity_panel", fidelity_panel)
+        check("bench_in_worker", bench_in_worker)
         check("screenshots", screenshots)
         severe = [e for e in d.console() if e.get("level") == "SEVERE" and "favicon" not in e.get("message", "")
                   and "injected panic" not in e.get("message", "") and "unreachable" not in e.get("message", "")]

@@ -1,6 +1,7 @@
 //! The control panel's model: every slider's range and scale, and how a new value becomes a
 //! change of the run (mid-run `Set`, a restart that needs confirming, or the speed). Pure Rust,
 //! so the range checks are tested natively; `ui.rs` builds the DOM from [`SLIDERS`].
+use crate::fidelity;
 use serde_json::json;
 use std::collections::BTreeMap;
 use stokesbed::scene::{CohesionSpec, Cohesive, Gas, Mobile};
@@ -310,17 +311,24 @@ fn restart(scene: Scene, what: String) -> Result<Change, String> {
     Ok(Change::Restart { scene, what })
 }
 
-/// A select's new value: hydrodynamics tier or stepper (mid-run).
+/// A select's new value: hydrodynamics tier, stepper, far-field evaluation or lubrication cutoff
+/// (all mid-run; a new far field or cutoff rebuilds the pair table or neighbour range in the worker).
 pub fn apply_choice(id: &str, value: &str, scene: &Scene) -> Result<Change, String> {
     let (key, options) = match id {
         "tier" => ("fidelity.hydrodynamics", TIERS),
         "stepper" => ("fidelity.stepper", STEPPERS),
+        "far-field" => ("fidelity.far_field", fidelity::FAR_FIELDS),
+        "cutoff" => ("fidelity.lubrication_cutoff", fidelity::CUTOFFS),
         _ => return Err(format!("unknown control {id}")),
     };
     if !options.contains(&value) {
         return Err(format!("{id} must be one of {}; got {value:?}", options.join(", ")));
     }
-    let json = json!(value).to_string();
+    let json = match id {
+        "far-field" => serde_json::to_string(&fidelity::parse_far_field(value)?).map_err(|e| e.to_string())?,
+        "cutoff" => value.to_string(),
+        _ => json!(value).to_string(),
+    };
     let next = scene.with_set(key, &json).map_err(|e| e.to_string())?;
     Ok(Change::Live { key: key.to_string(), value: json, scene: next })
 }

@@ -1,7 +1,7 @@
 //! The worker's state machine: owns one `Simulation`, answers `ToWorker` messages with
 //! `Outgoing` frames and errors. Keeps at most one frame in flight.
 use crate::protocol::{FrameHeader, FromWorker, Params, ToWorker, MAX_STEPS_PER_FRAME, PROTOCOL_VERSION};
-use stokesbed::scene::{Cohesive, Mobile};
+use stokesbed::scene::Mobile;
 use stokesbed::{Sample, Scene, Simulation};
 
 /// A message for the page; frames carry positions and velocities beside the header.
@@ -59,26 +59,9 @@ fn step_error(e: &stokesbed::Error) -> Outgoing {
     error(e.code(), format!("{e}; paused at the last good state"))
 }
 
-/// Indices of the cohesive mobile spheres. `Fraction` is the page's own seeded pick (the core's
-/// pick is not exposed yet), so with a fraction the colours may differ from the core's choice.
-pub fn cohesive_indices(scene: &Scene, n: usize) -> Vec<u32> {
-    let Some(c) = &scene.cohesion else { return Vec::new() };
-    match &c.cohesive {
-        Cohesive::All => (0..n as u32).collect(),
-        Cohesive::Indices(ix) => ix.iter().filter(|&&i| i < n).map(|&i| i as u32).collect(),
-        Cohesive::Fraction(f) => {
-            let k = (f * n as f64).round() as usize;
-            let mut order: Vec<u32> = (0..n as u32).collect();
-            let mut state = scene.seed ^ 0x9E37_79B9_7F4A_7C15;
-            for i in (1..n).rev() {
-                state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-                order.swap(i, ((state >> 33) % (i as u64 + 1)) as usize);
-            }
-            order.truncate(k);
-            order.sort_unstable();
-            order
-        }
-    }
+/// Indices of the cohesive mobile spheres, as the core chose them (`Simulation::cohesive`).
+pub fn cohesive_indices(sim: &Simulation) -> Vec<u32> {
+    sim.cohesive().iter().enumerate().filter(|(_, &c)| c).map(|(i, _)| i as u32).collect()
 }
 
 impl Engine {
@@ -202,7 +185,7 @@ impl Engine {
             }
             ToWorker::InjectPanic => self.panic_next = true,
             // Timed by the worker, which owns a clock.
-            ToWorker::Bench { .. } => self.running = false,
+            ToWorker::Bench { .. } | ToWorker::Cost { .. } => self.running = false,
         }
         if self.sim.is_none() && !matches!(out.last(), Some(Outgoing::Message(FromWorker::Error { .. }))) {
             out.push(error("not-initialised", "send Init first"));
@@ -259,7 +242,7 @@ impl Engine {
             self.samples.push(sim.sample());
         }
         let cohesive =
-            (self.fresh || self.cohesion_changed).then(|| cohesive_indices(sim.scene(), sim.positions().len()));
+            (self.fresh || self.cohesion_changed).then(|| cohesive_indices(sim));
         self.seq += 1;
         self.in_flight = true;
         self.frame_due = false;

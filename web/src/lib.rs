@@ -1,10 +1,11 @@
 //! stokesbed-web: the page (main thread) and the module worker around the core.
 //! Pure Rust (tested natively too): `protocol` (messages), `engine` (the worker's state machine),
-//! `controls` (slider ranges and what a change does), `share` (URL-fragment state), `units`
-//! (physical units). Page only (wasm32): `dom`, `ui` (control panel DOM), `render` (the cell),
+//! `controls` (slider ranges and what a change does), `fidelity` (measured error and cost of a
+//! fidelity, automatic choice), `share` (URL-fragment state), `units` (physical units). Page only (wasm32): `dom`, `ui` (control panel DOM), `render` (the cell),
 //! `chart` (plotters), `export` (downloads).
 pub mod controls;
 pub mod engine;
+pub mod fidelity;
 pub mod protocol;
 pub mod share;
 pub mod units;

@@ -1,11 +1,11 @@
 //! Worker protocol (DESIGN.md): small JSON headers; positions and velocities travel as
 //! transferred Float32Arrays beside the header.
 use serde::{Deserialize, Serialize};
-use stokesbed::scene::{CohesionSpec, Gas, Hydrodynamics, Stepper};
+use stokesbed::scene::{CohesionSpec, FarField, Gas, Hydrodynamics, Stepper};
 use stokesbed::{Sample, Scene};
 
-/// Bumped whenever a message or a share link changes shape.
-pub const PROTOCOL_VERSION: u32 = 2;
+/// Bumped whenever a message changes shape (3: far field and cutoff in `Params`, `Cost`).
+pub const PROTOCOL_VERSION: u32 = 3;
 
 /// Page → worker.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -53,6 +53,11 @@ pub enum ToWorker {
     Bench {
         repeats: u32,
     },
+    /// Time `steps` steps of every studied fidelity setting in this worker (`stokesbed::study::cost`);
+    /// answered by `Cost` messages, one per finished setting. The run pauses while it works.
+    Cost {
+        steps: u32,
+    },
 }
 
 /// Worker → page.
@@ -76,6 +81,11 @@ pub enum FromWorker {
     Bench {
         text: String,
     },
+    /// Costs measured so far by `ToWorker::Cost`, in study order; `done` on the last.
+    Cost {
+        rows: Vec<stokesbed::study::Cost>,
+        done: bool,
+    },
 }
 
 /// The parameters the worker is running with, echoed in every frame so the page shows what was
@@ -89,6 +99,8 @@ pub struct Params {
     pub cohesion: Option<CohesionSpec>,
     pub hydrodynamics: Hydrodynamics,
     pub stepper: Stepper,
+    pub far_field: FarField,
+    pub lubrication_cutoff: f64,
     pub seed: u64,
     pub steps_per_frame: u32,
 }
@@ -103,6 +115,8 @@ impl Params {
             cohesion: scene.cohesion.clone(),
             hydrodynamics: scene.fidelity.hydrodynamics,
             stepper: scene.fidelity.stepper,
+            far_field: scene.fidelity.far_field,
+            lubrication_cutoff: scene.fidelity.lubrication_cutoff,
             seed: scene.seed,
             steps_per_frame,
         }

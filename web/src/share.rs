@@ -1,9 +1,11 @@
 //! Share links: the whole run (scene with every parameter and the fidelity, seed, paused state,
-//! steps per frame, protocol version) as JSON, base64url-encoded in the URL fragment `#s=…`.
+//! steps per frame, share version) as JSON, base64url-encoded in the URL fragment `#s=…`.
 //! Opening the link re-creates the scene; the same seed gives the same trajectory.
-use crate::protocol::PROTOCOL_VERSION;
 use serde::{Deserialize, Serialize};
 use stokesbed::Scene;
+
+/// Bumped whenever a share link changes shape (the scene JSON inside it, or these fields).
+pub const SHARE_VERSION: u32 = 2;
 
 /// What a share link holds.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -19,7 +21,7 @@ const PREFIX: &str = "#s=";
 
 impl ShareState {
     pub fn new(scene: Scene, paused: bool, steps_per_frame: u32) -> ShareState {
-        ShareState { version: PROTOCOL_VERSION, scene, paused, steps_per_frame }
+        ShareState { version: SHARE_VERSION, scene, paused, steps_per_frame }
     }
 
     /// The URL fragment, including the leading `#`.
@@ -43,10 +45,10 @@ impl ShareState {
         let value: serde_json::Value = serde_json::from_str(&text)
             .map_err(|e| format!("this share link is damaged ({e}); opened the defaults"))?;
         match value.get("version").and_then(|v| v.as_u64()) {
-            Some(v) if v == PROTOCOL_VERSION as u64 => {}
+            Some(v) if v == SHARE_VERSION as u64 => {}
             Some(v) => {
                 return Err(format!(
-                "this share link is from an older version (protocol {v}, now {PROTOCOL_VERSION}); opened the defaults"
+                "this share link is from an older version (format {v}, now {SHARE_VERSION}); opened the defaults"
             ))
             }
             None => return Err("this share link has no version; opened the defaults".into()),

@@ -26,6 +26,8 @@ pub fn build(presets: &[&str]) {
     fill_select("preset", presets);
     fill_select("tier", TIERS);
     fill_select("stepper", STEPPERS);
+    fill_select("far-field", crate::fidelity::FAR_FIELDS);
+    fill_select("cutoff", crate::fidelity::CUTOFFS);
 }
 
 fn fill_select(id: &str, options: &[&str]) {

@@ -44,6 +44,38 @@ fn messages_round_trip_through_json() {
     }
     let ready = FromWorker::Ready { version: PROTOCOL_VERSION };
     assert_eq!(FromWorker::parse(&ready.to_json()).unwrap(), ready);
+    // A failed setting's cost (NaN) survives the JSON hop as null.
+    let failed = stokesbed::study::Cost {
+        label: "rk4".into(),
+        ms_per_step: f64::NAN,
+        steps_per_second: f64::NAN,
+        ms_per_time: f64::NAN,
+        failure: Some("refused".into()),
+    };
+    let cost = FromWorker::Cost { rows: vec![failed], done: true };
+    match FromWorker::parse(&cost.to_json()).unwrap() {
+        FromWorker::Cost { rows, done } => assert!(done && rows[0].ms_per_step.is_nan() && rows[0].failure.is_some()),
+        other => panic!("{other:?}"),
+    }
+    assert_eq!(ToWorker::parse(&ToWorker::Cost { steps: 3 }.to_json()).unwrap(), ToWorker::Cost { steps: 3 });
+}
+
+#[test]
+fn frames_colour_the_spheres_the_core_made_cohesive() {
+    let mut scene = Scene::preset("sedimentation").unwrap();
+    scene.cohesion = Some(stokesbed::scene::CohesionSpec {
+        m: 4.0,
+        n: 2.0,
+        s_f0: 0.05,
+        f_max: 5.0,
+        cohesive: stokesbed::scene::Cohesive::Fraction(0.3),
+    });
+    let mut e = Engine::default();
+    let out = e.handle(ToWorker::Init { version: PROTOCOL_VERSION, preset: None, scene: Some(Box::new(scene)), seed: None });
+    let sim = e.simulation().unwrap();
+    let want: Vec<u32> = sim.cohesive().iter().enumerate().filter(|(_, &c)| c).map(|(i, _)| i as u32).collect();
+    assert_eq!(want.len(), 30);
+    assert_eq!(frames(&out)[0].cohesive.as_ref(), Some(&want));
 }
 
 #[test]
@@ -206,6 +238,19 @@ fn controls_check_ranges_and_classify_changes() {
     }
     assert!(controls::apply_choice("tier", "magic", &scene).is_err());
     assert!(matches!(controls::apply_choice("stepper", "rk4", &scene).unwrap(), Change::Live { .. }));
+    match controls::apply_choice("far-field", "direct 1e-8", &scene).unwrap() {
+        Change::Live { key, scene, .. } => {
+            assert_eq!(key, "fidelity.far_field");
+            assert_eq!(scene.fidelity.far_field, stokesbed::scene::FarField::Direct { tolerance: 1e-8 });
+        }
+        other => panic!("{other:?}"),
+    }
+    match controls::apply_choice("cutoff", "8", &scene).unwrap() {
+        Change::Live { scene, .. } => assert_eq!(scene.fidelity.lubrication_cutoff, 8.0),
+        other => panic!("{other:?}"),
+    }
+    assert!(controls::apply_choice("cutoff", "100", &scene).is_err());
+    assert!(controls::apply_choice("far-field", "table -1", &scene).is_err());
     // The log slider maps its ends and round-trips a value.
     let st = controls::slider("st").unwrap();
     assert_eq!((st.from_position(0.0), st.from_position(1000.0)), (0.01, 1000.0));

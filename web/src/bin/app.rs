@@ -11,6 +11,7 @@ mod imp {
     use stokesbed_web::controls::{self, Change, Values};
     use stokesbed_web::dom::{self, by_id, input, listen, listen_id, set_text};
     use stokesbed_web::export;
+    use stokesbed_web::fidelity;
     use stokesbed_web::protocol::{FrameHeader, FromWorker, Params, ToWorker, PROTOCOL_VERSION};
     use stokesbed_web::render::{self, View};
     use stokesbed_web::share::ShareState;
@@ -108,6 +109,8 @@ mod imp {
         first_frame_drawn: bool,
         font: f64,
         observe_ms: f64,
+        /// This browser's cost of every studied setting ("Measure cost here").
+        wasm_costs: Vec<stokesbed::study::Cost>,
     }
 
     thread_local! {
@@ -179,12 +182,14 @@ mod imp {
         set_text(
             "params",
             &format!(
-                "{} · St {} · dt {} · {gas} · {cohesion} · {} · {} · seed {} · {} steps/frame",
+                "{} · St {} · dt {} · {gas} · {cohesion} · {} · {} · {} · cutoff {} · seed {} · {} steps/frame",
                 p.name,
                 controls::fmt(p.st),
                 controls::fmt(p.dt),
                 name_of(&p.hydrodynamics),
                 name_of(&p.stepper),
+                fidelity::far_field_label(p.far_field),
+                controls::fmt(p.lubrication_cutoff),
                 p.seed,
                 p.steps_per_frame
             ),
@@ -192,7 +197,7 @@ mod imp {
     }
 
     fn show_perf(app: &App, h: &FrameHeader) {
-        let far = match app.scene.fidelity.far_field {
+        let far = match h.params.far_field {
             stokesbed::scene::FarField::Table { spacing } => format!("tabulated far field (spacing {spacing})"),
             stokesbed::scene::FarField::Direct { tolerance } => format!("direct Ewald (tolerance {tolerance:e})"),
         };
@@ -428,6 +433,8 @@ mod imp {
         s.cohesion = p.cohesion.clone();
         s.fidelity.hydrodynamics = p.hydrodynamics;
         s.fidelity.stepper = p.stepper;
+        s.fidelity.far_field = p.far_field;
+        s.fidelity.lubrication_cutoff = p.lubrication_cutoff;
         show_scene(app);
     }
 
@@ -462,6 +469,15 @@ mod imp {
                 }
                 set_status(app);
             }
+            Ok(FromWorker::Cost { rows, done }) => {
+                app.wasm_costs = rows;
+                show_costs(app, done);
+                if done {
+                    show_fidelity(app);
+                    app.notice = Some("cost measured in this browser".into());
+                    set_status(app);
+                }
+            }
             Ok(FromWorker::Bench { text }) => {
                 if let Some(el) = dom::by_id("bench-out") {
                     el.set_text_content(Some(&text));
@@ -491,10 +507,91 @@ mod imp {
         ui::show_values(&app.values, None);
         ui::set_select("tier", &name_of(&app.scene.fidelity.hydrodynamics));
         ui::set_select("stepper", &name_of(&app.scene.fidelity.stepper));
+        ui::set_select("far-field", &fidelity::far_field_label(app.scene.fidelity.far_field));
+        ui::set_select("cutoff", &controls::fmt(app.scene.fidelity.lubrication_cutoff));
         ui::set_select("preset", &app.scene.name);
         for s in controls::SLIDERS {
             ui::show_message(s.id, "");
         }
+        show_fidelity(app);
+    }
+
+    /// The fidelity panel: the study's measured error and cost of the selected setting, this
+    /// browser's cost if measured, and a warning when the stepper will be refused.
+    fn show_fidelity(app: &App) {
+        let f = &app.scene.fidelity;
+        let text = match fidelity::study() {
+            Ok(study) => fidelity::summary(study, f, app.scene.dt, &app.wasm_costs),
+            Err(e) => e,
+        };
+        set_text("fidelity-measured", &text);
+        let warning = fidelity::stepper_warning(f, app.scene.dt, app.scene.st);
+        set_text("fidelity-warning", warning.as_deref().unwrap_or(""));
+        dom::set_hidden("fidelity-warning", warning.is_none());
+    }
+
+    /// "Choose": the cheapest studied setting within the error target, applied mid-run.
+    fn on_auto() {
+        with_app(|app| {
+            let measure = dom::select("auto-measure").map(|s| s.value()).unwrap_or_default();
+            let target = input("auto-target").map(|i| i.value()).unwrap_or_default();
+            let chosen = (|| -> Result<(stokesbed::study::Setting, String), String> {
+                let study = fidelity::study()?;
+                let measure = fidelity::parse_measure(&measure)?;
+                let target: f64 =
+                    target.trim().parse().map_err(|_| format!("the error target must be a number, got {target:?}"))?;
+                let row = fidelity::choose(study, measure, target)?;
+                let error = row.error(measure).unwrap_or(f64::NAN);
+                let why = format!(
+                    "chose “{}”: error {error:.3} ≤ {target}, {:.1} ms per t_p natively (the cheapest studied)",
+                    row.setting.label, row.ms_per_time
+                );
+                Ok((row.setting.clone(), why))
+            })();
+            let applied = chosen.and_then(|(setting, why)| {
+                let json = serde_json::to_string(&setting.fidelity).map_err(|e| e.to_string())?;
+                let dt = setting.dt.to_string();
+                let scene = app
+                    .scene
+                    .with_set("fidelity", &json)
+                    .and_then(|s| s.with_set("dt", &dt))
+                    .map_err(|e| e.to_string())?;
+                app.scene = scene;
+                send(app, &ToWorker::Set { key: "fidelity".into(), value: json });
+                send(app, &ToWorker::Set { key: "dt".into(), value: dt });
+                Ok(why)
+            });
+            match applied {
+                Ok(why) => {
+                    show_scene(app);
+                    ui::show_message("auto", "");
+                    update_url(app);
+                    notify(app, why);
+                }
+                Err(e) => {
+                    ui::show_message("auto", &e);
+                    notify(app, e);
+                }
+            }
+        });
+    }
+
+    fn show_costs(app: &App, done: bool) {
+        let mut text = format!("{}\n", stokesbed::study::Cost::HEADER);
+        for c in &app.wasm_costs {
+            text += &format!("{}\n", c.line());
+        }
+        text += &if done {
+            format!(
+                "{} preset, {} warm-up + {} timed steps per setting, wasm in this browser",
+                stokesbed::study::COST_SCENE,
+                stokesbed::study::COST_WARMUP,
+                stokesbed::study::COST_STEPS
+            )
+        } else {
+            "measuring…".to_string()
+        };
+        set_text("cost-out", &text);
     }
 
     fn notify(app: &mut App, text: impl Into<String>) {
@@ -529,6 +626,7 @@ mod imp {
                 app.error = None;
                 app.notice = None;
                 update_url(app);
+                show_fidelity(app);
             }
             Change::Budget(n) => {
                 app.steps_per_frame = n;
@@ -832,7 +930,14 @@ mod imp {
                 on_preset(s.value());
             }
         });
-        for id in ["tier", "stepper"] {
+        listen_id("auto-choose", "click", |_| on_auto());
+        listen_id("cost-run", "click", |_| {
+            with_app(|app| {
+                set_text("cost-out", "measuring every studied setting in the worker…");
+                send(app, &ToWorker::Cost { steps: stokesbed::study::COST_STEPS as u32 });
+            });
+        });
+        for id in ["tier", "stepper", "far-field", "cutoff"] {
             listen_id(id, "change", move |_| {
                 if let Some(s) = dom::select(id) {
                     on_choice(id, s.value());
@@ -998,6 +1103,7 @@ mod imp {
             first_frame_drawn: false,
             font: 1.0,
             observe_ms: 0.0,
+            wasm_costs: Vec::new(),
         };
         let init = ToWorker::Init {
             version: PROTOCOL_VERSION,

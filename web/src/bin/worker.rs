@@ -85,9 +85,29 @@ mod imp {
         }
     }
 
+    /// Runs `stokesbed::study::cost` with this worker's clock, posting each finished setting.
+    fn cost(steps: u32) -> Outgoing {
+        let scene = match stokesbed::Scene::preset(stokesbed::study::COST_SCENE) {
+            Ok(s) => s,
+            Err(e) => return Outgoing::Message(FromWorker::Error { code: e.code().into(), message: e.to_string() }),
+        };
+        let settings = stokesbed::study::settings();
+        let mut rows = Vec::new();
+        let steps = steps.clamp(1, 1000) as usize;
+        let all = stokesbed::study::cost(&scene, &settings, stokesbed::study::COST_WARMUP, steps, &now, &mut |c| {
+            rows.push(c.clone());
+            if rows.len() < settings.len() {
+                post(Outgoing::Message(FromWorker::Cost { rows: rows.clone(), done: false }));
+            }
+        });
+        Outgoing::Message(FromWorker::Cost { rows: all, done: true })
+    }
+
     fn handle(text: &str) {
-        if let Ok(ToWorker::Bench { repeats }) = ToWorker::parse(text) {
-            post(bench(repeats));
+        match ToWorker::parse(text) {
+            Ok(ToWorker::Bench { repeats }) => post(bench(repeats)),
+            Ok(ToWorker::Cost { steps }) => post(cost(steps)),
+            _ => {}
         }
         let mut engine = match ENGINE.with(|e| e.borrow_mut().take()) {
             Some(engine) => engine,
