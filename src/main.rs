@@ -5,6 +5,27 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use stokesbed::Scene;
 
+/// `println!` that ends the process quietly when stdout is closed (`stokesbed scenes | head`)
+/// instead of panicking on the broken pipe.
+macro_rules! outln {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        if writeln!(std::io::stdout(), $($t)*).is_err() {
+            std::process::exit(0);
+        }
+    }};
+}
+
+/// `print!` with the same broken-pipe handling as [`outln!`].
+macro_rules! out {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        if write!(std::io::stdout(), $($t)*).is_err() {
+            std::process::exit(0);
+        }
+    }};
+}
+
 #[path = "cli/mod.rs"]
 mod cli;
 
@@ -94,7 +115,7 @@ fn solve(case: &str, mobility: bool, resistance: bool) -> Result<(), String> {
     };
     let case = stokesbed::hydro::case::Case::from_json(&text).map_err(|e| e.to_string())?;
     let solution = case.solve(mobility, resistance).map_err(|e| e.to_string())?;
-    println!("{}", serde_json::to_string(&solution).map_err(|e| e.to_string())?);
+    outln!("{}", serde_json::to_string(&solution).map_err(|e| e.to_string())?);
     Ok(())
 }
 
@@ -102,7 +123,7 @@ fn bench(json: bool, repeats: usize, seed: u64) -> Result<(), String> {
     let t0 = std::time::Instant::now();
     let now_ms = move || t0.elapsed().as_secs_f64() * 1e3;
     if !json {
-        println!(
+        outln!(
             "{:>5} {:>3} {:>6} {:>10} {:>9} {:>7} {:>7} {:>7} {:>8} {:>8} {:>8} {:>7} {:>6}",
             "N",
             "Nf",
@@ -122,7 +143,7 @@ fn bench(json: bool, repeats: usize, seed: u64) -> Result<(), String> {
     let mut print =
         |r: &stokesbed::bench::Row| {
             if !json {
-                println!(
+                outln!(
                 "{:>5} {:>3} {:>6} {:>10.2} {:>9.3} {:>7.3} {:>7.3} {:>8.3} {:>8.3} {:>8.3} {:>8.2} {:>7.1} {:>6.1}",
                 r.mobile, r.fixed, r.cell[2], r.far_field_direct_ms, r.far_field_table_ms, r.lubrication_ms,
                 r.factorisation_ms, r.solve_ms, r.total_ms, r.total_best_ms, r.naive_total_ms, r.dense_mflop,
@@ -132,13 +153,9 @@ fn bench(json: bool, repeats: usize, seed: u64) -> Result<(), String> {
         };
     let report = stokesbed::bench::run(repeats, seed, &now_ms, &mut print).map_err(|e| e.to_string())?;
     if json {
-        println!("{}", serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?);
+        outln!("{}", serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?);
     } else {
-        println!(
-            "peak (single-thread faer matmul, n = {}): {:.1} GFLOP/s",
-            stokesbed::bench::PEAK_N,
-            report.peak_gflops
-        );
+        outln!("peak (single-thread faer matmul, n = {}): {:.1} GFLOP/s", stokesbed::bench::PEAK_N, report.peak_gflops);
     }
     Ok(())
 }
@@ -149,11 +166,11 @@ fn main() -> ExitCode {
         Command::Scenes => {
             for (name, _) in stokesbed::scene::PRESETS {
                 let scene = Scene::preset(name).expect("presets are valid");
-                println!("{name:16} {}", scene.description);
+                outln!("{name:16} {}", scene.description);
             }
             Ok(())
         }
-        Command::Show { scene } => cli::run::load_scene(&scene).map(|s| println!("{}", s.to_json())),
+        Command::Show { scene } => cli::run::load_scene(&scene).map(|s| outln!("{}", s.to_json())),
         Command::Run { scene, sets, until, seed, out } => {
             cli::run::run(cli::run::RunOptions { scene, sets, until, seed, out })
                 .map(|dir| eprintln!("wrote {}", dir.display()))

@@ -763,11 +763,17 @@ mod tests {
         // U0 errors are all 0 here: the cheapest row with a finite cost wins.
         assert_eq!(report.cheapest_within(Measure::TerminalVelocity, 0.0).map(|r| r.ms_per_time), Some(0.5));
         assert_eq!(report.to_csv().lines().count(), 6); // header, reference, 4 rows
-        // NaN (a failed run) survives JSON as null.
+                                                        // NaN (a failed run) survives JSON as null.
         let json = serde_json::to_string(&report).unwrap();
         let back: Report = serde_json::from_str(&json).unwrap();
         assert!(back.rows[3].trajectory.is_none() && back.reference.ms_per_step == 9.0);
-        let failed = Cost { label: "rk4".into(), ms_per_step: f64::NAN, steps_per_second: f64::NAN, ms_per_time: f64::NAN, failure: Some("refused".into()) };
+        let failed = Cost {
+            label: "rk4".into(),
+            ms_per_step: f64::NAN,
+            steps_per_second: f64::NAN,
+            ms_per_time: f64::NAN,
+            failure: Some("refused".into()),
+        };
         let back: Cost = serde_json::from_str(&serde_json::to_string(&failed).unwrap()).unwrap();
         assert!(back.ms_per_step.is_nan() && back.failure.is_some());
     }

@@ -68,7 +68,7 @@ pub fn study(opts: StudyOptions) -> Result<PathBuf, String> {
         "RMS centre deviation from the reference (radii)",
         &points,
     )?;
-    print!("{md}");
+    out!("{md}");
     Ok(opts.out)
 }
 
@@ -77,9 +77,9 @@ pub fn cost(steps: usize) -> Result<(), String> {
     let scene = stokesbed::Scene::preset(study::COST_SCENE).map_err(|e| e.to_string())?;
     let t0 = std::time::Instant::now();
     let now_ms = move || t0.elapsed().as_secs_f64() * 1e3;
-    println!("{}", study::Cost::HEADER);
-    study::cost(&scene, &study::settings(), study::COST_WARMUP, steps, &now_ms, &mut |c| println!("{}", c.line()));
-    println!(
+    outln!("{}", study::Cost::HEADER);
+    study::cost(&scene, &study::settings(), study::COST_WARMUP, steps, &now_ms, &mut |c| outln!("{}", c.line()));
+    outln!(
         "{} preset, {} warm-up + {steps} timed steps per setting; {}",
         study::COST_SCENE,
         study::COST_WARMUP,

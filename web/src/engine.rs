@@ -241,8 +241,7 @@ impl Engine {
         if self.samples.is_empty() {
             self.samples.push(sim.sample());
         }
-        let cohesive =
-            (self.fresh || self.cohesion_changed).then(|| cohesive_indices(sim));
+        let cohesive = (self.fresh || self.cohesion_changed).then(|| cohesive_indices(sim));
         self.seq += 1;
         self.in_flight = true;
         self.frame_due = false;

@@ -200,7 +200,12 @@ mod tests {
             assert!(row.trajectory.unwrap() <= target);
             for other in &s.report.rows {
                 if other.trajectory.is_some_and(|e| e <= target) && other.ms_per_time.is_finite() {
-                    assert!(row.ms_per_time <= other.ms_per_time, "{} beats {}", other.setting.label, row.setting.label);
+                    assert!(
+                        row.ms_per_time <= other.ms_per_time,
+                        "{} beats {}",
+                        other.setting.label,
+                        row.setting.label
+                    );
                 }
             }
         }

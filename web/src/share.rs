@@ -48,8 +48,8 @@ impl ShareState {
             Some(v) if v == SHARE_VERSION as u64 => {}
             Some(v) => {
                 return Err(format!(
-                "this share link is from an older version (format {v}, now {SHARE_VERSION}); opened the defaults"
-            ))
+                    "this share link is from an older version (format {v}, now {SHARE_VERSION}); opened the defaults"
+                ))
             }
             None => return Err("this share link has no version; opened the defaults".into()),
         }

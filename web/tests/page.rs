@@ -71,7 +71,8 @@ fn frames_colour_the_spheres_the_core_made_cohesive() {
         cohesive: stokesbed::scene::Cohesive::Fraction(0.3),
     });
     let mut e = Engine::default();
-    let out = e.handle(ToWorker::Init { version: PROTOCOL_VERSION, preset: None, scene: Some(Box::new(scene)), seed: None });
+    let out =
+        e.handle(ToWorker::Init { version: PROTOCOL_VERSION, preset: None, scene: Some(Box::new(scene)), seed: None });
     let sim = e.simulation().unwrap();
     let want: Vec<u32> = sim.cohesive().iter().enumerate().filter(|(_, &c)| c).map(|(i, _)| i as u32).collect();
     assert_eq!(want.len(), 30);
