@@ -2,22 +2,12 @@
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
+use crate::rng::Rng;
+
 use stokesbed::hydro::ewald::*;
 use stokesbed::hydro::table::*;
 
 const THESIS: Cell = [17.5, 2.0, 50.0];
-
-/// SplitMix64 → uniform [0, 1).
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        (z ^ (z >> 31)) as f64 / 18_446_744_073_709_551_616.0
-    }
-}
 
 fn random_pos(rng: &mut Rng, cell: Cell, n: usize, min_dist: f64) -> Vec<[f64; 2]> {
     let mut pos: Vec<[f64; 2]> = Vec::new();

@@ -9,6 +9,7 @@ mod ewald;
 mod lubrication;
 mod neighbors;
 mod resistance;
+mod rng;
 mod scenes;
 mod stability;
 mod stats;

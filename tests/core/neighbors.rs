@@ -3,21 +3,11 @@
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
+use crate::rng::Rng;
+
 use stokesbed::cell::Cell;
 use stokesbed::neighbors::{closest_pair, pairs_within, Pair};
 use stokesbed::Error;
-
-/// SplitMix64 → uniform [0, 1).
-pub struct Rng(pub u64);
-impl Rng {
-    pub fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        (z ^ (z >> 31)) as f64 / 18_446_744_073_709_551_616.0
-    }
-}
 
 /// Every pair i < j and every image (n1, n2, n3) in a generous box, kept if |d| < cutoff.
 fn brute_force(cell: &Cell, pos: &[[f64; 2]], cutoff: f64) -> Vec<Pair> {

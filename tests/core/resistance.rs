@@ -3,7 +3,7 @@
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
-use crate::neighbors::Rng;
+use crate::rng::Rng;
 use std::sync::OnceLock;
 use stokesbed::cell::Cell;
 use stokesbed::hydro::case::Case;

@@ -2,24 +2,13 @@
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
+use crate::rng::Rng;
+
 use std::f64::consts::PI;
 use stokesbed::stats::profile::{self, band_fraction, slab_fraction, SPHERE_VOLUME};
 use stokesbed::stats::*;
 
 const CELL: [f64; 3] = [17.5, 2.0, 50.0];
-
-/// SplitMix64 uniform numbers in [0, 1): deterministic, no dependency.
-struct Rng(u64);
-
-impl Rng {
-    fn uniform(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
 
 /// A rectangular lattice: `nx` columns over L1 (offset half a spacing), rows z0 + k·dz.
 fn lattice(nx: usize, rows: usize, z0: f64, dz: f64) -> Vec<[f64; 2]> {
@@ -49,7 +38,7 @@ fn uniform_lattice_gives_a_flat_exact_volume_fraction() {
 #[test]
 fn slab_volumes_conserve_each_sphere_and_wrap_periodically() {
     let mut rng = Rng(7);
-    let pos: Vec<[f64; 2]> = (0..50).map(|_| [rng.uniform() * 17.5, rng.uniform() * 150.0 - 50.0]).collect();
+    let pos: Vec<[f64; 2]> = (0..50).map(|_| [rng.next() * 17.5, rng.next() * 150.0 - 50.0]).collect();
     let prof = profile::profile(&pos, CELL, 37, ProfileMode::Slab);
     let total: f64 = prof.iter().sum::<f64>() * CELL[0] * CELL[1] * CELL[2] / 37.0;
     assert!((total - 50.0 * SPHERE_VOLUME).abs() < 1e-10);
@@ -172,7 +161,7 @@ fn rectangular_welch_satisfies_parseval_exactly() {
     let mut s = Spectrum::new(cfg);
     let mut sq = 0.0;
     for i in 0..m * segs {
-        let v = [[rng.uniform() - 0.3, rng.uniform()], [2.0 * rng.uniform(), 0.0]];
+        let v = [[rng.next() - 0.3, rng.next()], [2.0 * rng.next(), 0.0]];
         sq += v[0][0] * v[0][0] + v[1][0] * v[1][0];
         s.record(i as f64 * 0.25, &v);
     }
@@ -188,7 +177,7 @@ fn rectangular_welch_satisfies_parseval_exactly() {
 #[test]
 fn welford_matches_two_pass_statistics() {
     let mut rng = Rng(11);
-    let xs: Vec<f64> = (0..10_000).map(|_| 1e6 + rng.uniform()).collect();
+    let xs: Vec<f64> = (0..10_000).map(|_| 1e6 + rng.next()).collect();
     let mut w = Welford::new();
     xs.iter().for_each(|&x| w.push(x));
     let mean = xs.iter().sum::<f64>() / xs.len() as f64;
@@ -199,8 +188,8 @@ fn welford_matches_two_pass_statistics() {
     let mut obs = Observer::new(ObserverConfig::default(), CELL, &[]);
     let rows: Vec<Row> = (0..50)
         .map(|i| {
-            let pos: Vec<[f64; 2]> = (0..10).map(|_| [rng.uniform() * 17.5, rng.uniform() * 50.0]).collect();
-            let vel: Vec<[f64; 2]> = (0..10).map(|_| [rng.uniform() - 0.5, rng.uniform() - 0.5]).collect();
+            let pos: Vec<[f64; 2]> = (0..10).map(|_| [rng.next() * 17.5, rng.next() * 50.0]).collect();
+            let vel: Vec<[f64; 2]> = (0..10).map(|_| [rng.next() - 0.5, rng.next() - 0.5]).collect();
             obs.record(i as f64 * 0.1, &pos, &vel)
         })
         .collect();
@@ -219,7 +208,7 @@ fn pair_distribution_is_one_for_uncorrelated_states_and_peaks_on_a_lattice() {
     let mut rng = Rng(5);
     let mut g = PairDistribution::new(CELL, PairConfig::default());
     for _ in 0..200 {
-        let pos: Vec<[f64; 2]> = (0..100).map(|_| [rng.uniform() * 17.5, rng.uniform() * 50.0]).collect();
+        let pos: Vec<[f64; 2]> = (0..100).map(|_| [rng.next() * 17.5, rng.next() * 50.0]).collect();
         g.record(&pos);
     }
     for (c, gr) in [g.horizontal(), g.vertical()].into_iter().enumerate() {
@@ -293,7 +282,7 @@ fn a_travelling_density_peak_gives_the_slug_velocity() {
     // A dense band (40 spheres within ±3) over a uniform background, moving at v; 2 wraps of L3.
     for v in [0.26f64, -0.4] {
         let mut rng = Rng(9);
-        let band: Vec<[f64; 2]> = (0..40).map(|_| [rng.uniform() * 17.5, 6.0 * rng.uniform() - 3.0]).collect();
+        let band: Vec<[f64; 2]> = (0..40).map(|_| [rng.next() * 17.5, 6.0 * rng.next() - 3.0]).collect();
         let background = lattice(5, 10, 2.5, 5.0);
         let mut slug = SlugTracker::new(SlugConfig::default(), CELL[2]);
         let steps = (2.0 * CELL[2] / v.abs() / 0.5) as usize;
@@ -343,8 +332,8 @@ fn observer_memory_is_bounded_over_many_records() {
     };
     let mut first = None;
     for i in 0..10_000 {
-        let pos: Vec<[f64; 2]> = (0..4).map(|_| [rng.uniform() * 17.5, 2.0 + rng.uniform() * 20.0]).collect();
-        let vel: Vec<[f64; 2]> = (0..4).map(|_| [rng.uniform() - 0.5, rng.uniform() - 0.5]).collect();
+        let pos: Vec<[f64; 2]> = (0..4).map(|_| [rng.next() * 17.5, 2.0 + rng.next() * 20.0]).collect();
+        let vel: Vec<[f64; 2]> = (0..4).map(|_| [rng.next() - 0.5, rng.next() - 0.5]).collect();
         obs.record(i as f64 * 0.1, &pos, &vel);
         if i == 9 {
             first = Some(lens(&obs));
