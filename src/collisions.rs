@@ -5,25 +5,31 @@ use crate::neighbors;
 /// Contact distance of two unit spheres.
 const CONTACT: f64 = 2.0;
 /// Sweeps of the overlap removal; each sweep separates every overlapping pair it finds.
-const MAX_SWEEPS: usize = 200;
+const MAX_SWEEPS: usize = 100;
 /// Pairs are pushed to this distance, a hair beyond contact, so round-off leaves none overlapping.
 const SEPARATED: f64 = CONTACT * (1.0 + 1e-9);
+/// Small overlaps are pushed past contact by this factor (successive over-relaxation): chains of
+/// touching spheres (a bed resting on the distributor) then clear in a few sweeps instead of
+/// hundreds. The overshoot gap, 0.9 × the overlap, is kept below `OVERSHOOT_BELOW`.
+const OVER_RELAXATION: f64 = 1.9;
+/// Overlaps below this depth are over-relaxed; the gaps this opens (< 1e-4) are below the
+/// default lubrication clamp ξ_min = 1e-4, so the hydrodynamics does not see them.
+const OVERSHOOT_BELOW: f64 = 1e-4;
 /// Candidate pairs of a sweep: centre distance below contact plus this margin at the sweep's start.
 const MARGIN: f64 = 0.5;
-/// Overlap tolerated by the fallback's test (round-off of packings built at exact contact).
+/// Overlap tolerated by the final check (round-off of packings built at exact contact).
 const ROUND_OFF: f64 = 1e-12;
-/// Bisection steps of the fallback line search (resolves 2⁻⁴⁰ of the step).
-const BISECTIONS: usize = 40;
 
 /// Exchanges the normal velocity components of approaching touching or overlapping pairs (eq 55),
 /// reflects mobile spheres off fixed ones (eq 56), then pushes overlapping pairs apart along the
 /// line of centres (mobile–mobile: half each, momentum-neutral; mobile–fixed: the mobile one) until
 /// no pair overlaps. Candidate pairs come from the cell lists of neighbors.rs, so a sweep is O(N).
 ///
-/// Jammed packings (no relative motion fits) can defeat pairwise pushes; when `MAX_SWEEPS` sweeps
-/// leave an overlap and the positions `before` the step had none, the step's displacement is cut
-/// back to the largest fraction that leaves no overlap (bisection), so no step ever ends with
-/// overlapping spheres. Returns the number of collisions.
+/// Jammed packings (spheres wedged between fixed ones, periodic rows at contact) can defeat the
+/// pushes; should an overlap remain after `MAX_SWEEPS` sweeps while the positions `before` the
+/// step had none, the spheres in it go back to where they were, at rest (they did not move:
+/// X' = X means U' = 0), and so do any they then overlap, until none does. So no step ends with
+/// an overlap (beyond round-off). Returns the number of collisions.
 pub fn resolve(
     cell: &Cell,
     pos: &mut [[f64; 2]],
@@ -52,9 +58,18 @@ pub fn resolve(
         }
     }
     if before.len() == pos.len() && !overlaps_any(cell, before, fixed) {
-        cut_back(cell, pos, fixed, before);
+        hold_jammed(cell, pos, vel, fixed, before);
     }
     collisions
+}
+
+/// Push for an overlap of depth `depth`: over-relaxed when small (see `OVER_RELAXATION`).
+fn relaxed(depth: f64) -> f64 {
+    if depth < OVERSHOOT_BELOW {
+        OVER_RELAXATION * depth
+    } else {
+        depth
+    }
 }
 
 /// Distinct pairs (i < j) closer than `range` (any periodic image), sorted; None if a position is
@@ -93,7 +108,7 @@ fn separate_pair(
             vel[b][c] += b_n * n[c];
         }
     }
-    let push = 0.5 * (SEPARATED - r);
+    let push = 0.5 * relaxed(SEPARATED - r);
     for c in 0..2 {
         pos[a][c] -= push * n[c];
         pos[b][c] += push * n[c];
@@ -125,7 +140,7 @@ fn separate_fixed(
             v[c] -= 2.0 * b_n * n[c];
         }
     }
-    let push = SEPARATED - r;
+    let push = relaxed(SEPARATED - r);
     for c in 0..2 {
         p[c] -= push * n[c];
     }
@@ -140,21 +155,29 @@ pub fn overlaps_any(cell: &Cell, pos: &[[f64; 2]], fixed: &[[f64; 2]]) -> bool {
     !pairs.is_empty() || pos.iter().any(|p| fixed.iter().any(|f| close(cell.separation(*p, *f))))
 }
 
-/// Moves every sphere from `before` along its step displacement by the largest fraction that leaves
-/// no overlap (`before` itself has none).
-fn cut_back(cell: &Cell, pos: &mut [[f64; 2]], fixed: &[[f64; 2]], before: &[[f64; 2]]) {
-    let step: Vec<[f64; 2]> = before.iter().zip(pos.iter()).map(|(a, b)| cell.separation(*a, *b)).collect();
-    let at = |alpha: f64| -> Vec<[f64; 2]> {
-        before.iter().zip(&step).map(|(a, d)| cell.wrap([a[0] + alpha * d[0], a[1] + alpha * d[1]])).collect()
-    };
-    let (mut lo, mut hi) = (0.0, 1.0);
-    for _ in 0..BISECTIONS {
-        let mid = 0.5 * (lo + hi);
-        if overlaps_any(cell, &at(mid), fixed) {
-            hi = mid;
-        } else {
-            lo = mid;
+/// Mobile spheres in an overlap (mobile–mobile or mobile–fixed, beyond round-off).
+fn overlapping(cell: &Cell, pos: &[[f64; 2]], fixed: &[[f64; 2]]) -> Vec<usize> {
+    let limit = CONTACT - ROUND_OFF;
+    let close = |d: [f64; 2]| d[0] * d[0] + d[1] * d[1] < limit * limit;
+    let mut out: Vec<usize> =
+        candidate_pairs(cell, pos, limit).unwrap_or_default().iter().flat_map(|&(i, j)| [i, j]).collect();
+    out.extend((0..pos.len()).filter(|&i| fixed.iter().any(|f| close(cell.separation(pos[i], *f)))));
+    out.sort_unstable();
+    out.dedup();
+    out
+}
+
+/// Returns overlapping spheres to `before` (which has no overlap) at rest, growing the set until
+/// no overlap is left; at worst every sphere holds its place.
+fn hold_jammed(cell: &Cell, pos: &mut [[f64; 2]], vel: &mut [[f64; 2]], fixed: &[[f64; 2]], before: &[[f64; 2]]) {
+    let mut held = vec![false; pos.len()];
+    loop {
+        let fresh: Vec<usize> = overlapping(cell, pos, fixed).into_iter().filter(|&i| !held[i]).collect();
+        if fresh.is_empty() {
+            return;
+        }
+        for i in fresh {
+            (pos[i], vel[i], held[i]) = (before[i], [0.0, 0.0], true);
         }
     }
-    pos.copy_from_slice(&at(lo));
 }

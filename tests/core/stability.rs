@@ -344,3 +344,19 @@ fn bubbling_for_1e5_steps() {
     );
     assert!(rss_end <= rss_start + 4096, "memory grew from {rss_start} kB to {rss_end} kB");
 }
+
+#[test]
+fn a_bed_settles_onto_the_distributor() {
+    // From rest (h_cm ≈ 27) the sedimentation preset settles onto the distributor; a settled bed
+    // of 100 spheres in the thesis cell has h_cm ≈ 12–13. Regression: an overlap fallback that
+    // held jammed spheres too eagerly froze backward-Euler beds mid-air at h_cm 16–21.
+    let steppers: &[Stepper] = if long() { &STEPPERS[..3] } else { &[Stepper::BackwardEuler] };
+    for &stepper in steppers {
+        let mut s = Scene::preset("sedimentation").unwrap();
+        s.fidelity.stepper = stepper;
+        let mut sim = Simulation::new(&s).unwrap();
+        sim.run_until(100.0, u64::MAX).unwrap();
+        let h = sim.sample().com_height;
+        assert!(h < 14.0, "{stepper:?}: h_cm {h} at t = 100");
+    }
+}
