@@ -98,6 +98,9 @@ enum Command {
         /// page's "Measure cost here" does in wasm; prints a table, writes nothing.
         #[arg(long)]
         cost: bool,
+        /// Presets of the long-run statistics (comma-separated; default sedimentation,bubbling).
+        #[arg(long, value_delimiter = ',')]
+        scenes: Vec<String>,
         /// Timed steps per setting with --cost.
         #[arg(long, default_value_t = stokesbed::study::COST_STEPS)]
         steps: usize,
@@ -178,9 +181,8 @@ fn main() -> ExitCode {
         Command::Solve { case, mobility, resistance } => solve(&case, mobility, resistance),
         Command::Bench { json, repeats, seed } => bench(json, repeats, seed),
         Command::Study { cost: true, steps, .. } => cli::study::cost(steps),
-        Command::Study { quick, out, .. } => {
-            cli::study::study(cli::study::StudyOptions { quick, out }).map(|dir| eprintln!("wrote {}", dir.display()))
-        }
+        Command::Study { quick, out, scenes, .. } => cli::study::study(cli::study::StudyOptions { quick, out, scenes })
+            .map(|dir| eprintln!("wrote {}", dir.display())),
     };
     match result {
         Ok(()) => {

@@ -8,6 +8,8 @@ use stokesbed::study::{self, Report, StudyConfig};
 pub struct StudyOptions {
     pub quick: bool,
     pub out: PathBuf,
+    /// Presets of the long-run statistics; empty: the config's default.
+    pub scenes: Vec<String>,
 }
 
 /// CPU model and core count (Linux), for the record.
@@ -30,7 +32,13 @@ fn write(dir: &Path, name: &str, text: &str) -> Result<(), String> {
 
 /// Runs the study and writes study.md, study.json, study.csv and pareto.png to `out`.
 pub fn study(opts: StudyOptions) -> Result<PathBuf, String> {
-    let config = if opts.quick { StudyConfig::quick() } else { StudyConfig::full() };
+    let mut config = if opts.quick { StudyConfig::quick() } else { StudyConfig::full() };
+    if !opts.scenes.is_empty() {
+        for name in &opts.scenes {
+            stokesbed::Scene::preset(name).map_err(|e| format!("--scenes: {e}"))?;
+        }
+        config.scenes = opts.scenes.clone();
+    }
     std::fs::create_dir_all(&opts.out).map_err(|e| format!("{}: {e}", opts.out.display()))?;
     let t0 = std::time::Instant::now();
     let now_ms = move || t0.elapsed().as_secs_f64() * 1e3;
