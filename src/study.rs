@@ -612,9 +612,10 @@ impl Report {
             .min_by(|a, b| a.ms_per_time.total_cmp(&b.ms_per_time))
     }
 
-    /// The studied row with exactly this fidelity and time step (the reference included).
+    /// The studied row with this fidelity and time step (the reference included); dt is compared
+    /// to 1e-9 relative, since the page's log slider rounds.
     pub fn row_for(&self, fidelity: &Fidelity, dt: f64) -> Option<&Row> {
-        self.all_rows().find(|r| r.setting.fidelity == *fidelity && r.setting.dt == dt)
+        self.all_rows().find(|r| r.setting.fidelity == *fidelity && (r.setting.dt - dt).abs() <= 1e-9 * dt)
     }
 }
 

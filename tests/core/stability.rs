@@ -169,7 +169,7 @@ fn strong_and_long_ranged_cohesion() {
         for f_max in [5.0, 100.0] {
             for base in &bases {
                 let stepper = base.scene().fidelity.stepper;
-                let spec = CohesionSpec { m, n, s_f0: 0.05, f_max, cohesive: Cohesive::All };
+                let spec = CohesionSpec { m, n, s_f0: 0.05, f_max, cohesive: Cohesive::All, y_images: true };
                 let label = format!("{stepper:?} cohesion ({m}, {n}) F_max {f_max}");
                 let mut sim = base.clone();
                 match sim.set("cohesion", &serde_json::to_string(&spec).unwrap()) {
@@ -345,6 +345,9 @@ fn bubbling_for_1e5_steps() {
     assert!(rss_end <= rss_start + 4096, "memory grew from {rss_start} kB to {rss_end} kB");
 }
 
+/// Native only: 1000 full-R steps take longer than the browser runner's 20 s per test, and the
+/// wasm build runs the same code (the stepper and collision paths are covered on wasm32 above).
+#[cfg(not(target_arch = "wasm32"))]
 #[test]
 fn a_bed_settles_onto_the_distributor() {
     // From rest (h_cm ≈ 27) the sedimentation preset settles onto the distributor; a settled bed

@@ -44,12 +44,6 @@ pub fn parse_far_field(label: &str) -> Result<FarField, String> {
     }
 }
 
-/// The studied row with this fidelity and time step (dt compared to 1e-9 relative, since the
-/// log slider rounds).
-pub fn row_for<'a>(rows: impl Iterator<Item = &'a Row>, fidelity: &Fidelity, dt: f64) -> Option<&'a Row> {
-    rows.into_iter().find(|r| r.setting.fidelity == *fidelity && (r.setting.dt - dt).abs() <= 1e-9 * dt)
-}
-
 fn percent(x: f64) -> String {
     if x >= 0.01 {
         format!("{:.0} %", 100.0 * x)
@@ -70,8 +64,7 @@ fn estimate(e: &stokesbed::study::Estimate) -> String {
 /// and this browser's cost when it has been measured (`wasm`, from "Measure cost here").
 pub fn summary(study: &StudyFile, fidelity: &Fidelity, dt: f64, wasm: &[Cost]) -> String {
     let report = &study.report;
-    let all = std::iter::once(&report.reference).chain(&report.rows);
-    let Some(row) = row_for(all, fidelity, dt) else {
+    let Some(row) = report.row_for(fidelity, dt) else {
         return "Not measured: the study varies one knob at a time from the default (docs/ACCURACY.md). \
                 Pick a studied setting, or let \"Choose\" pick one for an error target."
             .into();
