@@ -55,6 +55,7 @@ def main():
         cases[f"spout-u{u}"] = ("spouted-bed", T(600), [f"gas.u={u}"])
     cases["mixed-cohesive"] = ("mixed-cohesive", T(1000), [])
     cases["mixed-control"] = ("mixed-cohesive", T(1000), ["cohesion=null"])
+    cases["mixed-y-images"] = ("mixed-cohesive", T(1000), ["cohesion.y_images=true"])
     for name in ("fcc-riser", "fcc-distributor-031", "fcc-distributor-021"):
         cases[name] = (name, T(1000), [])
     res = {}
@@ -166,6 +167,13 @@ def write_doc(res, scale):
         "method; equivalent diameters depend on its threshold (area fraction 0.15 on 2.5-radius cells).")
     add("- The thesis's stepper replaces R by I in the relaxation (a modelling choice, MODEL.md); the "
         "full-R steppers give other transients.")
+    ky = mean(col(res["mixed-y-images"]["rows"], "kinetic_energy", half(res["mixed-y-images"])))
+    hy = mean(col(res["mixed-y-images"]["rows"], "com_height", half(res["mixed-y-images"])))
+    add(f"- Cohesion acts between spheres in the plane only (`cohesion.y_images`, default false). With the "
+        f"y-images too, each pair's force sums a column of images 2 radii apart, and the long-ranged "
+        f"(1, 0.5, 0.05, 20) law of §3.5 then expands the bed instead: E {ky:.3f}, h {hy:.1f} against "
+        f"{k0:.3f}, {h0:.1f} without cohesion ({cmds('mixed-y-images')}). The thesis's claim holds only "
+        f"in-plane, which is why that is the default.")
     with open(os.path.join(ROOT, "docs", "REPRODUCTION.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
     print("wrote docs/REPRODUCTION.md")

@@ -117,6 +117,12 @@ pub struct CohesionSpec {
     pub f_max: f64,
     #[serde(default)]
     pub cohesive: Cohesive,
+    /// Whether a sphere also attracts the y-images of the others (their copies every L2 along y).
+    /// Off by default, the thesis's monolayer picture: with them, each pair's force sums a column
+    /// of images, which turns the in-plane decay r^−(n+1) into ≈ r^−n, and for the long-ranged
+    /// (1, 0.5) law of §3.5 the bed expands instead of agglomerating (docs/REPRODUCTION.md).
+    #[serde(default)]
+    pub y_images: bool,
 }
 
 /// Gas velocity field u∞ (MODEL.md "Fixed particles"; thesis eq 52).

@@ -26,6 +26,8 @@ const BLOW_UP_SPEED: f64 = 1e4;
 struct CohesionState {
     law: Cohesion,
     cohesive: Vec<bool>,
+    /// Attract the others' y-images too (`CohesionSpec::y_images`).
+    y_images: bool,
 }
 
 /// The state of a run and the scene it came from.
@@ -91,7 +93,11 @@ impl Simulation {
                         flags
                     }
                 };
-                (law.params().f_max > 0.0 && cohesive.iter().any(|&c| c)).then_some(CohesionState { law, cohesive })
+                (law.params().f_max > 0.0 && cohesive.iter().any(|&c| c)).then_some(CohesionState {
+                    law,
+                    cohesive,
+                    y_images: c.y_images,
+                })
             }
         };
         Ok(())
@@ -174,7 +180,8 @@ impl Simulation {
         let mut f = vec![[0.0, -1.0]; self.pos.len()];
         if let Some(c) = &self.cohesion {
             let pairs = neighbors::pairs_within(&self.cell, &self.pos, c.law.cutoff())?;
-            cohesion::add_forces(&c.law, &c.cohesive, pairs.iter().map(|p| (p.i, p.j, p.d)), &mut f);
+            let in_plane = |p: &&neighbors::Pair| c.y_images || p.d[1] == 0.0;
+            cohesion::add_forces(&c.law, &c.cohesive, pairs.iter().filter(in_plane).map(|p| (p.i, p.j, p.d)), &mut f);
         }
         Ok(f)
     }

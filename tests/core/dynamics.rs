@@ -145,9 +145,9 @@ fn same_seed_same_trajectory() {
 }
 
 #[test]
-fn jammed_sphere_is_cut_back_instead_of_left_overlapping() {
+fn jammed_sphere_holds_its_place_instead_of_overlapping() {
     // A sphere touching two fixed spheres 4 apart cannot move sideways: each push out of one fixed
-    // sphere pushes it into the other. The step is cut back, leaving no overlap at all.
+    // sphere pushes it into the other. It keeps its place from before the step, at rest.
     let cell = Cell::new([17.5, 2.0, 50.0]).unwrap();
     let fixed = [[1.0, 5.0], [5.0, 5.0]];
     let before = vec![[3.0, 5.0]];
@@ -158,6 +158,30 @@ fn jammed_sphere_is_cut_back_instead_of_left_overlapping() {
         let d = cell.separation(pos[0], f);
         assert!(d[0].hypot(d[1]) >= 2.0 - 1e-12, "overlap left: {pos:?}");
     }
-    assert!((pos[0][0] - 3.0).abs() < 1e-9, "{pos:?}");
+    assert_eq!((pos[0], vel[0]), ([3.0, 5.0], [0.0, 0.0]), "held where it was, at rest");
     assert!(!collisions::overlaps_any(&cell, &pos, &fixed));
+}
+
+#[test]
+fn cohesion_reaches_the_y_images_only_when_asked() {
+    // Two cohesive spheres 2.5 apart in x, free-draining, so U0 = F: gravity plus the pair force.
+    // In-plane (default): the force is the law's F(S = 0.5); with y-images, the column of the
+    // partner's images (every 2 radii in y) adds its in-plane components (cohesion.rs).
+    use stokesbed::cohesion::{Cohesion, CohesionParams};
+    use stokesbed::scene::{CohesionSpec, Cohesive};
+    let law = Cohesion::new(CohesionParams { m: 2.0, n: 1.0, s_f0: 0.05, f_max: 5.0 }).unwrap();
+    for y_images in [false, true] {
+        let mut s = lone_sphere(10.0, 0.1);
+        s.mobile = Mobile::Positions { positions: vec![[5.0, 20.0], [7.5, 20.0]], velocities: None };
+        s.cohesion = Some(CohesionSpec { m: 2.0, n: 1.0, s_f0: 0.05, f_max: 5.0, cohesive: Cohesive::All, y_images });
+        let mut sim = Simulation::new(&s).unwrap();
+        sim.step().unwrap();
+        let u0 = sim.terminal_velocities()[0];
+        let want = if y_images { law.pair_force_y_images([2.5, 0.0], 2.0)[0] } else { law.force(0.5) };
+        assert!((u0[0] - want).abs() < 1e-12 * want, "y_images {y_images}: {u0:?} against {want}");
+        assert!((u0[1] + 1.0).abs() < 1e-12, "gravity only in z: {u0:?}");
+        if y_images {
+            assert!(want > 1.2 * law.force(0.5), "the images add: {want} vs {}", law.force(0.5));
+        }
+    }
 }

@@ -252,12 +252,20 @@ pub fn apply(id: &str, v: f64, scene: &Scene, values: &Values) -> Result<Change,
                 None
             } else {
                 let keep = scene.cohesion.as_ref().map(|c| c.cohesive.clone());
+                let y_images = scene.cohesion.as_ref().is_some_and(|c| c.y_images);
                 let cohesive = match keep {
                     Some(c) if id != "fraction" => c,
                     _ if get("fraction") >= 1.0 => Cohesive::All,
                     _ => Cohesive::Fraction(get("fraction")),
                 };
-                Some(CohesionSpec { m: get("m"), n: get("n"), s_f0: get("sf0"), f_max: get("fmax"), cohesive })
+                Some(CohesionSpec {
+                    m: get("m"),
+                    n: get("n"),
+                    s_f0: get("sf0"),
+                    f_max: get("fmax"),
+                    cohesive,
+                    y_images,
+                })
             };
             ("cohesion".to_string(), serde_json::to_string(&next.cohesion).unwrap_or_default())
         }

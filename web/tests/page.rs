@@ -69,6 +69,7 @@ fn frames_colour_the_spheres_the_core_made_cohesive() {
         s_f0: 0.05,
         f_max: 5.0,
         cohesive: stokesbed::scene::Cohesive::Fraction(0.3),
+        y_images: false,
     });
     let mut e = Engine::default();
     let out =
