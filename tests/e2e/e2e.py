@@ -416,6 +416,16 @@ def main():
             default = next(l for l in table if l.startswith("default "))
             assert float(default.split()[1]) > 0, default
             assert "this browser (wasm)" in text(d, "fidelity-measured"), text(d, "fidelity-measured")
+            # Cohesion's y-images: refused while cohesion is off, applied mid-run when it is on.
+            assert d.js("return document.getElementById('y-images').disabled;"), "y-images enabled without cohesion"
+            set_value(d, "preset", "mixed-cohesive", ["change"])
+            wait_for(lambda: d.js("return !document.getElementById('confirm').hidden;"), 5, "the confirm prompt")
+            click(d, "confirm-yes")
+            wait_for(lambda: params(d).startswith("mixed-cohesive "), 20, "mixed-cohesive to run")
+            click(d, "y-images")
+            wait_for(lambda: "F_max 20 with y-images" in params(d), 10, "the worker to echo cohesion with y-images")
+            click(d, "y-images")
+            wait_for(lambda: "F_max 20 ·" in params(d), 10, "the worker to echo in-plane cohesion")
 
         def bench_in_worker():
             set_value(d, "bench-repeats", "1", ["input"])

@@ -319,6 +319,17 @@ fn restart(scene: Scene, what: String) -> Result<Change, String> {
     Ok(Change::Restart { scene, what })
 }
 
+/// The "cohesion with y-images" checkbox (`cohesion.y_images`, mid-run); refused while cohesion
+/// is off, since there is nothing to apply it to.
+pub fn apply_y_images(on: bool, scene: &Scene) -> Result<Change, String> {
+    if scene.cohesion.is_none() {
+        return Err("cohesion is off (F_max = 0): turn it on before choosing its y-images".into());
+    }
+    let (key, value) = ("cohesion.y_images".to_string(), on.to_string());
+    let next = scene.with_set(&key, &value).map_err(|e| e.to_string())?;
+    Ok(Change::Live { key, value, scene: next })
+}
+
 /// A select's new value: hydrodynamics tier, stepper, far-field evaluation or lubrication cutoff
 /// (all mid-run; a new far field or cutoff rebuilds the pair table or neighbour range in the worker).
 pub fn apply_choice(id: &str, value: &str, scene: &Scene) -> Result<Change, String> {

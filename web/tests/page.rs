@@ -252,6 +252,15 @@ fn controls_check_ranges_and_classify_changes() {
         other => panic!("{other:?}"),
     }
     assert!(controls::apply_choice("cutoff", "100", &scene).is_err());
+    assert!(controls::apply_y_images(true, &scene).unwrap_err().contains("cohesion is off"));
+    let cohesive = Scene::preset("mixed-cohesive").unwrap();
+    match controls::apply_y_images(true, &cohesive).unwrap() {
+        Change::Live { key, scene, .. } => {
+            assert_eq!(key, "cohesion.y_images");
+            assert!(scene.cohesion.unwrap().y_images);
+        }
+        other => panic!("{other:?}"),
+    }
     assert!(controls::apply_choice("far-field", "table -1", &scene).is_err());
     // The log slider maps its ends and round-trips a value.
     let st = controls::slider("st").unwrap();

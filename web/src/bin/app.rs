@@ -172,11 +172,12 @@ mod imp {
         let cohesion = match &p.cohesion {
             None => "cohesion off".to_string(),
             Some(c) => format!(
-                "cohesion m {} n {} S_F0 {} F_max {}",
+                "cohesion m {} n {} S_F0 {} F_max {}{}",
                 controls::fmt(c.m),
                 controls::fmt(c.n),
                 controls::fmt(c.s_f0),
-                controls::fmt(c.f_max)
+                controls::fmt(c.f_max),
+                if c.y_images { " with y-images" } else { "" }
             ),
         };
         set_text(
@@ -519,6 +520,10 @@ mod imp {
     /// The fidelity panel: the study's measured error and cost of the selected setting, this
     /// browser's cost if measured, and a warning when the stepper will be refused.
     fn show_fidelity(app: &App) {
+        if let Some(b) = input("y-images") {
+            b.set_checked(app.scene.cohesion.as_ref().is_some_and(|c| c.y_images));
+            b.set_disabled(app.scene.cohesion.is_none());
+        }
         let f = &app.scene.fidelity;
         let text = match fidelity::study() {
             Ok(study) => fidelity::summary(study, f, app.scene.dt, &app.wasm_costs),
@@ -931,6 +936,16 @@ mod imp {
             }
         });
         listen_id("auto-choose", "click", |_| on_auto());
+        listen_id("y-images", "change", |_| {
+            let on = dom::checked("y-images");
+            with_app(|app| match controls::apply_y_images(on, &app.scene) {
+                Ok(change) => apply_change(app, change, None),
+                Err(e) => {
+                    show_scene(app);
+                    notify(app, e);
+                }
+            });
+        });
         listen_id("cost-run", "click", |_| {
             with_app(|app| {
                 set_text("cost-out", "measuring every studied setting in the worker…");
