@@ -72,6 +72,18 @@ def write_doc(res, scale):
     lines = []
     add = lines.append
     half = lambda r: float(r["rows"][-1]["t"]) / 2
+
+    def late(name, key):
+        """Mean of column `key` over the second half of run `name`."""
+        return mean(col(res[name]["rows"], key, half(res[name])))
+
+    def energy_height(names, labels):
+        """Late means of E and h for each run, and the "E: …<br>h: …" cell that shows them."""
+        ke = [late(n, "kinetic_energy") for n in names]
+        hh = [late(n, "com_height") for n in names]
+        cell = ("E: " + ", ".join(f"{x}: {e:.3f}" for x, e in zip(labels, ke)) +
+                "<br>h: " + ", ".join(f"{x}: {v:.1f}" for x, v in zip(labels, hh)))
+        return ke, hh, cell
     s = lambda n: res[n]["summary"]
     def verdict(ok):
         return "holds" if ok else "**does not hold**"
@@ -110,7 +122,7 @@ def write_doc(res, scale):
     # 3. channeling
     c = s("channeling")
     add(f"| Channeling at St 0.5, u* 0.15 (fig. 3.2.1) | qualitative in the thesis; ours: mean bubble count per "
-        f"record {mean(col(res['channeling']['rows'], 'bubbles', half(res['channeling']))):.2f}, porosity "
+        f"record {late('channeling', 'bubbles'):.2f}, porosity "
         f"{c['porosity']['mean']:.2f} — not measured as channels | {cmds('channeling')} | not tested |")
     # 4. bubbles at St 10 u* 0.2
     b = s("bub-u0.2")
@@ -119,19 +131,15 @@ def write_doc(res, scale):
         f"{b['bubble_rise_velocity']['mean']:.2f} | {cmds('bub-u0.2')} | {verdict(b['bubble_diameter']['count'] > 0)} |")
     # 5. KE and height rise with u*
     us = (0.1, 0.15, 0.2, 0.3)
-    ke = [mean(col(res[f"bub-u{u}"]["rows"], "kinetic_energy", half(res[f"bub-u{u}"]))) for u in us]
-    hh = [mean(col(res[f"bub-u{u}"]["rows"], "com_height", half(res[f"bub-u{u}"]))) for u in us]
-    add("| Kinetic energy and bed height rise with u* at St 10 (figs 3.2.16–17) | E: " +
-        ", ".join(f"{u}: {e:.3f}" for u, e in zip(us, ke)) + "<br>h: " + ", ".join(f"{u}: {x:.1f}" for u, x in zip(us, hh)) +
+    ke, hh, cell = energy_height([f"bub-u{u}" for u in us], us)
+    add("| Kinetic energy and bed height rise with u* at St 10 (figs 3.2.16–17) | " + cell +
         f" | {cmds(*[f'bub-u{u}' for u in us])} | {verdict(all(a < b for a, b in zip(ke, ke[1:])) and all(a < b for a, b in zip(hh, hh[1:])))} |")
     # 6. KE peaks in St, height keeps rising
     sts = (1, 3, 10, 30, 100)
     names = [f"bub-st{x}" if x != 10 else "bub-u0.2" for x in sts]
-    ke = [mean(col(res[n]["rows"], "kinetic_energy", half(res[n]))) for n in names]
-    hh = [mean(col(res[n]["rows"], "com_height", half(res[n]))) for n in names]
+    ke, hh, cell = energy_height(names, [f"St {x}" for x in sts])
     imax = ke.index(max(ke))
-    add("| At u* 0.2 kinetic energy peaks in St while the height keeps rising (figs 3.2.14–15) | E: " +
-        ", ".join(f"St {x}: {e:.3f}" for x, e in zip(sts, ke)) + "<br>h: " + ", ".join(f"St {x}: {v:.1f}" for x, v in zip(sts, hh)) +
+    add("| At u* 0.2 kinetic energy peaks in St while the height keeps rising (figs 3.2.14–15) | " + cell +
         f" | {cmds(*names)} | {verdict(0 < imax < len(sts) - 1 and all(a <= b for a, b in zip(hh, hh[1:])))} |")
     # 7. slug velocity
     sl = s("slug-u0.3")
@@ -140,16 +148,11 @@ def write_doc(res, scale):
         f"{verdict(abs(abs(sl['slug_velocity']) - 0.26) < 0.08)} |")
     # 8. spouted bed
     us = (0.3, 0.6, 1.0, 1.3)
-    ke = [mean(col(res[f"spout-u{u}"]["rows"], "kinetic_energy", half(res[f"spout-u{u}"]))) for u in us]
-    hh = [mean(col(res[f"spout-u{u}"]["rows"], "com_height", half(res[f"spout-u{u}"]))) for u in us]
-    add("| Spouted bed: height and kinetic energy rise with u* (figs 3.4.4–5) | E: " +
-        ", ".join(f"{u}: {e:.3f}" for u, e in zip(us, ke)) + "<br>h: " + ", ".join(f"{u}: {x:.1f}" for u, x in zip(us, hh)) +
+    ke, hh, cell = energy_height([f"spout-u{u}" for u in us], us)
+    add("| Spouted bed: height and kinetic energy rise with u* (figs 3.4.4–5) | " + cell +
         f" | {cmds(*[f'spout-u{u}' for u in us])} | {verdict(ke[0] < ke[-1] and hh[0] < hh[-1])} |")
     # 9. cohesion suppresses fluidization
-    kc = mean(col(res["mixed-cohesive"]["rows"], "kinetic_energy", half(res["mixed-cohesive"])))
-    k0 = mean(col(res["mixed-control"]["rows"], "kinetic_energy", half(res["mixed-control"])))
-    hc = mean(col(res["mixed-cohesive"]["rows"], "com_height", half(res["mixed-cohesive"])))
-    h0 = mean(col(res["mixed-control"]["rows"], "com_height", half(res["mixed-control"])))
+    (kc, k0), (hc, h0), _ = energy_height(["mixed-cohesive", "mixed-control"], ["", ""])
     add(f"| Cohesion suppresses fluidization (§3.5, figs 3.5.7–8) | E {kc:.3f} vs {k0:.3f} without cohesion; h {hc:.1f} "
         f"vs {h0:.1f} | {cmds('mixed-cohesive', 'mixed-control')} | {verdict(kc < k0 and hc < h0)} |")
     # 10. FCC porosity
@@ -167,8 +170,7 @@ def write_doc(res, scale):
         "method; equivalent diameters depend on its threshold (area fraction 0.15 on 2.5-radius cells).")
     add("- The thesis's stepper replaces R by I in the relaxation (a modelling choice, MODEL.md); the "
         "full-R steppers give other transients.")
-    ky = mean(col(res["mixed-y-images"]["rows"], "kinetic_energy", half(res["mixed-y-images"])))
-    hy = mean(col(res["mixed-y-images"]["rows"], "com_height", half(res["mixed-y-images"])))
+    ky, hy = late("mixed-y-images", "kinetic_energy"), late("mixed-y-images", "com_height")
     add(f"- Cohesion acts between spheres in the plane only (`cohesion.y_images`, default false). With the "
         f"y-images too, each pair's force sums a column of images 2 radii apart, and the long-ranged "
         f"(1, 0.5, 0.05, 20) law of §3.5 then expands the bed instead: E {ky:.3f}, h {hy:.1f} against "

@@ -72,11 +72,12 @@ fn relaxed(depth: f64) -> f64 {
     }
 }
 
-/// Distinct pairs (i < j) closer than `range` (any periodic image), sorted; None if a position is
-/// not finite (the step's blow-up check reports that).
+/// Distinct pairs (i < j) closer than `range` in the plane (any x/z image; a y-image is never
+/// closer than its in-plane image), sorted; None if a position is not finite (the step's blow-up
+/// check reports that).
 fn candidate_pairs(cell: &Cell, pos: &[[f64; 2]], range: f64) -> Option<Vec<(usize, usize)>> {
     let mut pairs: Vec<(usize, usize)> =
-        neighbors::pairs_within(cell, pos, range).ok()?.iter().map(|p| (p.i, p.j)).collect();
+        neighbors::pairs_in_plane(cell, pos, range).ok()?.iter().map(|p| (p.i, p.j)).collect();
     pairs.sort_unstable();
     pairs.dedup();
     Some(pairs)
@@ -147,12 +148,10 @@ fn separate_fixed(
     1
 }
 
-/// Whether any mobile–mobile or mobile–fixed pair is closer than contact (less round-off).
+/// Whether any mobile–mobile or mobile–fixed pair is closer than contact (less round-off); true
+/// for non-finite positions.
 pub fn overlaps_any(cell: &Cell, pos: &[[f64; 2]], fixed: &[[f64; 2]]) -> bool {
-    let limit = CONTACT - ROUND_OFF;
-    let close = |d: [f64; 2]| d[0] * d[0] + d[1] * d[1] < limit * limit;
-    let Some(pairs) = candidate_pairs(cell, pos, limit) else { return true };
-    !pairs.is_empty() || pos.iter().any(|p| fixed.iter().any(|f| close(cell.separation(*p, *f))))
+    pos.iter().any(|p| !(p[0].is_finite() && p[1].is_finite())) || !overlapping(cell, pos, fixed).is_empty()
 }
 
 /// Mobile spheres in an overlap (mobile–mobile or mobile–fixed, beyond round-off).

@@ -48,6 +48,16 @@ fn neighbour_bins(b: usize, n: usize) -> impl Iterator<Item = usize> {
 /// All pairs i < j (every periodic image, y-images included) with centre distance < `cutoff`,
 /// found with cell lists (O(N) for bounded density). Positions may lie anywhere (wrapped here).
 pub fn pairs_within(cell: &Cell, pos: &[[f64; 2]], cutoff: f64) -> Result<Vec<Pair>> {
+    pairs(cell, pos, cutoff, true)
+}
+
+/// [`pairs_within`] without the y-images (n_y = 0 only, `d[1] == 0`): the same pairs and order
+/// as filtering its result, without generating the images first.
+pub fn pairs_in_plane(cell: &Cell, pos: &[[f64; 2]], cutoff: f64) -> Result<Vec<Pair>> {
+    pairs(cell, pos, cutoff, false)
+}
+
+fn pairs(cell: &Cell, pos: &[[f64; 2]], cutoff: f64, y_images: bool) -> Result<Vec<Pair>> {
     if !(cutoff.is_finite() && cutoff > 0.0) {
         return Err(Error::invalid("cutoff", format!("must be a positive finite distance, got {cutoff}")));
     }
@@ -81,7 +91,7 @@ pub fn pairs_within(cell: &Cell, pos: &[[f64; 2]], cutoff: f64) -> Result<Vec<Pa
         order[fill[b1 * nb3 + b3]] = i;
         fill[b1 * nb3 + b3] += 1;
     }
-    let ny = (cutoff / l2).floor() as i64;
+    let ny = if y_images { (cutoff / l2).floor() as i64 } else { 0 };
     let c2 = cutoff * cutoff;
     // Wide cells (the usual case): only the minimum image can be within the cutoff in x and z.
     let wide = l1 > 2.0 * cutoff && l3 > 2.0 * cutoff;

@@ -52,6 +52,16 @@ impl Default for FarField {
     }
 }
 
+impl FarField {
+    /// Short name, as the study and the page spell it: `table 0.25`, `direct 1e-12`.
+    pub fn label(&self) -> String {
+        match self {
+            FarField::Table { spacing } => format!("table {spacing}"),
+            FarField::Direct { tolerance } => format!("direct {tolerance:e}"),
+        }
+    }
+}
+
 /// Time stepper (MODEL.md "Time integration").
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]

@@ -179,9 +179,9 @@ impl Simulation {
     fn forces(&self) -> Result<Vec<[f64; 2]>> {
         let mut f = vec![[0.0, -1.0]; self.pos.len()];
         if let Some(c) = &self.cohesion {
-            let pairs = neighbors::pairs_within(&self.cell, &self.pos, c.law.cutoff())?;
-            let in_plane = |p: &&neighbors::Pair| c.y_images || p.d[1] == 0.0;
-            cohesion::add_forces(&c.law, &c.cohesive, pairs.iter().filter(in_plane).map(|p| (p.i, p.j, p.d)), &mut f);
+            let search = if c.y_images { neighbors::pairs_within } else { neighbors::pairs_in_plane };
+            let pairs = search(&self.cell, &self.pos, c.law.cutoff())?;
+            cohesion::add_forces(&c.law, &c.cohesive, pairs.iter().map(|p| (p.i, p.j, p.d)), &mut f);
         }
         Ok(f)
     }

@@ -96,10 +96,12 @@ pub fn settings() -> Vec<Setting> {
         push("tier", name.into(), &|s| s.fidelity.hydrodynamics = tier);
     }
     for tolerance in [1e-12, 1e-8, 1e-4] {
-        push("far-field", format!("direct {tolerance:e}"), &|s| s.fidelity.far_field = FarField::Direct { tolerance });
+        let far_field = FarField::Direct { tolerance };
+        push("far-field", far_field.label(), &|s| s.fidelity.far_field = far_field);
     }
     for spacing in [0.1, 0.25, 0.5] {
-        push("far-field", format!("table {spacing}"), &|s| s.fidelity.far_field = FarField::Table { spacing });
+        let far_field = FarField::Table { spacing };
+        push("far-field", far_field.label(), &|s| s.fidelity.far_field = far_field);
     }
     for cutoff in CUTOFFS {
         push("cutoff", format!("cutoff {cutoff}"), &|s| s.fidelity.lubrication_cutoff = cutoff);
@@ -464,11 +466,14 @@ fn mark_pareto(rows: &mut [Row]) {
     }
 }
 
-fn fmt_estimate(e: &Estimate) -> String {
-    if e.ci95.is_finite() {
-        format!("{:.3} ± {:.3}", e.mean, e.ci95)
-    } else {
-        format!("{:.3}", e.mean)
+/// `mean ± ci95` to three decimals (the mean alone when there is no interval).
+impl std::fmt::Display for Estimate {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.ci95.is_finite() {
+            write!(f, "{:.3} ± {:.3}", self.mean, self.ci95)
+        } else {
+            write!(f, "{:.3}", self.mean)
+        }
     }
 }
 
@@ -493,7 +498,7 @@ fn stats_cells(row: &Row, reference: &Row) -> Vec<String> {
             Some(_) => vec!["fails".to_string(); 3],
             None => {
                 let (dev, ci) = profile_deviation(s, r);
-                vec![fmt_estimate(&s.kinetic_energy), fmt_estimate(&s.com_height), format!("{dev:.3} (±{ci:.3})")]
+                vec![s.kinetic_energy.to_string(), s.com_height.to_string(), format!("{dev:.3} (±{ci:.3})")]
             }
         })
         .collect()

@@ -150,6 +150,12 @@ fn y_images_sum() {
     }
 }
 
+/// The core's neighbour search (src/neighbors.rs) as (i, j, d) triples, the form add_forces takes.
+fn pairs_within(cell: [f64; 3], pos: &[[f64; 2]], cutoff: f64) -> Vec<(usize, usize, [f64; 3])> {
+    let cell = stokesbed::cell::Cell::new(cell).unwrap();
+    stokesbed::neighbors::pairs_within(&cell, pos, cutoff).unwrap().iter().map(|p| (p.i, p.j, p.d)).collect()
+}
+
 /// Every image of every pair i < j, from raw (unwrapped) differences and a generous image range.
 fn brute(cell: [f64; 3], pos: &[[f64; 2]], cutoff: f64) -> Vec<(usize, usize, [f64; 3])> {
     let k = |l: f64| (cutoff / l).ceil() as i64 + 2;

@@ -24,14 +24,6 @@ pub fn study() -> Result<&'static StudyFile, String> {
         .map_err(Clone::clone)
 }
 
-/// The study's label of a far-field evaluation (`table 0.25`, `direct 1e-12`).
-pub fn far_field_label(f: FarField) -> String {
-    match f {
-        FarField::Table { spacing } => format!("table {spacing}"),
-        FarField::Direct { tolerance } => format!("direct {tolerance:e}"),
-    }
-}
-
 /// Parses a far-field label back.
 pub fn parse_far_field(label: &str) -> Result<FarField, String> {
     let bad = || format!("far field must be one of {}; got {label:?}", FAR_FIELDS.join(", "));
@@ -49,14 +41,6 @@ fn percent(x: f64) -> String {
         format!("{:.0} %", 100.0 * x)
     } else {
         format!("{x:.1e}")
-    }
-}
-
-fn estimate(e: &stokesbed::study::Estimate) -> String {
-    if e.ci95.is_finite() {
-        format!("{:.3} ± {:.3}", e.mean, e.ci95)
-    } else {
-        format!("{:.3}", e.mean)
     }
 }
 
@@ -93,11 +77,7 @@ pub fn summary(study: &StudyFile, fidelity: &Fidelity, dt: f64, wasm: &[Cost]) -
                 let phi = if dev.is_finite() { format!(", φ(z) within {dev:.3} (±{ci:.3})") } else { String::new() };
                 format!(
                     "{}: KE {} (ref. {}), h_cm {} (ref. {}){phi}\n",
-                    s.scene,
-                    estimate(&s.kinetic_energy),
-                    estimate(&r.kinetic_energy),
-                    estimate(&s.com_height),
-                    estimate(&r.com_height)
+                    s.scene, s.kinetic_energy, r.kinetic_energy, s.com_height, r.com_height
                 )
             }
         };
@@ -175,7 +155,7 @@ mod tests {
         for label in FAR_FIELDS {
             let f = Fidelity { far_field: parse_far_field(label).unwrap(), ..Fidelity::default() };
             assert!(summary(s, &f, 0.1, &[]).starts_with("Measured"), "{label}");
-            assert_eq!(&far_field_label(f.far_field), label);
+            assert_eq!(&f.far_field.label(), label);
         }
         for c in CUTOFFS {
             let f = Fidelity { lubrication_cutoff: c.parse().unwrap(), ..Fidelity::default() };

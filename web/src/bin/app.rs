@@ -189,7 +189,7 @@ mod imp {
                 controls::fmt(p.dt),
                 name_of(&p.hydrodynamics),
                 name_of(&p.stepper),
-                fidelity::far_field_label(p.far_field),
+                p.far_field.label(),
                 controls::fmt(p.lubrication_cutoff),
                 p.seed,
                 p.steps_per_frame
@@ -508,7 +508,7 @@ mod imp {
         ui::show_values(&app.values, None);
         ui::set_select("tier", &name_of(&app.scene.fidelity.hydrodynamics));
         ui::set_select("stepper", &name_of(&app.scene.fidelity.stepper));
-        ui::set_select("far-field", &fidelity::far_field_label(app.scene.fidelity.far_field));
+        ui::set_select("far-field", &app.scene.fidelity.far_field.label());
         ui::set_select("cutoff", &controls::fmt(app.scene.fidelity.lubrication_cutoff));
         ui::set_select("preset", &app.scene.name);
         for s in controls::SLIDERS {
