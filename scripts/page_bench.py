@@ -5,46 +5,41 @@ wasm in headless Chromium) on the release page in dist/ and prints the table it 
 --cost` natively) instead.
 Usage: python3 scripts/page_bench.py [repeats] | --cost   (build first: trunk build --release)"""
 import os
-import subprocess
 import sys
-import tempfile
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests", "e2e"))
-import e2e  # noqa: E402
+import helpers  # noqa: E402  (the end-to-end tests' server, Chromium driver and page wrapper)
 
 
 def main():
     cost = "--cost" in sys.argv[1:]
     numbers = [a for a in sys.argv[1:] if a != "--cost"]
     repeats = int(numbers[0]) if numbers else 20
-    web_port, drv_port = e2e.free_port(), e2e.free_port()
-    e2e.serve(web_port)
-    log = open(os.path.join(tempfile.gettempdir(), "stokesbed-chromedriver.log"), "w")
-    drv = subprocess.Popen([e2e.CHROMEDRIVER, f"--port={drv_port}"], stdout=log, stderr=log)
+    httpd = helpers.serve(helpers.DIST)
     try:
-        e2e.wait_for(lambda: e2e._up(drv_port), 20, "chromedriver")
-        d = e2e.Driver(drv_port)
+        driver = helpers.chromium()
+        d = helpers.Page(driver, f"http://127.0.0.1:{httpd.server_address[1]}/")
         try:
-            d.go(f"http://127.0.0.1:{web_port}/")
-            e2e.wait_for(lambda: e2e.text(d, "bench-run") != "", 20, "the page")
+            d.go(d.url)
+            helpers.wait_for(lambda: d.text("bench-run") != "", 20, "the page")
             time.sleep(1.0)
-            if e2e.text(d, "play").strip().lower().startswith("pause"):
-                e2e.click(d, "play")  # pause the simulation so the worker only benchmarks
+            if d.text("play").strip().lower().startswith("pause"):
+                d.click("play")  # pause the simulation so the worker only benchmarks
             print(d.js("return navigator.userAgent;"))
             if cost:
-                e2e.click(d, "cost-run")
-                e2e.wait_for(lambda: "wasm in this browser" in e2e.text(d, "cost-out"), 900, "the cost table")
-                print(e2e.text(d, "cost-out"))
+                d.click("cost-run")
+                helpers.wait_for(lambda: "wasm in this browser" in d.text("cost-out"), 900, "the cost table")
+                print(d.text("cost-out"))
                 return 0
-            e2e.set_value(d, "bench-repeats", str(repeats))
-            e2e.click(d, "bench-run")
-            e2e.wait_for(lambda: "total_ms" in e2e.text(d, "bench-out"), 900, "the bench table")
-            print(e2e.text(d, "bench-out"))
+            d.set_value("bench-repeats", str(repeats))
+            d.click("bench-run")
+            helpers.wait_for(lambda: "total_ms" in d.text("bench-out"), 900, "the bench table")
+            print(d.text("bench-out"))
         finally:
-            d.quit()
+            helpers.quit_chromium(driver)
     finally:
-        drv.kill()
+        httpd.shutdown()
 
 
 if __name__ == "__main__":

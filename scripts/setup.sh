@@ -39,6 +39,11 @@ if [ ! -x node_modules/.bin/wasm-opt ] && [ -f package.json ]; then
   npm ci --no-audit --no-fund
 fi
 
+if ! python3 -c "import selenium, pytest" 2>/dev/null; then
+  step "pip install selenium pytest (tests/e2e/requirements.txt)"
+  python3 -m pip install --quiet -r tests/e2e/requirements.txt
+fi
+
 if [ -f Cargo.lock ]; then
   cargo fetch --locked >/dev/null
 fi

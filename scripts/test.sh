@@ -20,7 +20,7 @@ layer() {
   "$@" 2>&1 | tee "$LOGS/$name.log"
   local rc=${PIPESTATUS[0]}
   local p f
-  p=$(grep -hoE '(test result: (ok|FAILED)\. |e2e: )[0-9]+ passed' "$LOGS/$name.log" | grep -oE '[0-9]+' | awk '{s+=$1} END {print s+0}')
+  p=$(grep -hoE '(test result: (ok|FAILED)\. |=+ ([0-9]+ failed, )?)[0-9]+ passed' "$LOGS/$name.log" | grep -oE '[0-9]+ passed' | grep -oE '[0-9]+' | awk '{s+=$1} END {print s+0}')
   f=$(grep -hoE '[0-9]+ failed' "$LOGS/$name.log" | grep -oE '[0-9]+' | awk '{s+=$1} END {print s+0}')
   passed=$((passed + ${p:-0})); failed=$((failed + ${f:-0}))
   if [ "$rc" -ne 0 ]; then
@@ -37,7 +37,7 @@ layer native cargo test --workspace --locked
 layer wasm-worker cargo test --locked --target wasm32-unknown-unknown --no-default-features -p stokesbed
 layer wasm-page cargo test --locked --target wasm32-unknown-unknown -p stokesbed-web
 layer page-build trunk build --release
-layer e2e python3 tests/e2e/e2e.py
+layer e2e python3 -m pytest tests/e2e -v -p no:cacheprovider
 
 echo
 if [ ${#broken[@]} -gt 0 ]; then
