@@ -54,12 +54,56 @@ pub struct Row {
     pub direct_setup_ms: f64,
 }
 
+impl Row {
+    /// Column names of [`Row::line`], aligned with it: the sizes, the stage medians, the total's
+    /// median and best, the naive total, the fast path's dense Mflop and GFLOP/s, the cell's L3.
+    pub const HEADER: &'static str =
+        "   N+Nf direct_ms  table_ms  lub_ms  fact_ms  solve_ms  total_ms  best_ms  naive_ms  Mflop  GF/s     L3";
+
+    /// This size as one line of the table (`stokesbed bench` and the page's benchmark box).
+    pub fn line(&self) -> String {
+        format!(
+            "{:>7} {:>9.2} {:>9.3} {:>7.3} {:>8.3} {:>9.3} {:>9.3} {:>8.3} {:>9.2} {:>6.1} {:>5.1} {:>6}",
+            format!("{}+{}", self.mobile, self.fixed),
+            self.far_field_direct_ms,
+            self.far_field_table_ms,
+            self.lubrication_ms,
+            self.factorisation_ms,
+            self.solve_ms,
+            self.total_ms,
+            self.total_best_ms,
+            self.naive_total_ms,
+            self.dense_mflop,
+            self.dense_gflops,
+            self.cell[2]
+        )
+    }
+}
+
 /// The whole benchmark.
 #[derive(Clone, Debug, Serialize)]
 pub struct Report {
     pub rows: Vec<Row>,
     /// Single-thread dense matmul (faer, n = [`PEAK_N`]) in GFLOP/s: the practical limit.
     pub peak_gflops: f64,
+}
+
+impl Report {
+    /// The line under the table: `peak (single-thread faer matmul, n = 512): 22.1 GFLOP/s`.
+    pub fn peak_line(&self) -> String {
+        format!("peak (single-thread faer matmul, n = {PEAK_N}): {:.1} GFLOP/s", self.peak_gflops)
+    }
+
+    /// The whole table: [`Row::HEADER`], one [`Row::line`] per size, [`Report::peak_line`];
+    /// each line ends with a newline.
+    pub fn table(&self) -> String {
+        let mut text = format!("{}\n", Row::HEADER);
+        for row in &self.rows {
+            text += &row.line();
+            text.push('\n');
+        }
+        text + &self.peak_line() + "\n"
+    }
 }
 
 /// Matrix size of the peak measurement.

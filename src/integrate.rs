@@ -1,9 +1,9 @@
-//! Time steppers for St dU/dt = −R (U − U0) (MODEL.md "Time integration", thesis eqs 57–60).
+//! Time steppers for St dU/dt = −R (U − U0) (docs/MODEL.md §Time integration, thesis eqs 57–60).
 use crate::error::{Error, Result};
 use crate::hydro::dense;
 
 /// Thesis exponential update with R replaced by I in the relaxation (thesis eq 60) and its exact
-/// position integral (MODEL.md):
+/// position integral (docs/MODEL.md §Time integration):
 /// U ← U0 + e^(−h/St)(U − U0),  X ← X + h U0 + St (1 − e^(−h/St)) (U − U0).
 pub fn thesis_exponential(pos: &mut [[f64; 2]], vel: &mut [[f64; 2]], u0: &[[f64; 2]], h: f64, st: f64) {
     let decay = (-h / st).exp();
@@ -18,8 +18,27 @@ pub fn thesis_exponential(pos: &mut [[f64; 2]], vel: &mut [[f64; 2]], u0: &[[f64
 }
 
 /// Explicit RK4 of a linear mode with eigenvalue −μ is stable for hμ below this
-/// (MODEL.md: unstable when h λ_max(R)/St > 2.785).
+/// (docs/MODEL.md §Time integration: unstable when h λ_max(R)/St > 2.785).
 pub const RK4_STABILITY_LIMIT: f64 = 2.785;
+
+/// RK4's stiffness number h λ_max / St of St dU/dt = −R (U − U0) (thesis eqs 57–60): the step is
+/// stable while it stays at or below [`RK4_STABILITY_LIMIT`], the real-axis end of RK4's
+/// stability region |1 − z + z²/2 − z³/6 + z⁴/24| ≤ 1.
+pub fn rk4_stiffness(h: f64, lambda_max: f64, st: f64) -> f64 {
+    h * lambda_max / st
+}
+
+/// Largest stable RK4 step for St and the largest eigenvalue of R: 2.785 St / λ_max. Without
+/// contacts λ_max ≈ 1 (R = I when free-draining); near contact see [`contact_lambda_max`].
+pub fn rk4_max_dt(st: f64, lambda_max: f64) -> f64 {
+    RK4_STABILITY_LIMIT * st / lambda_max
+}
+
+/// λ_max of R that one lubricated contact brings, the gap clamped at ξ_min: the relative mode
+/// X11A − X12A ≈ 2 g1/ξ = 1/(2ξ) (Jeffrey–Onishi; thesis eq 37, g1 = 1/4 at λ = 1).
+pub fn contact_lambda_max(xi_min: f64) -> f64 {
+    1.0 / (2.0 * xi_min)
+}
 
 fn matvec(a: &[f64], x: &[f64]) -> Vec<f64> {
     let n = x.len();
@@ -58,7 +77,7 @@ pub fn largest_eigenvalue(r: &[f64], n: usize) -> f64 {
     1.02 * lambda
 }
 
-/// Backward Euler on the full R (MODEL.md): (St I + hR) U' = St U + hR U0, X' = X + h U'.
+/// Backward Euler on the full R (docs/MODEL.md §Time integration): (St I + hR) U' = St U + hR U0, X' = X + h U'.
 /// `r` is R_mm (2N × 2N, row-major, mobile spheres); one Cholesky per step.
 pub fn backward_euler(
     pos: &mut [[f64; 2]],
@@ -88,7 +107,7 @@ pub fn backward_euler(
     Ok(())
 }
 
-/// Exact step for frozen R (MODEL.md): R = QΛQᵀ, U' = U0 + Q e^(−hΛ/St) Qᵀ (U − U0),
+/// Exact step for frozen R (docs/MODEL.md §Time integration): R = QΛQᵀ, U' = U0 + Q e^(−hΛ/St) Qᵀ (U − U0),
 /// X' = X + h U0 + Q [St (1 − e^(−hλ/St))/λ] Qᵀ (U − U0). One eigendecomposition per step.
 pub fn exponential(
     pos: &mut [[f64; 2]],
@@ -130,7 +149,7 @@ pub fn exponential(
 /// stability limit instead of blowing up.
 pub fn rk4(pos: &mut [[f64; 2]], vel: &mut [[f64; 2]], u0: &[[f64; 2]], r: &[f64], h: f64, st: f64) -> Result<()> {
     let n = 2 * vel.len();
-    let ratio = h * largest_eigenvalue(r, n) / st;
+    let ratio = rk4_stiffness(h, largest_eigenvalue(r, n), st);
     if ratio > RK4_STABILITY_LIMIT {
         return Err(Error::BlowUp {
             step: 0,

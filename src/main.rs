@@ -40,6 +40,12 @@ struct Cli {
 enum Command {
     /// List the preset scenes (from assets/scenes/).
     Scenes,
+    /// List the scene parameters --set takes: key, range, default, unit, live or restart.
+    Params {
+        /// Print the table as JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// Print a scene as JSON: a preset name or a scene file.
     Show {
         /// Preset name or path to a scene JSON file.
@@ -52,10 +58,12 @@ enum Command {
     Run {
         /// Preset name (see `scenes`), a scene JSON file, or - for stdin.
         scene: String,
-        /// Change one scene field, a dotted path: --set st=1 --set gas.u=0.3 --set fidelity.stepper=exponential.
+        /// Change one scene field, a dotted path: --set st=1 --set gas.u=0.3 --set cell[2]=100
+        /// --set fidelity.stepper=exponential. All are applied, then the scene is validated once.
+        /// `stokesbed params` lists the keys with their ranges, defaults and units.
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
-        /// Simulated time to run to (in a/u_t).
+        /// Simulated time to run to (in a/u_t); a resumed state (final.json) starts at its time.
         #[arg(long, default_value_t = 100.0)]
         until: f64,
         /// Seed of the initial placement (overrides the scene's).
@@ -126,40 +134,45 @@ fn bench(json: bool, repeats: usize, seed: u64) -> Result<(), String> {
     let t0 = std::time::Instant::now();
     let now_ms = move || t0.elapsed().as_secs_f64() * 1e3;
     if !json {
-        outln!(
-            "{:>5} {:>3} {:>6} {:>10} {:>9} {:>7} {:>7} {:>7} {:>8} {:>8} {:>8} {:>7} {:>6}",
-            "N",
-            "Nf",
-            "L3",
-            "direct_ms",
-            "table_ms",
-            "lub_ms",
-            "fact_ms",
-            "solve_ms",
-            "total_ms",
-            "best_ms",
-            "naive_ms",
-            "Mflop",
-            "GF/s"
-        );
+        outln!("{}", stokesbed::bench::Row::HEADER);
     }
-    let mut print =
-        |r: &stokesbed::bench::Row| {
-            if !json {
-                outln!(
-                "{:>5} {:>3} {:>6} {:>10.2} {:>9.3} {:>7.3} {:>7.3} {:>8.3} {:>8.3} {:>8.3} {:>8.2} {:>7.1} {:>6.1}",
-                r.mobile, r.fixed, r.cell[2], r.far_field_direct_ms, r.far_field_table_ms, r.lubrication_ms,
-                r.factorisation_ms, r.solve_ms, r.total_ms, r.total_best_ms, r.naive_total_ms, r.dense_mflop,
-                r.dense_gflops
-            );
-            }
-        };
+    // Rows print as they complete; the same table as `Report::table`.
+    let mut print = |r: &stokesbed::bench::Row| {
+        if !json {
+            outln!("{}", r.line());
+        }
+    };
     let report = stokesbed::bench::run(repeats, seed, &now_ms, &mut print).map_err(|e| e.to_string())?;
     if json {
         outln!("{}", serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?);
     } else {
-        outln!("peak (single-thread faer matmul, n = {}): {:.1} GFLOP/s", stokesbed::bench::PEAK_N, report.peak_gflops);
+        outln!("{}", report.peak_line());
     }
+    Ok(())
+}
+
+/// `stokesbed params`: the table of `stokesbed::parameters`.
+fn params(json: bool) -> Result<(), String> {
+    use stokesbed::parameters::{fmt, PARAMETERS};
+    if json {
+        outln!("{}", serde_json::to_string_pretty(PARAMETERS).map_err(|e| e.to_string())?);
+        return Ok(());
+    }
+    outln!("{:<28} {:<22} {:>9} {:<6} {:<7} help", "key", "range", "default", "unit", "applies");
+    for p in PARAMETERS {
+        let whole = if p.integer { ", whole" } else { "" };
+        outln!(
+            "{:<28} {:<22} {:>9} {:<6} {:<7} {}{whole}",
+            p.key,
+            p.range_text(),
+            fmt(p.default),
+            p.unit,
+            p.apply.name(),
+            p.help
+        );
+    }
+    outln!("\nlive: applies mid-run (the page's sliders); restart: a new initial configuration.");
+    outln!("Other keys: fidelity.hydrodynamics, fidelity.stepper, fidelity.far_field, gas, cohesion, mobile.");
     Ok(())
 }
 
@@ -173,6 +186,7 @@ fn main() -> ExitCode {
             }
             Ok(())
         }
+        Command::Params { json } => params(json),
         Command::Show { scene } => cli::run::load_scene(&scene).map(|s| outln!("{}", s.to_json())),
         Command::Run { scene, sets, until, seed, out } => {
             cli::run::run(cli::run::RunOptions { scene, sets, until, seed, out })

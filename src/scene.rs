@@ -2,10 +2,13 @@
 //! `assets/scenes/`, validation and seeded initial placement.
 use crate::cell::Cell;
 use crate::error::{Error, Result};
+use crate::parameters as par;
 use rand::Rng;
 use rand::SeedableRng;
 use rand_pcg::Pcg64;
 use serde::{Deserialize, Serialize};
+use std::fmt;
+use std::str::FromStr;
 
 /// How the mobile spheres start.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -48,11 +51,32 @@ pub enum FarField {
 
 impl Default for FarField {
     fn default() -> Self {
-        FarField::Table { spacing: 0.25 }
+        FarField::Table { spacing: par::SPACING.default }
+    }
+}
+
+impl Hydrodynamics {
+    pub const ALL: [Hydrodynamics; 3] = [Hydrodynamics::FreeDraining, Hydrodynamics::FarField, Hydrodynamics::Full];
+
+    /// The scene JSON's spelling (`free-draining`, `far-field`, `full`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Hydrodynamics::FreeDraining => "free-draining",
+            Hydrodynamics::FarField => "far-field",
+            Hydrodynamics::Full => "full",
+        }
+    }
+
+    /// The tier named `name`; the error lists the names.
+    pub fn parse(name: &str) -> Result<Hydrodynamics> {
+        parse_name("fidelity.hydrodynamics", name, &Self::ALL, |x| x.name())
     }
 }
 
 impl FarField {
+    /// The methods as the labels spell them.
+    pub const METHODS: [&'static str; 2] = ["table", "direct"];
+
     /// Short name, as the study and the page spell it: `table 0.25`, `direct 1e-12`.
     pub fn label(&self) -> String {
         match self {
@@ -60,9 +84,27 @@ impl FarField {
             FarField::Direct { tolerance } => format!("direct {tolerance:e}"),
         }
     }
+
+    /// Reads a [`FarField::label`] back, its number range-checked (`fidelity.far_field.spacing`,
+    /// `fidelity.far_field.tolerance`).
+    pub fn parse(label: &str) -> Result<FarField> {
+        let bad = || {
+            Error::invalid(
+                "fidelity.far_field",
+                format!("expected \"table <spacing>\" or \"direct <tolerance>\"; got {label:?}"),
+            )
+        };
+        let (method, v) = label.trim().split_once(' ').ok_or_else(bad)?;
+        let v: f64 = v.trim().parse().map_err(|_| bad())?;
+        match method {
+            "table" => Ok(FarField::Table { spacing: par::SPACING.check(v)? }),
+            "direct" => Ok(FarField::Direct { tolerance: par::TOLERANCE.check(v)? }),
+            _ => Err(bad()),
+        }
+    }
 }
 
-/// Time stepper (MODEL.md "Time integration").
+/// Time stepper (docs/MODEL.md §Time integration).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Stepper {
@@ -73,8 +115,66 @@ pub enum Stepper {
     BackwardEuler,
     /// Exact step for frozen R via R = QΛQᵀ.
     Exponential,
-    /// Explicit RK4 on the full R (the article); unstable when h λ_max(R)/St > 2.785.
+    /// Explicit RK4 on the full R (the article); unstable when h λ_max(R)/St > 2.785
+    /// (`integrate::RK4_STABILITY_LIMIT`).
     Rk4,
+}
+
+impl Stepper {
+    pub const ALL: [Stepper; 4] =
+        [Stepper::ThesisExponential, Stepper::BackwardEuler, Stepper::Exponential, Stepper::Rk4];
+
+    /// The scene JSON's spelling (`thesis-exponential`, `backward-euler`, `exponential`, `rk4`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Stepper::ThesisExponential => "thesis-exponential",
+            Stepper::BackwardEuler => "backward-euler",
+            Stepper::Exponential => "exponential",
+            Stepper::Rk4 => "rk4",
+        }
+    }
+
+    /// The stepper named `name`; the error lists the names.
+    pub fn parse(name: &str) -> Result<Stepper> {
+        parse_name("fidelity.stepper", name, &Self::ALL, |x| x.name())
+    }
+}
+
+fn parse_name<T: Copy>(field: &str, name: &str, all: &[T], name_of: fn(T) -> &'static str) -> Result<T> {
+    all.iter().copied().find(|&x| name_of(x) == name).ok_or_else(|| {
+        let names: Vec<_> = all.iter().map(|&x| name_of(x)).collect();
+        Error::invalid(field, format!("must be one of {}; got {name:?}", names.join(", ")))
+    })
+}
+
+macro_rules! named {
+    ($($t:ty),*) => {$(
+        impl fmt::Display for $t {
+            fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str(self.name())
+            }
+        }
+        impl FromStr for $t {
+            type Err = Error;
+            fn from_str(s: &str) -> Result<Self> {
+                Self::parse(s)
+            }
+        }
+    )*};
+}
+named!(Stepper, Hydrodynamics);
+
+impl fmt::Display for FarField {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.label())
+    }
+}
+
+impl FromStr for FarField {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        FarField::parse(s)
+    }
 }
 
 /// Every accuracy/speed knob of a run (docs/ACCURACY.md measures each).
@@ -87,7 +187,7 @@ pub struct Fidelity {
     pub lubrication_cutoff: f64,
     /// Gaps below this are clamped in the lubrication functions.
     pub xi_min: f64,
-    /// Lubrication of a sphere with its own y-images (MODEL.md: +0.058018 on the diagonal at L2 = 2).
+    /// Lubrication of a sphere with its own y-images (docs/MODEL.md §Near field: +0.058018 on the diagonal at L2 = 2).
     pub self_image_lubrication: bool,
     pub stepper: Stepper,
 }
@@ -97,8 +197,8 @@ impl Default for Fidelity {
         Fidelity {
             hydrodynamics: Hydrodynamics::Full,
             far_field: FarField::default(),
-            lubrication_cutoff: 4.0,
-            xi_min: 1e-4,
+            lubrication_cutoff: par::LUBRICATION_CUTOFF.default,
+            xi_min: par::XI_MIN.default,
             self_image_lubrication: false,
             stepper: Stepper::ThesisExponential,
         }
@@ -194,10 +294,18 @@ pub struct Scene {
     /// Seed of the initial placement.
     #[serde(default)]
     pub seed: u64,
+    /// Start time of the run (a/u_t): 0 for a new run, the time of the state for a resumed one
+    /// (`Simulation::state_scene`). Omitted from the JSON when 0.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub time: f64,
 }
 
 fn default_dt() -> f64 {
-    0.1
+    par::DT.default
+}
+
+fn is_zero(t: &f64) -> bool {
+    *t == 0.0
 }
 
 /// Preset scenes shipped in `assets/scenes/`, shared by the CLI and the page.
@@ -214,12 +322,11 @@ pub const PRESETS: &[(&str, &str)] = &[
     ("fcc-distributor-021", include_str!("../assets/scenes/fcc-distributor-021.json")),
 ];
 
-/// Largest number of spheres a scene may hold (mobile + fixed).
-pub const MAX_SPHERES: usize = 2000;
-/// Range of the Stokes number accepted.
-pub const ST_RANGE: [f64; 2] = [1e-3, 1e4];
-/// Range of the time step accepted.
-pub const DT_RANGE: [f64; 2] = [1e-4, 1.0];
+pub use crate::parameters::MAX_SPHERES;
+/// Range of the Stokes number accepted ([`par::ST`]).
+pub const ST_RANGE: [f64; 2] = par::ST.range();
+/// Range of the time step accepted ([`par::DT`]).
+pub const DT_RANGE: [f64; 2] = par::DT.range();
 
 impl Scene {
     /// A preset by name.
@@ -245,16 +352,16 @@ impl Scene {
     /// Checks ranges and geometry; never panics.
     pub fn validate(&self) -> Result<()> {
         let cell = Cell::new(self.cell)?;
-        check_range("st", self.st, ST_RANGE)?;
-        check_range("dt", self.dt, DT_RANGE)?;
-        if self.cell[1] < 2.0 {
-            return Err(Error::invalid("cell[1]", "the thin side L2 must be at least one diameter (2)"));
+        for (side, p) in self.cell.iter().zip(&par::CELL) {
+            p.check(*side)?;
         }
-        if self.cell[0] < 4.0 || self.cell[2] < 4.0 {
-            return Err(Error::invalid("cell", "L1 and L3 must be at least 4 radii"));
-        }
+        par::ST.check(self.st)?;
+        par::DT.check(self.dt)?;
+        par::TIME.check(self.time)?;
+        par::SEED.check(self.seed as f64)?;
         let mobile = match &self.mobile {
             Mobile::Random { count, z_range } => {
+                par::COUNT.check(*count as f64)?;
                 let [lo, hi] = z_range.unwrap_or([0.0, self.cell[2]]);
                 if !(lo.is_finite() && hi.is_finite() && lo >= 0.0 && hi > lo && hi <= self.cell[2]) {
                     return Err(Error::invalid("mobile.random.z_range", "must satisfy 0 <= lo < hi <= L3"));
@@ -292,32 +399,27 @@ impl Scene {
         if mobile + self.fixed.len() > MAX_SPHERES {
             return Err(Error::invalid("mobile", format!("at most {MAX_SPHERES} spheres in all")));
         }
-        match self.gas {
-            Gas::None => {}
-            Gas::Uniform { u } => check_range("gas.u", u, [0.0, 10.0])?,
-            Gas::Spout { u, width } => {
-                check_range("gas.u", u, [0.0, 10.0])?;
-                check_range("gas.width", width, [0.0, self.cell[0]])?;
-            }
-        }
+        check_gas(&self.gas, self.cell[0])?;
         let f = &self.fidelity;
-        check_range("fidelity.lubrication_cutoff", f.lubrication_cutoff, [2.0, 16.0])?;
-        check_range("fidelity.xi_min", f.xi_min, [1e-8, 0.1])?;
+        par::LUBRICATION_CUTOFF.check(f.lubrication_cutoff)?;
+        par::XI_MIN.check(f.xi_min)?;
         match f.far_field {
-            FarField::Table { spacing } => check_range("fidelity.far_field.spacing", spacing, [0.02, 1.0])?,
-            FarField::Direct { tolerance } => check_range("fidelity.far_field.tolerance", tolerance, [1e-15, 1e-2])?,
-        }
+            FarField::Table { spacing } => par::SPACING.check(spacing)?,
+            FarField::Direct { tolerance } => par::TOLERANCE.check(tolerance)?,
+        };
         if let Some(c) = &self.cohesion {
-            check_range("cohesion.m", c.m, [0.1, 24.0])?;
-            check_range("cohesion.n", c.n, [0.05, 24.0])?;
+            par::COHESION_M.check(c.m)?;
+            par::COHESION_N.check(c.n)?;
             if c.n >= c.m {
                 return Err(Error::invalid("cohesion.n", "must be smaller than m"));
             }
-            check_range("cohesion.s_f0", c.s_f0, [1e-4, 1.0])?;
-            check_range("cohesion.f_max", c.f_max, [0.0, 1000.0])?;
+            par::COHESION_S_F0.check(c.s_f0)?;
+            par::COHESION_F_MAX.check(c.f_max)?;
             match &c.cohesive {
                 Cohesive::All => {}
-                Cohesive::Fraction(x) => check_range("cohesion.cohesive.fraction", *x, [0.0, 1.0])?,
+                Cohesive::Fraction(x) => {
+                    par::COHESIVE_FRACTION.check(*x)?;
+                }
                 Cohesive::Indices(ix) => {
                     if let Some(i) = ix.iter().find(|&&i| i >= mobile) {
                         return Err(Error::invalid("cohesion.cohesive.indices", format!("{i} is not a mobile sphere")));
@@ -328,9 +430,29 @@ impl Scene {
         Ok(())
     }
 
-    /// The scene with one field changed: `key` is a dotted path (`st`, `gas.u`,
-    /// `fidelity.stepper`, `cohesion.f_max`, …) and `value` JSON or a bare string.
+    /// The scene with one field changed and validated: `key` is a dotted path (`st`, `gas.u`,
+    /// `fidelity.stepper`, `cohesion.f_max`, `cell[2]`, …) and `value` JSON or a bare string.
     pub fn with_set(&self, key: &str, value: &str) -> Result<Scene> {
+        let scene = self.apply_set(key, value)?;
+        scene.validate()?;
+        Ok(scene)
+    }
+
+    /// The scene with every `(key, value)` applied in order, then validated once: the result
+    /// does not depend on the order (`mobile.random.count` before or after the `z_range` that
+    /// makes room for it).
+    pub fn with_sets<K: AsRef<str>, V: AsRef<str>>(&self, sets: &[(K, V)]) -> Result<Scene> {
+        let mut scene = self.clone();
+        for (key, value) in sets {
+            scene = scene.apply_set(key.as_ref(), value.as_ref())?;
+        }
+        scene.validate()?;
+        Ok(scene)
+    }
+
+    /// [`Scene::with_set`] without the validation (the schema is still enforced): for several
+    /// changes validated together.
+    pub fn apply_set(&self, key: &str, value: &str) -> Result<Scene> {
         let mut doc = serde_json::to_value(self).map_err(|e| Error::invalid("scene", e.to_string()))?;
         let parsed: serde_json::Value =
             serde_json::from_str(value).unwrap_or_else(|_| serde_json::Value::String(value.to_string()));
@@ -338,21 +460,37 @@ impl Scene {
         let parts: Vec<&str> = key.split('.').collect();
         for (depth, part) in parts.iter().enumerate() {
             let last = depth + 1 == parts.len();
+            // `cell[2]`: element 2 of the array `cell`.
+            let (name, index) = match part.strip_suffix(']').and_then(|p| p.split_once('[')) {
+                Some((name, i)) => (name, Some(i.parse::<usize>().map_err(|_| Error::invalid(key, "bad index"))?)),
+                None => (*part, None),
+            };
             let obj = node
                 .as_object_mut()
                 .ok_or_else(|| Error::invalid(key, format!("{} is not an object", parts[..depth].join("."))))?;
-            if !obj.contains_key(*part) && !last {
-                return Err(Error::invalid(key, format!("no field {part:?}")));
+            if !obj.contains_key(name) && !(last && index.is_none()) {
+                return Err(Error::invalid(key, format!("no field {name:?}")));
+            }
+            if let Some(i) = index {
+                let slot = obj
+                    .get_mut(name)
+                    .and_then(|v| v.as_array_mut())
+                    .and_then(|a| a.get_mut(i))
+                    .ok_or_else(|| Error::invalid(key, format!("{name} has no element {i}")))?;
+                if last {
+                    *slot = parsed;
+                    break;
+                }
+                node = slot;
+                continue;
             }
             if last {
-                obj.insert(part.to_string(), parsed.clone());
+                obj.insert(name.to_string(), parsed);
                 break;
             }
-            node = obj.get_mut(*part).expect("checked above");
+            node = obj.get_mut(name).expect("checked above");
         }
-        let scene: Scene = serde_json::from_value(doc).map_err(|e| Error::invalid(key, e.to_string()))?;
-        scene.validate()?;
-        Ok(scene)
+        serde_json::from_value(doc).map_err(|e| Error::invalid(key, e.to_string()))
     }
 
     /// Initial mobile positions and velocities (seeded, no overlaps).
@@ -372,12 +510,20 @@ impl Scene {
     }
 }
 
-pub(crate) fn check_range(field: &str, v: f64, [lo, hi]: [f64; 2]) -> Result<()> {
-    if v.is_finite() && v >= lo && v <= hi {
-        Ok(())
-    } else {
-        Err(Error::invalid(field, format!("must be a number in [{lo}, {hi}], got {v}")))
+/// Gas parameters in range ([`par::GAS_U`], [`par::GAS_WIDTH`] and a spout no wider than
+/// `width`, the cell's L1).
+pub(crate) fn check_gas(gas: &Gas, width: f64) -> Result<()> {
+    match *gas {
+        Gas::None => {}
+        Gas::Uniform { u } => {
+            par::GAS_U.check(u)?;
+        }
+        Gas::Spout { u, width: w } => {
+            par::GAS_U.check(u)?;
+            par::GAS_WIDTH.with_max(par::GAS_WIDTH.max.min(width)).check(w)?;
+        }
     }
+    Ok(())
 }
 
 fn check_points(field: &str, points: &[[f64; 2]], cell: &Cell) -> Result<()> {

@@ -8,7 +8,8 @@ use crate::error::{Error, Result};
 use crate::hydro::resistance::{Hydro, HydroConfig};
 use crate::integrate;
 use crate::neighbors;
-use crate::scene::{check_range, Cohesive, Gas, Hydrodynamics, Mobile, Scene, Stepper, ST_RANGE};
+use crate::parameters;
+use crate::scene::{Cohesive, Gas, Hydrodynamics, Mobile, Scene, Stepper};
 use crate::stats::Sample;
 use rand::seq::SliceRandom;
 use rand::SeedableRng;
@@ -16,7 +17,7 @@ use rand_pcg::Pcg64;
 use std::sync::Arc;
 
 /// Scene keys whose change needs a new initial configuration.
-pub const RESTART_KEYS: &[&str] = &["cell", "mobile", "fixed", "seed", "name", "description"];
+pub const RESTART_KEYS: &[&str] = &["cell", "mobile", "fixed", "seed", "time", "name", "description"];
 
 /// Speed above which a state counts as blown up (isolated terminal speed is 1).
 const BLOW_UP_SPEED: f64 = 1e4;
@@ -37,6 +38,9 @@ pub struct Simulation {
     cell: Cell,
     t: f64,
     step: u64,
+    /// Clock origin: time and step count at the start and at each change of dt, so that
+    /// t = t0 + (step − step0) dt.
+    origin: (f64, u64),
     pos: Vec<[f64; 2]>,
     vel: Vec<[f64; 2]>,
     u0: Vec<[f64; 2]>,
@@ -54,8 +58,9 @@ impl Simulation {
         let mut sim = Simulation {
             scene: scene.clone(),
             cell,
-            t: 0.0,
+            t: scene.time,
             step: 0,
+            origin: (scene.time, 0),
             pos,
             vel,
             u0: vec![[0.0; 2]; n],
@@ -133,9 +138,10 @@ impl Simulation {
         &self.u0
     }
 
-    /// The scene with the current positions and velocities: resumes this state.
+    /// The scene with the current time, positions and velocities: resumes this state.
     pub fn state_scene(&self) -> Scene {
         let mut scene = self.scene.clone();
+        scene.time = self.t;
         scene.mobile = Mobile::Positions { positions: self.pos.clone(), velocities: Some(self.vel.clone()) };
         scene
     }
@@ -146,14 +152,15 @@ impl Simulation {
 
     /// Changes St mid-run.
     pub fn set_st(&mut self, st: f64) -> Result<()> {
-        check_range("st", st, ST_RANGE)?;
+        parameters::ST.check(st)?;
         self.scene.st = st;
         Ok(())
     }
 
     /// Whether changing `key` (a dotted scene path) needs a new initial configuration.
     pub fn needs_restart(key: &str) -> bool {
-        RESTART_KEYS.iter().any(|k| key == *k || key.starts_with(&format!("{k}.")))
+        let head = key.split(['.', '[']).next().unwrap_or(key);
+        RESTART_KEYS.contains(&head)
     }
 
     /// Changes one scene parameter mid-run (`st`, `dt`, `gas.u`, `gas.width`, `cohesion.f_max`,
@@ -165,6 +172,9 @@ impl Simulation {
         }
         let mut next = self.clone();
         next.scene = self.scene.with_set(key, value)?;
+        if next.scene.dt != self.scene.dt {
+            next.origin = (self.t, self.step);
+        }
         if next.scene.fidelity != self.scene.fidelity {
             next.rebuild_hydro()?;
         }
@@ -232,7 +242,7 @@ impl Simulation {
             });
         }
         self.step += 1;
-        self.t = self.step as f64 * self.scene.dt;
+        self.t = self.origin.0 + (self.step - self.origin.1) as f64 * self.scene.dt;
         Ok(())
     }
 

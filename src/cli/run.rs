@@ -34,16 +34,18 @@ pub fn load_scene(arg: &str) -> Result<Scene, String> {
     Scene::from_json(&text).map_err(|e| format!("{arg}: {e}"))
 }
 
-/// The scene with `--seed` and every `--set key=value` applied, in order.
+/// The scene with every `--set key=value` (in order) and `--seed` applied, then validated once,
+/// so the order of the `--set`s does not matter.
 pub fn configured_scene(opts: &RunOptions) -> Result<Scene, String> {
     let mut scene = load_scene(&opts.scene)?;
     for set in &opts.sets {
         let (key, value) = set.split_once('=').ok_or_else(|| format!("--set {set:?}: expected key=value"))?;
-        scene = scene.with_set(key.trim(), value.trim()).map_err(|e| format!("--set {set:?}: {e}"))?;
+        scene = scene.apply_set(key.trim(), value.trim()).map_err(|e| format!("--set {set:?}: {e}"))?;
     }
     if let Some(seed) = opts.seed {
         scene.seed = seed;
     }
+    scene.validate().map_err(|e| if opts.sets.is_empty() { e.to_string() } else { format!("after --set: {e}") })?;
     Ok(scene)
 }
 
@@ -58,8 +60,12 @@ fn write(dir: &Path, name: &str, text: &str) -> Result<(), String> {
 /// Runs to `until`, writing as it goes; returns the output directory.
 pub fn run(opts: RunOptions) -> Result<PathBuf, String> {
     let scene = configured_scene(&opts)?;
-    if !(opts.until.is_finite() && opts.until >= 0.0) {
-        return Err(format!("--until must be a non-negative number, got {}", opts.until));
+    if !(opts.until.is_finite() && opts.until >= scene.time) {
+        return Err(format!(
+            "--until must be a number at least the scene's start time {}; got {}",
+            stokesbed::parameters::fmt(scene.time),
+            stokesbed::parameters::fmt(opts.until)
+        ));
     }
     let dir = opts.out.clone().unwrap_or_else(|| PathBuf::from("runs").join(&scene.name));
     std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
@@ -75,7 +81,7 @@ pub fn run(opts: RunOptions) -> Result<PathBuf, String> {
     // A second handler cannot be installed in the same process (tests); running without one is fine.
     let _ = ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst));
 
-    let steps = (opts.until / scene.dt).round() as u64;
+    let steps = ((opts.until - scene.time) / scene.dt).round() as u64;
     let bar = ProgressBar::new(steps);
     bar.set_style(
         ProgressStyle::with_template("{spinner} t = {msg} [{bar:40}] {pos}/{len} steps, {per_sec}, ETA {eta}")

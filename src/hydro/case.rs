@@ -3,22 +3,22 @@
 //! Gravity (0, −1) acts on every mobile sphere. Errors name the offending field.
 use crate::cell::Cell;
 use crate::error::{Error, Result};
-use crate::hydro::resistance::{self as res, check_in, Hydro, HydroConfig};
-use crate::hydro::table::DEFAULT_SPACING;
+use crate::hydro::resistance::{Hydro, HydroConfig};
+use crate::parameters as par;
 use crate::scene::{FarField, Gas, Hydrodynamics};
 use serde::{Deserialize, Serialize};
 
 /// Default absolute tolerance of the direct Ewald sum (`"table": false`).
-pub const DEFAULT_TOLERANCE: f64 = 1e-10;
+pub const DEFAULT_TOLERANCE: f64 = par::TOLERANCE.default;
 
 fn yes() -> bool {
     true
 }
 fn default_cutoff() -> f64 {
-    4.0
+    par::LUBRICATION_CUTOFF.default
 }
 fn default_xi_min() -> f64 {
-    1e-4
+    par::XI_MIN.default
 }
 
 /// The input of `stokesbed solve`.
@@ -81,7 +81,8 @@ impl Case {
         Ok(case)
     }
 
-    /// Ranges and geometry (every sphere inside the cell).
+    /// Ranges (the scene's, `crate::parameters`, with the same messages) and geometry (every
+    /// sphere inside the cell).
     pub fn validate(&self) -> Result<()> {
         let cell = Cell::new(self.cell)?;
         for (name, pts) in [("particles", &self.particles), ("fixed", &self.fixed)] {
@@ -94,15 +95,18 @@ impl Case {
                 }
             }
         }
-        check_in("cutoff", self.cutoff, res::CUTOFF_RANGE)?;
-        check_in("xi_min", self.xi_min, res::XI_MIN_RANGE)?;
+        for (side, p) in self.cell.iter().zip(&par::CELL) {
+            p.check(*side)?;
+        }
+        par::LUBRICATION_CUTOFF.check_as("cutoff", self.cutoff)?;
+        par::XI_MIN.check_as("xi_min", self.xi_min)?;
         if let Some(s) = self.spacing {
-            check_in("spacing", s, res::SPACING_RANGE)?;
+            par::SPACING.check_as("spacing", s)?;
         }
         if let Some(t) = self.tolerance {
-            check_in("tolerance", t, res::TOLERANCE_RANGE)?;
+            par::TOLERANCE.check_as("tolerance", t)?;
         }
-        res::check_gas(&self.gas)?;
+        crate::scene::check_gas(&self.gas, self.cell[0])?;
         match (self.table, self.spacing, self.tolerance) {
             (true, _, Some(_)) => return Err(Error::invalid("tolerance", "applies only with \"table\": false")),
             (false, Some(_), _) => return Err(Error::invalid("spacing", "applies only with \"table\": true")),
@@ -113,7 +117,7 @@ impl Case {
 
     pub fn config(&self) -> HydroConfig {
         let far_field = if self.table {
-            FarField::Table { spacing: self.spacing.unwrap_or(DEFAULT_SPACING) }
+            FarField::Table { spacing: self.spacing.unwrap_or(par::SPACING.default) }
         } else {
             FarField::Direct { tolerance: self.tolerance.unwrap_or(DEFAULT_TOLERANCE) }
         };

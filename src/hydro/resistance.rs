@@ -24,6 +24,7 @@ use crate::hydro::ewald::Ewald;
 use crate::hydro::lubrication::{far_field_two_body, in_plane_block, Lubrication};
 use crate::hydro::table::PairTable;
 use crate::neighbors;
+use crate::parameters as par;
 use crate::scene::{FarField, Fidelity, Gas, Hydrodynamics, MAX_SPHERES};
 
 /// Absolute tolerance of the Ewald sums the pair table is built from (its interpolation error,
@@ -33,14 +34,6 @@ pub const TABLE_EWALD_TOLERANCE: f64 = 1e-10;
 pub const MAX_TABLE_NODES: f64 = 250_000.0;
 /// Centre distances below this make M∞ singular (coincident spheres).
 pub const MIN_SEPARATION: f64 = 1e-9;
-/// Accepted ranges of the configuration.
-pub const CUTOFF_RANGE: [f64; 2] = [2.0, 20.0];
-pub const XI_MIN_RANGE: [f64; 2] = [1e-12, 0.5];
-pub const SPACING_RANGE: [f64; 2] = [0.01, 2.0];
-pub const TOLERANCE_RANGE: [f64; 2] = [1e-15, 1e-2];
-/// Accepted cell sides for the hydrodynamic tiers (the Ewald setup cost grows without bound
-/// outside).
-pub const SIDE_RANGE: [f64; 2] = [1.0, 1e3];
 
 /// Everything that selects the model and its accuracy (MODEL.md; defaults as the thesis).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -101,24 +94,17 @@ pub struct Hydro {
     own_image: [[f64; 2]; 2],
 }
 
-pub(crate) fn check_in(field: &str, v: f64, [lo, hi]: [f64; 2]) -> Result<()> {
-    if v.is_finite() && v >= lo && v <= hi {
-        Ok(())
-    } else {
-        Err(Error::invalid(field, format!("must be a number in [{lo}, {hi}], got {v}")))
-    }
-}
-
 impl Hydro {
     /// Precomputes what `config` needs for `cell`: nothing (free-draining), the Ewald sum or
     /// pair table (far-field), plus the lubrication tables (full).
     pub fn new(cell: Cell, config: HydroConfig) -> Result<Hydro> {
         let cell = Cell::new(cell.l)?;
-        for (i, &l) in cell.l.iter().enumerate() {
-            check_in(&format!("cell[{i}]"), l, SIDE_RANGE)?;
+        // Accepted ranges: the scene parameters' (crate::parameters), named as here.
+        for (l, p) in cell.l.iter().zip(&par::CELL) {
+            p.check(*l)?;
         }
-        check_in("cutoff", config.cutoff, CUTOFF_RANGE)?;
-        check_in("xi_min", config.xi_min, XI_MIN_RANGE)?;
+        par::LUBRICATION_CUTOFF.check_as("cutoff", config.cutoff)?;
+        par::XI_MIN.check_as("xi_min", config.xi_min)?;
         let mut hydro = Hydro { cell, config, ewald: None, table: None, lub: None, own_image: [[0.0; 2]; 2] };
         if config.tier == Hydrodynamics::FreeDraining {
             return Ok(hydro);
@@ -126,7 +112,7 @@ impl Hydro {
         let bad_cell = |e: String| Error::invalid("cell", e);
         match config.far_field {
             FarField::Table { spacing } => {
-                check_in("spacing", spacing, SPACING_RANGE)?;
+                par::SPACING.check_as("spacing", spacing)?;
                 let nodes = (0.5 * cell.l[0] / spacing + 4.0) * (0.5 * cell.l[2] / spacing + 4.0);
                 if nodes > MAX_TABLE_NODES {
                     return Err(Error::invalid(
@@ -138,7 +124,7 @@ impl Hydro {
                 hydro.table = Some(PairTable::new(&ewald, spacing));
             }
             FarField::Direct { tolerance } => {
-                check_in("tolerance", tolerance, TOLERANCE_RANGE)?;
+                par::TOLERANCE.check_as("tolerance", tolerance)?;
                 hydro.ewald = Some(Ewald::new_fast(cell.l, tolerance).map_err(bad_cell)?);
             }
         }
@@ -457,12 +443,12 @@ impl Hydro {
     }
 }
 
-/// Gas parameters finite (|u| ≤ 1e6, width ≥ 0).
+/// Gas parameters in range (`parameters::GAS_U`, `parameters::GAS_WIDTH`).
 pub(crate) fn check_gas(gas: &Gas) -> Result<()> {
     match *gas {
         Gas::None => Ok(()),
-        Gas::Uniform { u } => check_in("gas.u", u, [-1e6, 1e6]),
-        Gas::Spout { u, width } => check_in("gas.u", u, [-1e6, 1e6]).and(check_in("gas.width", width, [0.0, 1e12])),
+        Gas::Uniform { u } => par::GAS_U.check(u).map(drop),
+        Gas::Spout { u, width } => par::GAS_U.check(u).and(par::GAS_WIDTH.check(width)).map(drop),
     }
 }
 

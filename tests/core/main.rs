@@ -8,6 +8,7 @@ mod dynamics;
 mod ewald;
 mod lubrication;
 mod neighbors;
+mod parameters;
 mod resistance;
 mod rng;
 mod scenes;

@@ -32,6 +32,7 @@ fn scene(cell: [f64; 3], mobile: Mobile, fixed: Vec<[f64; 2]>, gas: Gas, stepper
         cohesion: None,
         fidelity: Fidelity { stepper, ..Fidelity::default() },
         seed: 7,
+        time: 0.0,
     }
 }
 
