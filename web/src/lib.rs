@@ -1,5 +1,6 @@
 //! stokesbed-web: the page (main thread) and the module worker around the core.
-//! Pure Rust (tested natively too): `protocol` (messages), `engine` (the worker's state machine),
+//! Pure Rust (tested natively too): `protocol` (messages), `engine` (the worker's state machine and its
+//! timed jobs), `rate` (steps per second),
 //! `controls` (slider ranges and what a change does), `fidelity` (measured error and cost of a
 //! fidelity, automatic choice), `share` (URL-fragment state), `units` (physical units). Page only (wasm32): `dom`, `ui` (control panel DOM), `render` (the cell),
 //! `chart` (plotters), `export` (downloads).
@@ -7,6 +8,7 @@ pub mod controls;
 pub mod engine;
 pub mod fidelity;
 pub mod protocol;
+pub mod rate;
 pub mod share;
 pub mod units;
 

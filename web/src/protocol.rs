@@ -1,4 +1,4 @@
-//! Worker protocol (DESIGN.md): small JSON headers; positions and velocities travel as
+//! Worker protocol (docs/ARCHITECTURE.md §Data flow per frame): small JSON headers; positions and velocities travel as
 //! transferred Float32Arrays beside the header.
 use serde::{Deserialize, Serialize};
 use stokesbed::scene::{CohesionSpec, FarField, Gas, Hydrodynamics, Stepper};
@@ -74,7 +74,7 @@ pub enum FromWorker {
         scene: Box<Scene>,
     },
     Error {
-        code: String,
+        code: ErrorCode,
         message: String,
     },
     /// The benchmark table, one line per size (the CLI's `stokesbed bench` columns).
@@ -86,6 +86,97 @@ pub enum FromWorker {
         rows: Vec<stokesbed::study::Cost>,
         done: bool,
     },
+}
+
+/// What went wrong, as the page matches it; serialised as the kebab-case strings of protocol 3
+/// (`"bad-message"`, `"restart-needed"`, …). The core's [`stokesbed::Error`] codes map onto it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ErrorCode {
+    /// The message was not JSON of a `ToWorker` (or not a string).
+    BadMessage,
+    /// A value out of range or malformed (the core's `Error::Invalid`, or the steps-per-frame budget).
+    Invalid,
+    /// A state became non-finite or exploded (the core's `Error::BlowUp`); paused at the last good state.
+    BlowUp,
+    /// A resistance matrix is not positive definite (the core's `Error::NotPositiveDefinite`).
+    NotPositiveDefinite,
+    /// The key changes the configuration: the page asks and restarts.
+    RestartNeeded,
+    /// A message that needs a run before `Init`.
+    NotInitialised,
+    /// The page and the worker speak different protocol versions.
+    Version,
+    /// The worker panicked (posted by its panic hook).
+    Panic,
+    /// The worker rebuilt itself after a panic, paused at the last good state.
+    Recovered,
+}
+
+impl ErrorCode {
+    /// Every code, for tests and tables.
+    pub const ALL: [ErrorCode; 9] = [
+        ErrorCode::BadMessage,
+        ErrorCode::Invalid,
+        ErrorCode::BlowUp,
+        ErrorCode::NotPositiveDefinite,
+        ErrorCode::RestartNeeded,
+        ErrorCode::NotInitialised,
+        ErrorCode::Version,
+        ErrorCode::Panic,
+        ErrorCode::Recovered,
+    ];
+
+    /// The wire string (the same as its JSON, without quotes).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ErrorCode::BadMessage => "bad-message",
+            ErrorCode::Invalid => "invalid",
+            ErrorCode::BlowUp => "blow-up",
+            ErrorCode::NotPositiveDefinite => "not-positive-definite",
+            ErrorCode::RestartNeeded => "restart-needed",
+            ErrorCode::NotInitialised => "not-initialised",
+            ErrorCode::Version => "version",
+            ErrorCode::Panic => "panic",
+            ErrorCode::Recovered => "recovered",
+        }
+    }
+
+    /// The code of a wire string, if it is one.
+    pub fn parse(code: &str) -> Option<ErrorCode> {
+        ErrorCode::ALL.into_iter().find(|c| c.as_str() == code)
+    }
+}
+
+impl From<&stokesbed::Error> for ErrorCode {
+    fn from(e: &stokesbed::Error) -> ErrorCode {
+        match e {
+            stokesbed::Error::Invalid { .. } => ErrorCode::Invalid,
+            stokesbed::Error::BlowUp { .. } => ErrorCode::BlowUp,
+            stokesbed::Error::NotPositiveDefinite { .. } => ErrorCode::NotPositiveDefinite,
+        }
+    }
+}
+
+impl std::fmt::Display for ErrorCode {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// Transitional: lets a page written against string codes (`code == "invalid"`) compile; match the
+/// variants instead.
+impl PartialEq<&str> for ErrorCode {
+    fn eq(&self, other: &&str) -> bool {
+        self.as_str() == *other
+    }
+}
+
+impl FromWorker {
+    /// An error message with its code.
+    pub fn error(code: ErrorCode, message: impl Into<String>) -> FromWorker {
+        FromWorker::Error { code, message: message.into() }
+    }
 }
 
 /// The parameters the worker is running with, echoed in every frame so the page shows what was

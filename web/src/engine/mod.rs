@@ -1,7 +1,11 @@
-//! The worker's state machine: owns one `Simulation`, answers `ToWorker` messages with
-//! `Outgoing` frames and errors. Keeps at most one frame in flight.
-use crate::protocol::{FrameHeader, FromWorker, Params, ToWorker, MAX_STEPS_PER_FRAME, PROTOCOL_VERSION};
-use stokesbed::scene::Mobile;
+//! The worker's state machine: owns one `Simulation` and every job the worker does (stepping,
+//! settings, snapshots, and the timed `Bench` and `Cost` jobs of [`jobs`]); answers `ToWorker`
+//! messages with `Outgoing` frames and errors through the caller's sink, timed by the caller's
+//! clock. Keeps at most one frame in flight.
+pub mod jobs;
+
+use crate::protocol::{ErrorCode, FrameHeader, FromWorker, Params, ToWorker, MAX_STEPS_PER_FRAME, PROTOCOL_VERSION};
+use crate::rate::RateMeter;
 use stokesbed::{Sample, Scene, Simulation};
 
 /// A message for the page; frames carry positions and velocities beside the header.
@@ -27,8 +31,7 @@ pub struct Engine {
     samples: Vec<Sample>,
     panic_next: bool,
     /// Steps per second and ms per step of wall time, measured by the caller's clock.
-    pub steps_per_second: f64,
-    pub ms_per_step: f64,
+    rate: RateMeter,
 }
 
 impl Default for Engine {
@@ -45,18 +48,22 @@ impl Default for Engine {
             seq: 0,
             samples: Vec::new(),
             panic_next: false,
-            steps_per_second: 0.0,
-            ms_per_step: 0.0,
+            rate: RateMeter::default(),
         }
     }
 }
 
-fn error(code: &str, message: impl Into<String>) -> Outgoing {
-    Outgoing::Message(FromWorker::Error { code: code.into(), message: message.into() })
+fn error(code: ErrorCode, message: impl Into<String>) -> Outgoing {
+    Outgoing::Message(FromWorker::error(code, message))
+}
+
+/// A core error with what happened to the run.
+fn core_error(e: &stokesbed::Error, then: &str) -> Outgoing {
+    error(ErrorCode::from(e), format!("{e}{then}"))
 }
 
 fn step_error(e: &stokesbed::Error) -> Outgoing {
-    error(e.code(), format!("{e}; paused at the last good state"))
+    core_error(e, "; paused at the last good state")
 }
 
 /// Indices of the cohesive mobile spheres, as the core chose them (`Simulation::cohesive`).
@@ -73,17 +80,54 @@ impl Engine {
         self.running
     }
 
+    /// Steps per second and ms per step as the frames report them.
+    pub fn rate(&self) -> &RateMeter {
+        &self.rate
+    }
+
     /// Rebuilds an engine from a last good simulation after a crash, paused.
     pub fn recovered(sim: Simulation) -> Engine {
         Engine { initial: Some(sim.scene().clone()), sim: Some(sim), frame_due: true, fresh: true, ..Engine::default() }
     }
 
-    /// Handles one raw message from the page.
-    pub fn handle_text(&mut self, text: &str) -> Vec<Outgoing> {
+    /// Handles one raw message from the page; a malformed one is answered by `bad-message`.
+    pub fn handle_text(&mut self, text: &str, now: &dyn Fn() -> f64, post: &mut dyn FnMut(Outgoing)) {
         match ToWorker::parse(text) {
-            Ok(msg) => self.handle(msg),
-            Err(e) => vec![error("bad-message", e)],
+            Ok(msg) => self.handle(msg, now, post),
+            Err(e) => post(error(ErrorCode::BadMessage, e)),
         }
+    }
+
+    /// Handles one message; `post` gets what to send, in order (a `Cost` job posts each finished
+    /// setting as it goes). `now` is the caller's clock in ms: it times the jobs and the rate meter.
+    pub fn handle(&mut self, msg: ToWorker, now: &dyn Fn() -> f64, post: &mut dyn FnMut(Outgoing)) {
+        let started = now();
+        let steps_before = self.steps();
+        match msg {
+            ToWorker::Bench { repeats } => {
+                self.running = false;
+                post(jobs::bench(repeats, now));
+            }
+            ToWorker::Cost { steps } => {
+                self.running = false;
+                jobs::cost(steps, now, post);
+            }
+            msg => self.reply(msg).into_iter().for_each(&mut *post),
+        }
+        let end = now();
+        let steps = self.steps().saturating_sub(steps_before);
+        self.rate.record(end, steps, end - started, self.running);
+    }
+
+    /// [`Engine::handle`] collecting what it posts.
+    pub fn collect(&mut self, msg: ToWorker, now: &dyn Fn() -> f64) -> Vec<Outgoing> {
+        let mut out = Vec::new();
+        self.handle(msg, now, &mut |o| out.push(o));
+        out
+    }
+
+    fn steps(&self) -> u64 {
+        self.sim.as_ref().map_or(0, Simulation::steps)
     }
 
     fn start(&mut self, scene: Scene) -> Result<(), stokesbed::Error> {
@@ -96,14 +140,14 @@ impl Engine {
         Ok(())
     }
 
-    /// Handles one message; returns what to post, in order.
-    pub fn handle(&mut self, msg: ToWorker) -> Vec<Outgoing> {
+    /// Every message but the timed jobs: returns what to post, in order.
+    fn reply(&mut self, msg: ToWorker) -> Vec<Outgoing> {
         let mut out = Vec::new();
         match msg {
             ToWorker::Init { version, preset, scene, seed } => {
                 if version != PROTOCOL_VERSION {
                     out.push(error(
-                        "version",
+                        ErrorCode::Version,
                         format!("page speaks protocol {version}, worker {PROTOCOL_VERSION}; reload the page"),
                     ));
                     return out;
@@ -121,7 +165,7 @@ impl Engine {
                 });
                 match result {
                     Ok(()) => self.running = false,
-                    Err(e) => out.push(error(e.code(), format!("{e}; the previous run is kept"))),
+                    Err(e) => out.push(core_error(&e, "; the previous run is kept")),
                 }
             }
             ToWorker::Run | ToWorker::Pause => {
@@ -141,16 +185,16 @@ impl Engine {
                         s.seed = seed;
                     }
                     if let Err(e) = self.start(s) {
-                        out.push(error(e.code(), e.to_string()));
+                        out.push(core_error(&e, ""));
                     }
                 }
-                None => out.push(error("not-initialised", "reset before init")),
+                None => out.push(error(ErrorCode::NotInitialised, "reset before init")),
             },
             ToWorker::Set { key, value } => {
                 if let Some(sim) = self.sim.as_mut() {
                     if Simulation::needs_restart(&key) {
                         out.push(error(
-                            "restart-needed",
+                            ErrorCode::RestartNeeded,
                             format!("{key} changes the configuration: reset to apply it"),
                         ));
                     } else {
@@ -163,7 +207,7 @@ impl Engine {
                                 }
                                 self.cohesion_changed |= key.starts_with("cohesion");
                             }
-                            Err(e) => out.push(error(e.code(), format!("{e}; kept the last good value"))),
+                            Err(e) => out.push(core_error(&e, "; kept the last good value")),
                         }
                     }
                 }
@@ -171,7 +215,10 @@ impl Engine {
             }
             ToWorker::SetBudget { steps_per_frame } => {
                 if steps_per_frame == 0 || steps_per_frame > MAX_STEPS_PER_FRAME {
-                    out.push(error("invalid", format!("steps per frame must be in 1..={MAX_STEPS_PER_FRAME}")));
+                    out.push(error(
+                        ErrorCode::Invalid,
+                        format!("steps per frame must be in 1..={MAX_STEPS_PER_FRAME}"),
+                    ));
                 } else {
                     self.steps_per_frame = steps_per_frame;
                 }
@@ -180,15 +227,18 @@ impl Engine {
             ToWorker::FrameAck => self.in_flight = false,
             ToWorker::Snapshot => {
                 if let Some(sim) = &self.sim {
-                    out.push(Outgoing::Message(FromWorker::Snapshot { t: sim.time(), scene: Box::new(snapshot(sim)) }));
+                    out.push(Outgoing::Message(FromWorker::Snapshot {
+                        t: sim.time(),
+                        scene: Box::new(sim.state_scene()),
+                    }));
                 }
             }
             ToWorker::InjectPanic => self.panic_next = true,
-            // Timed by the worker, which owns a clock.
-            ToWorker::Bench { .. } | ToWorker::Cost { .. } => self.running = false,
+            // The timed jobs need the clock and the sink: `Engine::handle` runs them.
+            ToWorker::Bench { .. } | ToWorker::Cost { .. } => return out,
         }
         if self.sim.is_none() && !matches!(out.last(), Some(Outgoing::Message(FromWorker::Error { .. }))) {
-            out.push(error("not-initialised", "send Init first"));
+            out.push(error(ErrorCode::NotInitialised, "send Init first"));
             return out;
         }
         out.extend(self.pump());
@@ -253,8 +303,8 @@ impl Engine {
             n_mobile: sim.positions().len(),
             n_fixed: sim.fixed().len(),
             running: self.running,
-            steps_per_second: self.steps_per_second,
-            ms_per_step: self.ms_per_step,
+            steps_per_second: self.rate.steps_per_second(),
+            ms_per_step: self.rate.ms_per_step(),
             fresh: std::mem::take(&mut self.fresh),
             cohesive,
             params: Params::of(sim.scene(), self.steps_per_frame),
@@ -263,12 +313,4 @@ impl Engine {
         self.cohesion_changed = false;
         Some(Outgoing::Frame(Box::new(header), positions, velocities))
     }
-}
-
-/// The simulation's scene with the mobile spheres where they are now (a resumable scene).
-pub fn snapshot(sim: &Simulation) -> Scene {
-    let mut scene = sim.scene().clone();
-    scene.mobile =
-        Mobile::Positions { positions: sim.positions().to_vec(), velocities: Some(sim.velocities().to_vec()) };
-    scene
 }
