@@ -1,13 +1,12 @@
-//! Neighbour search by cell lists in the periodic cell (MODEL.md "Near field").
+//! Neighbour search by cell lists in the periodic cell (docs/MODEL.md §Near field).
 //!
 //! All centres lie in one plane y = 0, so the images of sphere j seen from sphere i are
 //! r_j − r_i + (n1 L1, n2 L2, n3 L3). The lubrication cutoff (4) exceeds L2/2 in the thesis cell
 //! (L2 = 2), so the y-images are looped explicitly (every |n2| L2 < cutoff, i.e. n2 ∈ {−1, 0, 1}
 //! there) and each image keeps its own 3-D separation. In x and z the images within the cutoff are
 //! found from the minimum image; cells with L1 or L3 < 2·cutoff simply yield several images.
-use crate::cell::Cell;
+use crate::cell::{min_image, Cell};
 use crate::error::{Error, Result};
-use crate::hydro::ewald::min_image;
 
 /// One sphere pair (one periodic image): `i < j`, `d` = 3-D separation of the image of j from i.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -13,6 +13,7 @@
 //! Tracking: bubbles of consecutive records are paired greedily by nearest centroid (minimum
 //! image, ≤ `match_radius`); rise velocity = Δz/Δt per record and, over a track, since its birth.
 use super::{csv, running::Welford};
+use crate::cell::min_image;
 use serde::{Deserialize, Serialize};
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -231,10 +232,6 @@ impl BubbleTracker {
         found
     }
 
-    fn min_image(d: f64, l: f64) -> f64 {
-        d - l * (d / l).round()
-    }
-
     /// Detects and tracks the voids of one record; returns the current bubbles.
     pub fn record(&mut self, t: f64, pos: &[[f64; 2]]) -> &[Bubble] {
         let found = self.detect(pos);
@@ -245,7 +242,7 @@ impl BubbleTracker {
         if dt.is_some() {
             for (i, f) in found.iter().enumerate() {
                 for (j, b) in self.bubbles.iter().enumerate() {
-                    let d = Self::min_image(f.1 - b.x, l1).hypot(Self::min_image(f.2 - b.z, l3));
+                    let d = min_image(f.1 - b.x, l1).hypot(min_image(f.2 - b.z, l3));
                     if d <= self.config.match_radius {
                         pairs.push((d, i, j));
                     }
@@ -284,7 +281,7 @@ impl BubbleTracker {
             let track = match (from[i], dt) {
                 (Some(j), Some(dt)) => {
                     let (prev, tr) = (self.bubbles[j], self.tracks[j]);
-                    let dz = Self::min_image(z - prev.z, l3);
+                    let dz = min_image(z - prev.z, l3);
                     let zu = tr.z + dz;
                     b.id = prev.id;
                     b.age = prev.age + 1;

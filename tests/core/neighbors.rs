@@ -1,11 +1,11 @@
 //! Cell-list neighbour search against brute force over all pairs and periodic images,
-//! y-images included (MODEL.md "Near field": minimum image is wrong in y when L2 = 2).
+//! y-images included (docs/MODEL.md §Near field: minimum image is wrong in y when L2 = 2).
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use crate::rng::Rng;
 
-use stokesbed::cell::Cell;
+use stokesbed::cell::{min_image, Cell};
 use stokesbed::neighbors::{closest_pair, pairs_within, Pair};
 use stokesbed::Error;
 
@@ -107,4 +107,36 @@ fn closest_pair_uses_the_minimum_image() {
     assert_eq!((i, j), (0, 2));
     assert!((d - 2.5).abs() < 1e-12, "{d}");
     assert!(closest_pair(&cell, &[[1.0, 1.0]]).is_none());
+}
+
+/// The crate's one minimum-image rule, `cell::min_image`, is `d − l·round(d/l)` (the rule the
+/// separations, bubbles and the Ewald 3-D block used) bit for bit, except at the exact
+/// half-period ties, where it keeps an in-range value; its result lies in [−l/2, l/2].
+#[test]
+fn min_image_is_the_rounded_rule() {
+    let rounded = |d: f64, l: f64| d - l * (d / l).round();
+    let mut rng = Rng(41);
+    for _ in 0..100_000 {
+        let l = 1.0 + 999.0 * rng.next();
+        let d = (rng.next() - 0.5) * 10.0 * l;
+        let m = min_image(d, l);
+        assert!(m.abs() <= 0.5 * l, "d {d} l {l}: {m}");
+        assert_eq!(m.to_bits(), rounded(d, l).to_bits(), "d {d} l {l}");
+    }
+    // A few ulps either side of the branch points ±l/2, ±3l/2 agree too.
+    for l in [17.5f64, 2.0, 50.0, 3.0, 0.1, 7.3] {
+        let h = 0.5 * l;
+        for base in [h, -h, 3.0 * h, -3.0 * h] {
+            for k in [-3i64, -2, -1, 1, 2, 3] {
+                let d = f64::from_bits((base.to_bits() as i64 + k) as u64);
+                assert_eq!(min_image(d, l).to_bits(), rounded(d, l).to_bits(), "d {d} l {l}");
+            }
+        }
+        // At the tie both are minimum images; the rule leaves an in-range value alone.
+        assert_eq!((min_image(h, l), min_image(-h, l)), (h, -h));
+        assert_eq!(rounded(h, l), -h);
+    }
+    let cell = Cell::new([17.5, 2.0, 50.0]).unwrap();
+    assert_eq!(cell.separation([1.0, 2.0], [17.0, 49.0]), [rounded(16.0, 17.5), rounded(47.0, 50.0)]);
+    assert_eq!(cell.min_image_3d([9.0, -1.5, -30.0]), [rounded(9.0, 17.5), rounded(-1.5, 2.0), rounded(-30.0, 50.0)]);
 }
