@@ -29,37 +29,14 @@ pub enum Mobile {
     },
 }
 
-/// Hydrodynamics tier (MODEL.md "Near field"): R = I, R = M∞⁻¹, or M∞⁻¹ + R2B − R2B∞.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Hydrodynamics {
-    FreeDraining,
-    FarField,
-    #[default]
-    Full,
-}
-
-/// How the far-field mobility M∞ is evaluated.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "method", rename_all = "snake_case", deny_unknown_fields)]
-pub enum FarField {
-    /// Periodic pair tensor tabulated once per cell at this grid spacing (radii).
-    Table { spacing: f64 },
-    /// Ewald sum at this absolute tolerance per entry.
-    Direct { tolerance: f64 },
-}
-
-impl Default for FarField {
-    fn default() -> Self {
-        FarField::Table { spacing: par::SPACING.default }
-    }
-}
+/// The hydrodynamics' own configuration types, part of the scene schema (src/hydro/config.rs).
+pub use crate::hydro::config::{FarField, Gas, Hydrodynamics};
 
 impl Hydrodynamics {
     pub const ALL: [Hydrodynamics; 3] = [Hydrodynamics::FreeDraining, Hydrodynamics::FarField, Hydrodynamics::Full];
 
     /// The scene JSON's spelling (`free-draining`, `far-field`, `full`).
-    pub fn name(self) -> &'static str {
+    pub const fn name(self) -> &'static str {
         match self {
             Hydrodynamics::FreeDraining => "free-draining",
             Hydrodynamics::FarField => "far-field",
@@ -125,7 +102,7 @@ impl Stepper {
         [Stepper::ThesisExponential, Stepper::BackwardEuler, Stepper::Exponential, Stepper::Rk4];
 
     /// The scene JSON's spelling (`thesis-exponential`, `backward-euler`, `exponential`, `rk4`).
-    pub fn name(self) -> &'static str {
+    pub const fn name(self) -> &'static str {
         match self {
             Stepper::ThesisExponential => "thesis-exponential",
             Stepper::BackwardEuler => "backward-euler",
@@ -233,35 +210,6 @@ pub struct CohesionSpec {
     /// (1, 0.5) law of §3.5 the bed expands instead of agglomerating (docs/REPRODUCTION.md).
     #[serde(default)]
     pub y_images: bool,
-}
-
-/// Gas velocity field u∞ (MODEL.md "Fixed particles"; thesis eq 52).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
-pub enum Gas {
-    #[default]
-    None,
-    /// Uniform upward superficial velocity u*.
-    Uniform { u: f64 },
-    /// u* inside the central band |x − L1/2| < width/2, zero outside.
-    Spout { u: f64, width: f64 },
-}
-
-impl Gas {
-    /// Vertical gas velocity at horizontal position x.
-    pub fn velocity(&self, x: f64, cell: &Cell) -> f64 {
-        match *self {
-            Gas::None => 0.0,
-            Gas::Uniform { u } => u,
-            Gas::Spout { u, width } => {
-                if (x - 0.5 * cell.width()).abs() < 0.5 * width {
-                    u
-                } else {
-                    0.0
-                }
-            }
-        }
-    }
 }
 
 /// Mobile sphere positions and velocities.
@@ -468,7 +416,8 @@ impl Scene {
             let obj = node
                 .as_object_mut()
                 .ok_or_else(|| Error::invalid(key, format!("{} is not an object", parts[..depth].join("."))))?;
-            if !obj.contains_key(name) && !(last && index.is_none()) {
+            let new_field = last && index.is_none();
+            if !new_field && !obj.contains_key(name) {
                 return Err(Error::invalid(key, format!("no field {name:?}")));
             }
             if let Some(i) = index {

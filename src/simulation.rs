@@ -9,7 +9,7 @@ use crate::hydro::resistance::{Hydro, HydroConfig};
 use crate::integrate;
 use crate::neighbors;
 use crate::parameters;
-use crate::scene::{Cohesive, Gas, Hydrodynamics, Mobile, Scene, Stepper};
+use crate::scene::{Cohesive, Fidelity, Gas, Hydrodynamics, Mobile, Scene, Stepper};
 use crate::stats::Sample;
 use rand::seq::SliceRandom;
 use rand::SeedableRng;
@@ -21,6 +21,20 @@ pub const RESTART_KEYS: &[&str] = &["cell", "mobile", "fixed", "seed", "time", "
 
 /// Speed above which a state counts as blown up (isolated terminal speed is 1).
 const BLOW_UP_SPEED: f64 = 1e4;
+
+/// The one place a scene's fidelity becomes the hydrodynamics' own configuration (the stepper
+/// is the simulation's, not the hydrodynamics').
+impl From<&Fidelity> for HydroConfig {
+    fn from(f: &Fidelity) -> Self {
+        HydroConfig {
+            tier: f.hydrodynamics,
+            far_field: f.far_field,
+            cutoff: f.lubrication_cutoff,
+            xi_min: f.xi_min,
+            self_image_lubrication: f.self_image_lubrication,
+        }
+    }
+}
 
 /// Cohesion law and which mobile spheres carry it.
 #[derive(Clone, Debug)]

@@ -1,4 +1,4 @@
-//! Tabulated periodic in-plane pair tensor (MODEL.md "Far field", cost note).
+//! Tabulated periodic in-plane pair tensor (docs/MODEL.md §Far field, the pair table).
 //!
 //! The Ewald pair block M(d) of [`Ewald::pair_block`] (thesis eq 26c) depends only on the
 //! in-plane separation d = (dx, dz). We split M(d) = N(d) + S(d), where the near part N is the
@@ -8,7 +8,8 @@
 //! in dz, S_xz odd in each) with values and 6th-order finite-difference derivatives, and
 //! interpolated by bicubic Hermite; N is added back exactly at evaluation.
 
-use super::ewald::{assemble, min_image, rpy_block, Cell, Ewald};
+use super::ewald::{assemble, rpy_block, Ewald};
+use crate::cell::{min_image, Cell};
 
 /// Padding nodes beyond the quadrant for the 7-point derivative stencils.
 const PAD: usize = 3;
@@ -57,7 +58,7 @@ impl PairTable {
     /// Build the table from `ewald` with grid spacing ≤ `spacing` (in radii), default near
     /// part (y-images with |n2 L2| < 4). Cost: one Ewald pair sum per grid node.
     pub fn new(ewald: &Ewald, spacing: f64) -> PairTable {
-        let ny = default_ny(ewald.cell()[1]);
+        let ny = default_ny(ewald.cell().l[1]);
         PairTable::with_y_images(ewald, spacing, ny)
     }
 
@@ -65,7 +66,7 @@ impl PairTable {
     /// (ny = 0: nearest image only).
     pub fn with_y_images(ewald: &Ewald, spacing: f64, ny: i64) -> PairTable {
         let cell = ewald.cell();
-        let [l1, l2, l3] = cell;
+        let [l1, l2, l3] = cell.l;
         let spacing = if spacing.is_finite() && spacing > 0.0 { spacing } else { 0.1 };
         let n1 = ((0.5 * l1 / spacing).ceil() as usize).max(1);
         let n3 = ((0.5 * l3 / spacing).ceil() as usize).max(1);
@@ -169,7 +170,7 @@ impl PairTable {
     /// Interpolated in-plane pair block for separation (dx, dz) (any values; reduced to the
     /// minimum image), exact near part added back.
     pub fn pair_block(&self, dx: f64, dz: f64) -> [[f64; 2]; 2] {
-        let [l1, l2, l3] = self.cell;
+        let [l1, l2, l3] = self.cell.l;
         let dx = min_image(dx, l1);
         let dz = min_image(dz, l3);
         let nr = near(dx, dz, l2, self.ny);
@@ -200,7 +201,7 @@ impl PairTable {
     /// Maximum absolute entry error of the table against the direct sum `ewald` over `n`
     /// pseudo-random separations (half uniform over the cell, half with |d| < 4), seeded.
     pub fn max_error_vs(&self, ewald: &Ewald, n: usize, seed: u64) -> f64 {
-        let [l1, _, l3] = self.cell;
+        let [l1, _, l3] = self.cell.l;
         let mut rng = seed;
         let mut next = move || {
             // SplitMix64 → uniform [0, 1)

@@ -1,23 +1,30 @@
-//! Far-field Ewald RPY (thesis eqs 26–31, MODEL.md "Far field") and its pair table.
+//! Far-field Ewald RPY (thesis eqs 26–31, docs/MODEL.md §Far field) and its pair table.
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use crate::rng::Rng;
 
+use stokesbed::cell::Cell;
 use stokesbed::hydro::ewald::*;
 use stokesbed::hydro::table::*;
 
-const THESIS: Cell = [17.5, 2.0, 50.0];
+const THESIS: Cell = Cell { l: [17.5, 2.0, 50.0] };
+
+/// A cell with sides `l`, unchecked (the Ewald sum checks its sides itself).
+const fn cell_of(l: [f64; 3]) -> Cell {
+    Cell { l }
+}
 
 fn random_pos(rng: &mut Rng, cell: Cell, n: usize, min_dist: f64) -> Vec<[f64; 2]> {
     let mut pos: Vec<[f64; 2]> = Vec::new();
     while pos.len() < n {
-        let p = [rng.next() * cell[0], rng.next() * cell[2]];
+        let [l1, _, l3] = cell.l;
+        let p = [rng.next() * l1, rng.next() * l3];
         let ok = pos.iter().all(|q| {
-            let mut dx = (p[0] - q[0]).abs() % cell[0];
-            let mut dz = (p[1] - q[1]).abs() % cell[2];
-            dx = dx.min(cell[0] - dx);
-            dz = dz.min(cell[2] - dz);
+            let mut dx = (p[0] - q[0]).abs() % l1;
+            let mut dz = (p[1] - q[1]).abs() % l3;
+            dx = dx.min(l1 - dx);
+            dz = dz.min(l3 - dz);
             dx * dx + dz * dz >= min_dist * min_dist
         });
         if ok {
@@ -77,10 +84,10 @@ fn erfc_matches_reference_values() {
 
 #[test]
 fn rejects_bad_cells() {
-    assert!(Ewald::new([0.0, 2.0, 50.0], 1e-10).is_err());
-    assert!(Ewald::new([17.5, -2.0, 50.0], 1e-10).is_err());
-    assert!(Ewald::new([f64::NAN, 2.0, 50.0], 1e-10).is_err());
-    assert!(Ewald::new([17.5, 2.0, f64::INFINITY], 1e-10).is_err());
+    assert!(Ewald::new(cell_of([0.0, 2.0, 50.0]), 1e-10).is_err());
+    assert!(Ewald::new(cell_of([17.5, -2.0, 50.0]), 1e-10).is_err());
+    assert!(Ewald::new(cell_of([f64::NAN, 2.0, 50.0]), 1e-10).is_err());
+    assert!(Ewald::new(cell_of([17.5, 2.0, f64::INFINITY]), 1e-10).is_err());
     assert!(Ewald::new(THESIS, 0.0).is_err());
     assert!(Ewald::with_xi(THESIS, 1e-10, -1.0).is_err());
 }
@@ -105,7 +112,7 @@ fn rpy_block_overlap_form_is_continuous_at_contact() {
 #[test]
 fn xi_independence() {
     let mut rng = Rng(11);
-    for cell in [THESIS, [9.0, 9.0, 9.0]] {
+    for cell in [THESIS, cell_of([9.0; 3])] {
         let xi0 = Ewald::new(cell, 1e-13).unwrap().xi();
         let ew: Vec<Ewald> = [0.5, 1.0, 2.0].iter().map(|f| Ewald::with_xi(cell, 1e-13, f * xi0).unwrap()).collect();
         for config in 0..2 {
@@ -128,7 +135,7 @@ fn xi_independence() {
 fn hasimoto_simple_cubic() {
     // checks.json "simple_cubic_single_sphere_ewald_rpy": 1 − 2.8372974794806/L + (4π/3)/L³.
     for (l, want) in [(5.0, 0.4660508257421675), (10.0, 0.7204590422567242), (20.0, 0.8586587248015672)] {
-        let s = Ewald::new([l, l, l], 1e-13).unwrap().self_block();
+        let s = Ewald::new(cell_of([l, l, l]), 1e-13).unwrap().self_block();
         assert!((s[0][0] - want).abs() < 1e-10, "L={l}: {}", s[0][0]);
         assert!((s[1][1] - want).abs() < 1e-10, "L={l}: {}", s[1][1]);
         assert!(s[0][1].abs() < 1e-14 && s[1][0].abs() < 1e-14);
@@ -141,7 +148,7 @@ fn free_space_limit() {
     // correction (self − I) the rest is O(|d|²/L³).
     let mut prev = f64::INFINITY;
     for l in [40.0, 80.0, 160.0] {
-        let e = Ewald::new([l, l, l], 1e-13).unwrap();
+        let e = Ewald::new(cell_of([l, l, l]), 1e-13).unwrap();
         let (dx, dz) = (3.0, 1.5);
         let (p, s, r) = (e.pair_block(dx, dz), e.self_block(), rpy_block(dx, 0.0, dz));
         let (mut d1, mut d2) = (0.0f64, 0.0f64);
@@ -187,7 +194,8 @@ fn coincident_pair_equals_self_block() {
             assert!((p[i][j] - s[i][j]).abs() < 1e-13);
         }
     }
-    // A lone sphere in the thesis cell is a column of touching beads: faster than 1 (MODEL.md).
+    // A lone sphere in the thesis cell is a column of touching beads: faster than 1
+    // (docs/MODEL.md §Units and geometry).
     assert!(s[1][1] > 1.0 && s[0][0] > 1.0);
     // Continuity through contact r = 2 for the periodic pair as well.
     let (a, b) = (e.pair_block(2.0 + 1e-9, 0.0), e.pair_block(2.0 - 1e-9, 0.0));
@@ -197,7 +205,7 @@ fn coincident_pair_equals_self_block() {
 #[test]
 fn symmetric_and_positive_definite() {
     let mut rng = Rng(23);
-    for cell in [THESIS, [10.0, 10.0, 10.0]] {
+    for cell in [THESIS, cell_of([10.0; 3])] {
         let e = Ewald::new(cell, 1e-10).unwrap();
         for min_dist in [2.0, 0.0] {
             let mut pos = random_pos(&mut rng, cell, 8, min_dist);

@@ -1,5 +1,5 @@
 //! The resistance problem R = M∞⁻¹ + Σ(R2B − R2B∞) and the mixed mobile/fixed terminal
-//! velocities (thesis eqs 26–52, MODEL.md "Near field", "Fixed particles").
+//! velocities (thesis eqs 26–52, docs/MODEL.md §Near field, §Fixed particles).
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
@@ -10,7 +10,8 @@ use stokesbed::hydro::case::Case;
 use stokesbed::hydro::dense;
 use stokesbed::hydro::lubrication::Lubrication;
 use stokesbed::hydro::resistance::{Hydro, HydroConfig};
-use stokesbed::scene::{FarField, Gas, Hydrodynamics};
+use stokesbed::hydro::{FarField, Gas, Hydrodynamics};
+use stokesbed::scene::{self, Fidelity};
 use stokesbed::Error;
 
 const THESIS: [f64; 3] = [17.5, 2.0, 50.0];
@@ -342,4 +343,25 @@ fn solve_case_outputs_matrices_mobile_first() {
     assert!(r[0][2] < -0.5 && r[0][0] > 1.0, "{:?}", r[0]);
     let text = serde_json::to_string(&Case::from_json(json).unwrap().solve(false, false).unwrap()).unwrap();
     assert!(text.starts_with(r#"{"velocities":[["#) && !text.contains("mobility"));
+}
+
+/// The hydrodynamics has its own configuration; a scene's fidelity converts into it, its
+/// defaults are the scene's, and the scene schema re-exports the same types.
+#[test]
+fn hydro_config_is_the_scenes_fidelity() {
+    assert_eq!(HydroConfig::default(), HydroConfig::from(&Fidelity::default()));
+    let f = Fidelity {
+        hydrodynamics: Hydrodynamics::FarField,
+        far_field: FarField::Direct { tolerance: 1e-9 },
+        lubrication_cutoff: 6.0,
+        xi_min: 1e-3,
+        self_image_lubrication: true,
+        ..Fidelity::default()
+    };
+    let c = HydroConfig::from(&f);
+    assert_eq!((c.tier, c.far_field, c.cutoff, c.xi_min), (f.hydrodynamics, f.far_field, 6.0, 1e-3));
+    assert!(c.self_image_lubrication);
+    let g: scene::Gas = Gas::Spout { u: 1.0, width: 3.5 };
+    assert_eq!(g, scene::Gas::Spout { u: 1.0, width: 3.5 });
+    assert_eq!(scene::FarField::default(), FarField::default());
 }

@@ -1,0 +1,88 @@
+//! What the hydrodynamics is asked to compute: the tier, how the far field is evaluated, the
+//! lubrication knobs ([`HydroConfig`]) and the ambient gas flow u∞ ([`Gas`]). The hydrodynamics
+//! reads only these; the scene schema re-exports the enums (`scene::FarField`, …, the same
+//! serde forms) and `Simulation` converts a scene's `Fidelity` into a [`HydroConfig`].
+use crate::cell::Cell;
+use crate::parameters as par;
+use serde::{Deserialize, Serialize};
+
+/// Hydrodynamics tier (docs/MODEL.md §Near field): R = I, R = M∞⁻¹, or M∞⁻¹ + R2B − R2B∞.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Hydrodynamics {
+    FreeDraining,
+    FarField,
+    #[default]
+    Full,
+}
+
+/// How the far-field mobility M∞ is evaluated.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "method", rename_all = "snake_case", deny_unknown_fields)]
+pub enum FarField {
+    /// Periodic pair tensor tabulated once per cell at this grid spacing (radii).
+    Table { spacing: f64 },
+    /// Ewald sum at this absolute tolerance per entry.
+    Direct { tolerance: f64 },
+}
+
+impl Default for FarField {
+    fn default() -> Self {
+        FarField::Table { spacing: par::SPACING.default }
+    }
+}
+
+/// Gas velocity field u∞ (docs/MODEL.md §Fixed particles; thesis eq 52).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Gas {
+    #[default]
+    None,
+    /// Uniform upward superficial velocity u*.
+    Uniform { u: f64 },
+    /// u* inside the central band |x − L1/2| < width/2, zero outside.
+    Spout { u: f64, width: f64 },
+}
+
+impl Gas {
+    /// Vertical gas velocity at horizontal position x.
+    pub fn velocity(&self, x: f64, cell: &Cell) -> f64 {
+        match *self {
+            Gas::None => 0.0,
+            Gas::Uniform { u } => u,
+            Gas::Spout { u, width } => {
+                if (x - 0.5 * cell.width()).abs() < 0.5 * width {
+                    u
+                } else {
+                    0.0
+                }
+            }
+        }
+    }
+}
+
+/// Everything that selects the model and its accuracy (docs/MODEL.md §Modelling choices; defaults
+/// as the thesis, the same as a scene's default `Fidelity`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HydroConfig {
+    pub tier: Hydrodynamics,
+    pub far_field: FarField,
+    /// Lubrication pairs: centre distance s < cutoff (default 4).
+    pub cutoff: f64,
+    /// Gap clamp: s is replaced by max(s, 2 + ξ_min) in the lubrication functions (default 1e-4).
+    pub xi_min: f64,
+    /// Lubrication of each sphere with its own periodic images (default off).
+    pub self_image_lubrication: bool,
+}
+
+impl Default for HydroConfig {
+    fn default() -> Self {
+        HydroConfig {
+            tier: Hydrodynamics::default(),
+            far_field: FarField::default(),
+            cutoff: par::LUBRICATION_CUTOFF.default,
+            xi_min: par::XI_MIN.default,
+            self_image_lubrication: false,
+        }
+    }
+}
