@@ -172,7 +172,13 @@ fn params(json: bool) -> Result<(), String> {
         );
     }
     outln!("\nlive: applies mid-run (the page's sliders); restart: a new initial configuration.");
-    outln!("Other keys: fidelity.hydrodynamics, fidelity.stepper, fidelity.far_field, gas, cohesion, mobile.");
+    let names = |n: Vec<&str>| n.join(" | ");
+    use stokesbed::scene::{FarField, Hydrodynamics, Stepper};
+    outln!("\nOther keys (JSON values): gas, cohesion, mobile, fixed, fidelity.self_image_lubrication,");
+    outln!("  fidelity.hydrodynamics = {}", names(Hydrodynamics::ALL.iter().map(|h| h.name()).collect()));
+    outln!("  fidelity.stepper = {}", names(Stepper::ALL.iter().map(|s| s.name()).collect()));
+    let far = FarField::METHODS.iter().map(|m| format!("{{\"method\": \"{m}\", …}}")).collect::<Vec<_>>();
+    outln!("  fidelity.far_field = {}", names(far.iter().map(String::as_str).collect()));
     Ok(())
 }
 

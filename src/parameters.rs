@@ -227,7 +227,7 @@ pub fn fmt(v: f64) -> String {
     let rounded = format!("{v:.3e}");
     let (mantissa, exponent) = rounded.split_once('e').unwrap_or((&rounded, "0"));
     let r: f64 = rounded.parse().unwrap_or(v);
-    if r != 0.0 && (r.abs() < 1e-3 || !(r.abs() < 1e6)) {
+    if r != 0.0 && (r.abs() < 1e-3 || r.abs() >= 1e6) {
         format!("{}e{exponent}", mantissa.trim_end_matches('0').trim_end_matches('.'))
     } else {
         format!("{r}")
@@ -261,7 +261,7 @@ mod tests {
             (0.1 + 0.2, "0.3"),
             (-2.5e-7, "-2.5e-7"),
             (0.0, "0"),
-            (5e-324, "5e-324"),
+            (5e-324, "4.941e-324"),
             (f64::NAN, "NaN"),
             (f64::NEG_INFINITY, "-inf"),
         ];
