@@ -92,8 +92,8 @@ pub enum Stepper {
     BackwardEuler,
     /// Exact step for frozen R via R = QΛQᵀ.
     Exponential,
-    /// Explicit RK4 on the full R (the article); unstable when h λ_max(R)/St > 2.785
-    /// (`integrate::RK4_STABILITY_LIMIT`).
+    /// Explicit RK4 on the full R (the article); unstable when h λ_max(R)/St exceeds
+    /// `integrate::RK4_STABILITY_LIMIT` (`integrate::rk4_max_dt`).
     Rk4,
 }
 
