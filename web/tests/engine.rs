@@ -187,6 +187,7 @@ fn snapshot_resumes_where_the_run_is() {
     let resumed = stokesbed::Simulation::new(&Scene::from_json(&scene.to_json()).unwrap()).unwrap();
     assert_eq!(resumed.positions(), e.simulation().unwrap().positions());
     assert_eq!(resumed.velocities(), e.simulation().unwrap().velocities());
+    assert_eq!(resumed.time(), *t, "a resumed scene continues its clock");
 }
 
 #[test]
@@ -313,6 +314,7 @@ fn bench_job_answers_with_the_table_and_pauses_the_run() {
     assert!(errors(&out).is_empty());
     let lines: Vec<&str> = texts[0].lines().collect();
     assert!(lines[0].contains("total_ms"), "{}", texts[0]);
+    assert_eq!(lines[0], stokesbed::bench::Row::HEADER, "the table of `stokesbed bench`");
     let sizes: Vec<&str> =
         lines[1..].iter().filter(|l| l.contains('+')).filter_map(|l| l.split_whitespace().next()).collect();
     assert_eq!(sizes, ["25+5", "50+5", "100+5", "200+5", "400+5"], "{}", texts[0]);
