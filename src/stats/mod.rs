@@ -6,6 +6,9 @@
 //!
 //! Volume fractions are true 3-D fractions: sphere volume 4π/3 over the slab volume L1·L2·Δh. The
 //! thesis's VF = 4π n_p / (6 Δh W) is the same number with W = L1 and L2 = 2 (6 = 3·L2).
+//!
+//! The velocity spectrum (`Spectrum`, and so `Observer::spectrum`) needs the `analysis` feature
+//! (rustfft); everything else here is always built.
 use serde::{Deserialize, Serialize};
 
 pub mod bubbles;
@@ -27,7 +30,9 @@ pub use porosity::{Porosity, PorosityConfig};
 pub use profile::{ProfileMode, VolumeFractionProfile};
 pub use running::Welford;
 pub use slug::{SlugConfig, SlugTracker};
-pub use spectrum::{Spectrum, SpectrumConfig, Window};
+#[cfg(feature = "analysis")]
+pub use spectrum::Spectrum;
+pub use spectrum::{SpectrumConfig, Window};
 
 /// One time-series sample of the thesis's scalar observables.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]

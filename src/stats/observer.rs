@@ -1,10 +1,13 @@
 //! One accumulator for all observables, shared by the CLI and the page. `record` returns the
 //! time-series row (thesis ch. 3 items 2, 3, 6–11 and the slug, porosity and bubble counts); the
 //! distributions (items 1, 4, 5, G(r), bubbles by height) are read from the getters. Memory is
-//! bounded: nothing grows with the number of records.
+//! bounded: nothing grows with the number of records. The velocity spectrum (item 5) is recorded
+//! only with the `analysis` feature (rustfft); without it `config.spectrum` is read and ignored.
+#[cfg(feature = "analysis")]
+use super::Spectrum;
 use super::{
     BubbleConfig, BubbleTracker, HistogramConfig, PairConfig, PairDistribution, Porosity, PorosityConfig, ProfileMode,
-    Sample, SlugConfig, SlugTracker, Spectrum, SpectrumConfig, VelocityDistributions, VolumeFractionProfile, Welford,
+    Sample, SlugConfig, SlugTracker, SpectrumConfig, VelocityDistributions, VolumeFractionProfile, Welford,
 };
 use serde::{Deserialize, Serialize};
 
@@ -98,6 +101,7 @@ pub struct Observer {
     cell: [f64; 3],
     profile: VolumeFractionProfile,
     velocities: VelocityDistributions,
+    #[cfg(feature = "analysis")]
     spectrum: Spectrum,
     pair: PairDistribution,
     bubbles: BubbleTracker,
@@ -116,6 +120,7 @@ impl Observer {
             cell,
             profile: VolumeFractionProfile::new(cell, config.dh, config.profile_mode),
             velocities: VelocityDistributions::new(config.ux, config.uz, config.speed),
+            #[cfg(feature = "analysis")]
             spectrum: Spectrum::new(config.spectrum),
             pair: PairDistribution::new(cell, config.pair),
             bubbles: BubbleTracker::new(config.bubbles, cell, fixed),
@@ -138,6 +143,7 @@ impl Observer {
         self.com.push(sample.com_height);
         self.profile.record(pos);
         self.velocities.record(vel);
+        #[cfg(feature = "analysis")]
         self.spectrum.record(t, vel);
         self.pair.record(pos);
         let n_bubbles = self.bubbles.record(t, pos).len();
@@ -171,6 +177,7 @@ impl Observer {
         &self.velocities
     }
 
+    #[cfg(feature = "analysis")]
     pub fn spectrum(&self) -> &Spectrum {
         &self.spectrum
     }

@@ -8,11 +8,19 @@
 //! cycles per t_p (ω = 2π f). Parseval: Σ_k E_k Δf = ⟨w² x²⟩/⟨w²⟩, which is the segment mean of
 //! U² exactly for the rectangular window, and on average for any window. The thesis's continuous
 //! |Ũ(ω)|² grows with the record length T; E is its finite limit |Ũ|²/T (one-sided, per Δf).
+//!
+//! The estimator (`Spectrum`, rustfft) is behind the `analysis` feature; the configuration is always
+//! built, so an `ObserverConfig` reads the same JSON with or without it.
+#[cfg(feature = "analysis")]
 use super::csv;
+#[cfg(feature = "analysis")]
 use rustfft::num_complex::Complex;
+#[cfg(feature = "analysis")]
 use rustfft::{Fft, FftPlanner};
 use serde::{Deserialize, Serialize};
+#[cfg(feature = "analysis")]
 use std::f64::consts::PI;
+#[cfg(feature = "analysis")]
 use std::sync::Arc;
 
 /// Taper applied to each segment.
@@ -48,6 +56,7 @@ impl Default for SpectrumConfig {
 /// Streaming Welch estimator over all spheres' u_x and u_z: memory 2 N M, whatever the run length.
 /// A record whose spacing differs from dt (relative 1e-6), or a change in N, restarts the current
 /// segment (accumulated segments are kept).
+#[cfg(feature = "analysis")]
 #[derive(Clone)]
 pub struct Spectrum {
     config: SpectrumConfig,
@@ -67,12 +76,14 @@ pub struct Spectrum {
     scratch: Vec<Complex<f64>>,
 }
 
+#[cfg(feature = "analysis")]
 impl std::fmt::Debug for Spectrum {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Spectrum").field("config", &self.config).field("segments", &self.segments).finish()
     }
 }
 
+#[cfg(feature = "analysis")]
 impl Spectrum {
     pub fn new(config: SpectrumConfig) -> Spectrum {
         let m = config.segment.max(2);

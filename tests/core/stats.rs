@@ -119,6 +119,7 @@ fn quantile_grids_give_their_probability_densities() {
     assert!(gx.to_csv().starts_with("component,u,pdf_mean,pdf_last\nux,"));
 }
 
+#[cfg(feature = "analysis")]
 fn tone(config: SpectrumConfig, amp: f64, f0: f64, records: usize) -> Spectrum {
     let mut s = Spectrum::new(config);
     for i in 0..records {
@@ -129,6 +130,7 @@ fn tone(config: SpectrumConfig, amp: f64, f0: f64, records: usize) -> Spectrum {
     s
 }
 
+#[cfg(feature = "analysis")]
 #[test]
 fn pure_tone_spectrum_peaks_at_its_frequency_with_parseval_total() {
     let (amp, m) = (1.3, 512);
@@ -153,6 +155,7 @@ fn pure_tone_spectrum_peaks_at_its_frequency_with_parseval_total() {
     }
 }
 
+#[cfg(feature = "analysis")]
 #[test]
 fn rectangular_welch_satisfies_parseval_exactly() {
     let mut rng = Rng(3);
@@ -320,15 +323,18 @@ fn observer_memory_is_bounded_over_many_records() {
     let mut obs = Observer::new(ObserverConfig::default(), CELL, &fixed);
     let mut rng = Rng(1);
     let lens = |o: &Observer| {
-        [
+        #[allow(unused_mut)] // the spectrum's lengths join with `analysis`
+        let mut v = vec![
             o.profile().mean().len(),
             o.velocity_distributions().mean[1].counts().len(),
-            o.spectrum().buffer_len(),
-            o.spectrum().ux().len(),
             o.pair_distribution().horizontal().len(),
             o.pair_distribution().vertical().len(),
             o.bubbles().area_fraction().len(),
-        ]
+        ];
+        // The spectrum (rustfft) is recorded only with the `analysis` feature.
+        #[cfg(feature = "analysis")]
+        v.extend([o.spectrum().buffer_len(), o.spectrum().ux().len()]);
+        v
     };
     let mut first = None;
     for i in 0..10_000 {
@@ -340,8 +346,12 @@ fn observer_memory_is_bounded_over_many_records() {
         }
     }
     assert_eq!(first.unwrap(), lens(&obs));
-    assert_eq!(lens(&obs), [50, 120, 2 * 4 * 512, 257, 35, 100, 7 * 20]);
-    assert_eq!(obs.spectrum().segments(), (10_000 - 512) / 256 + 1);
+    assert_eq!(lens(&obs)[..5], [50, 120, 35, 100, 7 * 20]);
+    #[cfg(feature = "analysis")]
+    {
+        assert_eq!(lens(&obs)[5..], [2 * 4 * 512, 257]);
+        assert_eq!(obs.spectrum().segments(), (10_000 - 512) / 256 + 1);
+    }
     assert_eq!(obs.profile().records(), 10_000);
     assert!(obs.profile().to_csv().starts_with("z,vf_mean,vf_last\n0.5,"));
 }
