@@ -16,9 +16,10 @@ const PAD: usize = 3;
 /// 6th-order central first-derivative weights for offsets 1, 2, 3 (antisymmetric).
 const FD: [f64; 3] = [0.75, -0.15, 1.0 / 60.0];
 
-/// Default grid spacing (radii): max abs error ≈ 3e-7 in the 17.5 × 2 × 50 cell (measured
-/// against the direct sum at 1e-12; 0.5 → 5e-6, 0.1 → 8e-9), ~4000 Ewald evaluations.
-pub const DEFAULT_SPACING: f64 = 0.25;
+/// Default grid spacing (radii), the scene's (`parameters::SPACING`): max abs error ≈ 3e-7 in
+/// the 17.5 × 2 × 50 cell (measured against the direct sum at 1e-12; 0.5 → 5e-6, 0.1 → 8e-9),
+/// ~4000 Ewald evaluations.
+pub const DEFAULT_SPACING: f64 = crate::parameters::SPACING.default;
 
 /// Periodic pair tensor table for one cell geometry (see module doc).
 #[derive(Clone, Debug)]
