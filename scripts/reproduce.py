@@ -168,8 +168,8 @@ def write_doc(res, scale):
     add("\n## Notes\n")
     add("- The bubble and void detector (src/stats/bubbles.rs) is not calibrated against the article's "
         "method; equivalent diameters depend on its threshold (area fraction 0.15 on 2.5-radius cells).")
-    add("- The thesis's stepper replaces R by I in the relaxation (a modelling choice, MODEL.md); the "
-        "full-R steppers give other transients.")
+    add("- The thesis's stepper replaces R by I in the relaxation (a modelling choice, "
+        "docs/MODEL.md §Modelling choices); the full-R steppers give other transients.")
     ky, hy = late("mixed-y-images", "kinetic_energy"), late("mixed-y-images", "com_height")
     add(f"- Cohesion acts between spheres in the plane only (`cohesion.y_images`, default false). With the "
         f"y-images too, each pair's force sums a column of images 2 radii apart, and the long-ranged "

@@ -1,5 +1,5 @@
 //! Lennard-Jones-like cohesion between cohesive spheres (thesis §2.3, eqs 9–15, with the
-//! constants as corrected in MODEL.md "Cohesion").
+//! constants as corrected in docs/MODEL.md §Cohesion).
 //!
 //! V = a/S^m − b/S^n with S = r − 2 the surface separation; F = dV/dS (F > 0 attractive). With
 //! r = (m+1)/(n+1) and R = r^((m+1)/(m−n)) (the exponent whose parentheses the OCR lost):
@@ -25,7 +25,7 @@ pub const DEFAULT_CUTOFF_FRACTION: f64 = 1e-3;
 /// neighbour search unaffordable, so [`Cohesion::new`] rejects them.
 pub const MAX_RANGE: f64 = 100.0;
 
-/// Lennard-Jones-like attraction V = a/S^m − b/S^n (thesis eqs 9–15, MODEL.md constants).
+/// Lennard-Jones-like attraction V = a/S^m − b/S^n (thesis eqs 9–15, docs/MODEL.md §Cohesion).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct CohesionParams {
     /// Repulsive exponent (m > n).
@@ -94,12 +94,12 @@ impl Cohesion {
         self.fraction
     }
 
-    /// a = (n+1)/(m(m−n)) F_max S_F0^(m+1) r^((m+1)/(m−n)) (thesis eq 14 as corrected in MODEL.md).
+    /// a = (n+1)/(m(m−n)) F_max S_F0^(m+1) r^((m+1)/(m−n)) (thesis eq 14 as corrected in docs/MODEL.md §Cohesion).
     pub fn a(&self) -> f64 {
         self.c * self.p.f_max * self.p.s_f0.powf(self.p.m + 1.0) / self.p.m
     }
 
-    /// b = (n+1)/(n(m−n)) F_max S_F0^(n+1) r^((m+1)/(m−n)) (thesis eq 15 as corrected in MODEL.md).
+    /// b = (n+1)/(n(m−n)) F_max S_F0^(n+1) r^((m+1)/(m−n)) (thesis eq 15 as corrected in docs/MODEL.md §Cohesion).
     pub fn b(&self) -> f64 {
         self.c * self.p.f_max * self.p.s_f0.powf(self.p.n + 1.0) / self.p.n
     }

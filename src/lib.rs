@@ -1,4 +1,4 @@
-//! stokesbed: Stokesian dynamics of fine-powder suspensions (Mortazavi 1999; MODEL.md).
+//! stokesbed: Stokesian dynamics of fine-powder suspensions (Mortazavi 1999; docs/MODEL.md).
 //! The physics core: plain Rust, no web dependency, driven by the CLI and the wasm worker.
 pub mod bench;
 pub mod cell;

@@ -3,8 +3,8 @@
 //! R2B − R2B∞ added to the far-field resistance (Durlofsky, Brady & Bossis 1987).
 //!
 //! Units: radius a = 1, s = centre distance, gap ξ = s − 2, t = 2/s, resistance in 6πμa.
-//! Equation numbers: thesis appendix eqs 32–50 as corrected by `MODEL.md` ("Near field:
-//! Jeffrey & Onishi"): eq 35 uses 2^(−m)(1+λ)^(−m) f_m, eq 42 f8 starts with 279λ², eq 44 has
+//! Equation numbers: thesis appendix eqs 32–50 as corrected in docs/MODEL.md (§Near field,
+//! §Corrections to the printed thesis): eq 35 uses 2^(−m)(1+λ)^(−m) f_m, eq 42 f8 starts with 279λ², eq 44 has
 //! the 1/375 (so g3 = 0 for Y^A at λ = 1). With a1 = a2 the prefactor −½(1+λ) of eqs 35, 41 is −1.
 //!
 //! Accuracy (measured; see the tests):
@@ -15,7 +15,7 @@
 //!   2e-9. The exact bispherical X of `checks.json` confirm this (X12A at s = 2.0001 is 6.4e-7 off).
 //! * No near-contact switch: the singular terms (1/ξ, ln ξ, ξ ln ξ) are closed forms and the
 //!   residual series converges absolutely at t = 1 (terms O(m⁻³)), so it is used down to ξ = 0
-//!   ([`XI_FLOOR`] only avoids ∞). The near-contact forms of `MODEL.md`
+//!   ([`XI_FLOOR`] only avoids ∞). The near-contact forms of docs/MODEL.md §Near field
 //!   ([`Lubrication::near_contact`]) differ from it by 3.4e-8 (ξ = 1e-6), 3.8e-7 (1e-5),
 //!   1.2e-6 (3e-5) and 4.4e-6 (1e-4) relative (Y11A worst; error O(ξ)), so a switch to them would
 //!   have to sit below ξ ≈ 2.5e-5 to keep 1e-6.
@@ -39,7 +39,7 @@ pub const XA_G: [f64; 3] = [0.25, 9.0 / 40.0, 3.0 / 112.0];
 /// Y^A g2 at λ = 1 (eq 43): 4λ(2+λ+2λ²)/(15(1+λ)³); g3 (corrected eq 44) is 0 at λ = 1.
 pub const YA_G2: f64 = 1.0 / 6.0;
 
-/// Near-contact constants quoted by `MODEL.md`: X11A, −X12A, Y11A, −Y12A minus their singular terms.
+/// Near-contact constants quoted in docs/MODEL.md §Near field: X11A, −X12A, Y11A, −Y12A minus their singular terms.
 pub const MODEL_CONTACT_CONSTANTS: [f64; 4] = [0.9953609, 0.3502195, 0.998324, 0.273663];
 
 /// Two-sphere resistance scalars for equal spheres at centre distance s.
@@ -409,7 +409,7 @@ impl Lubrication {
         Self::assemble(s, self.residuals_series(2.0 / s.max(2.0)).0)
     }
 
-    /// Lubrication correction R2B − R2B∞ (DBB 1987; `MODEL.md`).
+    /// Lubrication correction R2B − R2B∞ (DBB 1987; docs/MODEL.md §Near field).
     pub fn correction(&self, s: f64) -> PairScalars {
         self.exact(s) - far_field_two_body(s)
     }
@@ -438,7 +438,7 @@ impl Lubrication {
         [1.0 - g1 / 4.0 + r[0], g1 / 4.0 + g2 * l4 + 2.0 * g3 + r[1], 1.0 + r[2], YA_G2 * l4 + r[3]]
     }
 
-    /// Near-contact forms (`MODEL.md`, accurate to O(ξ ln ξ)) with [`Self::contact_constants`].
+    /// Near-contact forms (docs/MODEL.md §Near field, accurate to O(ξ ln ξ)) with [`Self::contact_constants`].
     /// Not used by [`Self::exact`]; for checks.
     pub fn near_contact(&self, s: f64) -> PairScalars {
         let xi = (s - 2.0).max(XI_FLOOR);

@@ -1,4 +1,4 @@
-//! Cohesion (thesis §2.3, eqs 9–15; MODEL.md "Cohesion"): constants, force law, range, pair sums.
+//! Cohesion (thesis §2.3, eqs 9–15; docs/MODEL.md §Cohesion): constants, force law, range, pair sums.
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
@@ -7,7 +7,7 @@ use crate::rng::Rng;
 use stokesbed::cohesion::*;
 use stokesbed::Error;
 
-/// `shared/reference/checks.json`, "cohesion_constants" (also MODEL.md "Cohesion"):
+/// `shared/reference/checks.json`, "cohesion_constants" (also docs/MODEL.md §Reference numbers):
 /// (m, n, S_F0, F_max) → (a, b, S_at_Fmax).
 const CHECKS: [([f64; 4], [f64; 3]); 3] = [
     ([4.0, 2.0, 0.05, 5.0], [2.1012279439e-6, 1.6809823551e-3, 0.0645497224]),

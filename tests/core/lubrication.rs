@@ -14,7 +14,7 @@ fn arr(p: PairScalars) -> [f64; 4] {
     [p.x11, p.x12, p.y11, p.y12]
 }
 
-/// f_m(1), m = 0…11, from `shared/physics/MODEL.md` (X^A integers; Y^A numerator / 2^m).
+/// f_m(1), m = 0…11, from docs/MODEL.md §Reference numbers (X^A integers; Y^A numerator / 2^m).
 const XA_F1: [f64; 12] = [1.0, 3.0, 9.0, 19.0, 93.0, 387.0, 1197.0, 5331.0, 19821.0, 76115.0, 320173.0, 1178451.0];
 const YA_F1_NUM: [f64; 12] =
     [1.0, 3.0, 9.0, 59.0, 465.0, 2259.0, 14745.0, 89643.0, 570017.0, 4451395.0, 33678825.0, 266862875.0];
@@ -79,7 +79,7 @@ const CHECKS: [(f64, [f64; 8]); 4] = [
 /// checks.json "contact_sums".
 const CONTACT_X: f64 = 0.645141;
 const CONTACT_Y: f64 = 0.724661;
-/// Own-image diagonal addition for L2 = 2 (`MODEL.md`).
+/// Own-image diagonal addition for L2 = 2 (docs/MODEL.md §Near field).
 const OWN_IMAGE_L2_2: f64 = 0.058018;
 
 #[test]
@@ -140,7 +140,7 @@ fn contact_sums() {
     let e = lub().exact(2.0 + 1e-6);
     assert!((e.x11 + e.x12 - CONTACT_X).abs() < 1e-6, "{}", e.x11 + e.x12);
     assert!((e.y11 + e.y12 - CONTACT_Y).abs() < 1e-6, "{}", e.y11 + e.y12);
-    // Near-contact constants of MODEL.md (0.9953609 − 0.3502195 = 0.6451414, …).
+    // Near-contact constants of docs/MODEL.md §Near field (0.9953609 − 0.3502195 = 0.6451414, …).
     let a = lub().contact_constants();
     for (i, (v, m)) in a.iter().zip(MODEL_CONTACT_CONSTANTS).enumerate() {
         assert!((v - m).abs() < 1e-6, "contact constant {i}: {v} vs {m}");

@@ -1,4 +1,4 @@
-//! Stability at the extremes (issue 6; MODEL.md "Time integration"): every run ends with no NaN,
+//! Stability at the extremes (issue 6; docs/MODEL.md §Time integration): every run ends with no NaN,
 //! bounded speeds and no overlap left after a step, or with a clean RK4 refusal (the reason, state kept).
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
@@ -49,7 +49,7 @@ fn bed(count: usize, u: f64, stepper: Stepper) -> Scene {
 #[derive(Debug, PartialEq)]
 enum Outcome {
     Completed,
-    /// RK4 refused a step (MODEL.md: h λ_max(R)/St > 2.785) and kept the state.
+    /// RK4 refused a step (docs/MODEL.md §Time integration: h λ_max(R)/St > 2.785) and kept the state.
     Refused,
 }
 

@@ -1,4 +1,4 @@
-//! Full-R steppers (MODEL.md "Time integration") against analytic solutions and each other.
+//! Full-R steppers (docs/MODEL.md §Time integration) against analytic solutions and each other.
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 

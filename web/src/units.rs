@@ -1,4 +1,4 @@
-//! Physical units (thesis §2.8, MODEL.md "Dimensional numbers"): from a particle and a gas to the
+//! Physical units (thesis §2.8, docs/MODEL.md §Dimensional numbers): from a particle and a gas to the
 //! terminal velocity and the dimensionless numbers. u_t uses ρ_p, as the thesis does (with ρ_f of
 //! air the buoyancy correction ρ_p − ρ_f changes u_t by under 0.1 %).
 
@@ -23,7 +23,7 @@ pub struct Physical {
 }
 
 impl Default for Physical {
-    /// 10 µm FCC-like powder (ρ_p 1670) in air at room temperature (MODEL.md's constants).
+    /// 10 µm FCC-like powder (ρ_p 1670) in air at room temperature (docs/MODEL.md §Dimensional numbers).
     fn default() -> Self {
         Physical { radius: 10e-6, rho_p: 1670.0, rho_f: 1.2, mu: 1.825e-5, g: 9.81, temperature: 293.0 }
     }
