@@ -23,9 +23,10 @@ def test_sliders_apply(page):
     d.set_value("in-speed", "20", ["change"])
     d.wait_for(lambda: "20 steps/frame" in d.params(), 10, "the speed echo")
     # Out of range: a message beside the control and in #status; the run keeps St 2.5.
-    d.set_value("in-st", "5000", ["change"])
+    d.set_value("in-st", "50000", ["change"])
     d.wait_for(lambda: "between" in d.text("msg-st"), 5, "the range message beside St")
-    assert "St must be between 0.01 and 1000" in d.status(), d.status()
+    # The core's message, as the CLI and a scene file get it.
+    assert "st: must be between 0.001 and 10000; got 50000" in d.status(), d.status()
     time.sleep(0.3)
     assert " St 2.5 " in d.params(), d.params()
     # The worker refuses a bad value sent past the page's checks and keeps the last good one.

@@ -18,8 +18,8 @@ def test_share_link_reproduces(page):
     d.wait_for(lambda: "paused" in d.status(), 10, "paused")
     want = d.params()
     d.click("share")
-    link = d.js("return document.getElementById('share-url').value;")
-    assert "#s=" in link, link
+    link = d.wait_for(lambda: d.js("return document.getElementById('share-url').value;"), 10, "the share link")
+    assert "#z=" in link, link
     d.go("about:blank")
     d.go(link)
     d.wait_for(lambda: d.params() == want, 15, lambda: f"the shared parameters {want!r} (got {d.params()!r})")
@@ -40,10 +40,30 @@ def test_share_link_reproduces(page):
     assert stepped() == first, "the shared link did not reproduce the trajectory"
 
 
+def test_shared_link_resumes_at_the_shared_time(page, fresh_page):
+    d = page
+    if "paused" in d.status():
+        d.click("play")
+    d.wait_running()
+    d.wait_for(lambda: (d.t() or 0) > 3, 30, "the run to pass t = 3")
+    d.click("play")
+    d.wait_for(lambda: "paused" in d.status(), 10, "paused")
+    t = d.t()
+    want = d.params()
+    d.click("share")
+    link = d.wait_for(lambda: d.js("return document.getElementById('share-url').value;"), 10, "the share link")
+    other = fresh_page(link[link.index("#"):])
+    other.wait_for(lambda: other.params(), 20, lambda: f"the shared run (status {other.status()!r})")
+    assert other.t() == t, f"opened at t = {other.t()}, shared at t = {t}"
+    assert other.params() == want and "run shared at time" in other.status(), other.status()
+    other.click("step")
+    other.wait_for(lambda: (other.t() or 0) > t, 10, "a step past the shared time")
+
+
 def test_bad_share_links_open_defaults(tab):
     d = tab
     for fragment, words in [("#s=@@not-base64@@", "damaged"),
-                            (share_fragment({"version": 1, "scene": {}, "paused": False}), "older version"),
+                            (share_fragment({"version": 1, "scene": {}, "paused": False}), "format 1"),
                             ("#whatever", "not one of ours")]:
         d.fresh(fragment)
         d.wait_for(lambda: words in d.status() and (d.t() or 0) > 0, 15,

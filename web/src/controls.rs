@@ -2,9 +2,13 @@
 //! change of the run (mid-run `Set`, a restart that needs confirming, or the speed). Pure Rust,
 //! so the range checks are tested natively; `ui.rs` builds the DOM from [`SLIDERS`].
 use crate::fidelity;
+use crate::ids::Choice;
+use crate::protocol::MAX_STEPS_PER_FRAME;
+use serde::{Deserialize, Serialize};
 use serde_json::json;
 use std::collections::BTreeMap;
-use stokesbed::scene::{CohesionSpec, Cohesive, Gas, Mobile};
+use stokesbed::parameters::{self, Parameter};
+use stokesbed::scene::{CohesionSpec, Cohesive, Gas, Hydrodynamics, Mobile, Stepper};
 use stokesbed::Scene;
 
 /// How a control acts on the run.
@@ -18,75 +22,131 @@ pub enum Apply {
     Budget,
 }
 
-/// A slider with typed numeric entry.
-#[derive(Clone, Copy, Debug)]
-pub struct Slider {
-    pub id: &'static str,
-    pub label: &'static str,
-    pub min: f64,
-    pub max: f64,
-    /// Logarithmic slider (the typed entry is always linear).
-    pub log: bool,
-    pub integer: bool,
-    pub apply: Apply,
-    pub help: &'static str,
+/// A slider's identity; its serde spelling is the id stem of its elements (`range-st`, `in-st`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Control {
+    St,
+    U,
+    Width,
+    M,
+    N,
+    Sf0,
+    Fmax,
+    Fraction,
+    Dt,
+    Count,
+    L1,
+    L3,
+    Seed,
+    Speed,
 }
 
-#[allow(clippy::too_many_arguments)] // a table row: positional reads best in SLIDERS
-const fn s(
-    id: &'static str,
-    label: &'static str,
-    min: f64,
-    max: f64,
-    log: bool,
-    integer: bool,
-    apply: Apply,
-    help: &'static str,
-) -> Slider {
-    Slider { id, label, min, max, log, integer, apply, help }
+impl Control {
+    /// The id stem of the control's elements (its serde name).
+    pub fn name(self) -> &'static str {
+        match self {
+            Control::St => "st",
+            Control::U => "u",
+            Control::Width => "width",
+            Control::M => "m",
+            Control::N => "n",
+            Control::Sf0 => "sf0",
+            Control::Fmax => "fmax",
+            Control::Fraction => "fraction",
+            Control::Dt => "dt",
+            Control::Count => "count",
+            Control::L1 => "l1",
+            Control::L3 => "l3",
+            Control::Seed => "seed",
+            Control::Speed => "speed",
+        }
+    }
 }
+
+/// A slider with typed numeric entry, over one of the core's parameters: the range a typed value
+/// must be in, its unit, help and check are the core's (`stokesbed::parameters`), so the page
+/// refuses a value with the same message as the CLI and the scene file.
+#[derive(Clone, Copy, Debug)]
+pub struct Slider {
+    pub id: Control,
+    pub label: &'static str,
+    pub parameter: Parameter,
+    /// The slider's travel, where it is narrower than the parameter's range (typed values may
+    /// go beyond it, up to the range).
+    pub travel: [f64; 2],
+    pub apply: Apply,
+}
+
+const fn s(id: Control, label: &'static str, parameter: Parameter, apply: Apply) -> Slider {
+    Slider { id, label, parameter, travel: parameter.range(), apply }
+}
+
+const fn travel(slider: Slider, travel: [f64; 2]) -> Slider {
+    Slider { travel, ..slider }
+}
+
+/// Steps computed per frame: the page's own knob, checked like a scene parameter.
+pub const STEPS_PER_FRAME: Parameter = Parameter {
+    key: "steps per frame",
+    min: 1.0,
+    max: MAX_STEPS_PER_FRAME as f64,
+    default: 10.0,
+    unit: "",
+    apply: parameters::Apply::Live,
+    integer: true,
+    log: true,
+    help: "steps computed per frame",
+};
 
 /// Every slider, in panel order.
 pub const SLIDERS: &[Slider] = &[
-    s("st", "St", 0.01, 1000.0, true, false, Apply::Live, "Stokes number 2ρ_p a u_t/(9μ)"),
-    s("u", "u*", 0.0, 3.0, false, false, Apply::Live, "gas velocity in u_t (0: no gas)"),
-    s("width", "spout width", 0.0, 100.0, false, false, Apply::Live, "central band in radii (0: uniform gas)"),
-    s("m", "cohesion m", 0.1, 24.0, false, false, Apply::Live, "repulsive exponent (m > n)"),
-    s("n", "cohesion n", 0.05, 24.0, false, false, Apply::Live, "attractive exponent"),
-    s("sf0", "S_F0", 1e-4, 1.0, true, false, Apply::Live, "separation of zero force (radii)"),
-    s("fmax", "F_max", 0.0, 1000.0, false, false, Apply::Live, "peak cohesive force in weights (0: off)"),
-    s(
-        "fraction",
-        "cohesive fraction",
-        0.0,
-        1.0,
-        false,
-        false,
-        Apply::Live,
-        "share of the mobile spheres that are cohesive",
-    ),
-    s("dt", "dt", 1e-4, 1.0, true, false, Apply::Live, "time step in a/u_t"),
-    s("count", "spheres", 1.0, 1000.0, false, true, Apply::Restart, "number of mobile spheres"),
-    s("l1", "cell L1", 4.0, 100.0, false, false, Apply::Restart, "cell width in radii"),
-    s("l3", "cell L3", 4.0, 200.0, false, false, Apply::Restart, "cell height in radii"),
-    s("seed", "seed", 0.0, 999_999.0, false, true, Apply::Restart, "seed of the initial placement"),
-    s("speed", "steps/frame", 1.0, 1000.0, true, true, Apply::Budget, "steps computed per frame"),
+    travel(s(Control::St, "St", parameters::ST, Apply::Live), [0.01, 1000.0]),
+    travel(s(Control::U, "u*", parameters::GAS_U, Apply::Live), [0.0, 3.0]),
+    travel(s(Control::Width, "spout width", parameters::GAS_WIDTH, Apply::Live), [0.0, 100.0]),
+    s(Control::M, "cohesion m", parameters::COHESION_M, Apply::Live),
+    s(Control::N, "cohesion n", parameters::COHESION_N, Apply::Live),
+    s(Control::Sf0, "S_F0", parameters::COHESION_S_F0, Apply::Live),
+    s(Control::Fmax, "F_max", parameters::COHESION_F_MAX, Apply::Live),
+    s(Control::Fraction, "cohesive fraction", parameters::COHESIVE_FRACTION, Apply::Live),
+    s(Control::Dt, "dt", parameters::DT, Apply::Live),
+    travel(s(Control::Count, "spheres", parameters::COUNT, Apply::Restart), [1.0, 1000.0]),
+    travel(s(Control::L1, "cell L1", parameters::CELL[0], Apply::Restart), [4.0, 100.0]),
+    travel(s(Control::L3, "cell L3", parameters::CELL[2], Apply::Restart), [4.0, 200.0]),
+    travel(s(Control::Seed, "seed", parameters::SEED, Apply::Restart), [0.0, 999_999.0]),
+    s(Control::Speed, "steps/frame", STEPS_PER_FRAME, Apply::Budget),
 ];
 
 /// The slider with this id.
-pub fn slider(id: &str) -> Option<&'static Slider> {
+pub fn slider(id: Control) -> Option<&'static Slider> {
     SLIDERS.iter().find(|s| s.id == id)
 }
 
-/// Hydrodynamics tiers and steppers as the scene JSON spells them.
-pub const TIERS: &[&str] = &["free-draining", "far-field", "full"];
-pub const STEPPERS: &[&str] = &["thesis-exponential", "backward-euler", "exponential", "rk4"];
+/// The options a select offers.
+pub fn options(choice: Choice) -> &'static [&'static str] {
+    match choice {
+        Choice::Tier => &TIERS,
+        Choice::Stepper => &STEPPERS,
+        Choice::FarField => fidelity::FAR_FIELDS,
+        Choice::Cutoff => fidelity::CUTOFFS,
+    }
+}
+
+/// Hydrodynamics tiers and steppers as the scene JSON spells them (the core's names).
+pub const TIERS: [&str; 3] = {
+    let [a, b, c] = Hydrodynamics::ALL;
+    [a.name(), b.name(), c.name()]
+};
+pub const STEPPERS: [&str; 4] = {
+    let [a, b, c, d] = Stepper::ALL;
+    [a.name(), b.name(), c.name(), d.name()]
+};
 
 /// Cohesion used when a scene has none and F_max is turned up (thesis §3.5's gray spheres).
 const DEFAULT_COHESION: [f64; 4] = [1.0, 0.5, 0.05, 20.0];
 
 /// Current slider values by id.
-pub type Values = BTreeMap<&'static str, f64>;
+pub type Values = BTreeMap<Control, f64>;
 
 /// What a new control value does.
 #[derive(Clone, Debug, PartialEq)]
@@ -106,45 +166,29 @@ pub enum Change {
 }
 
 impl Slider {
-    /// Range check with a message naming the control.
+    /// The core's range check: the same message as the CLI's and the scene file's.
     pub fn check(&self, v: f64) -> Result<f64, String> {
-        if !v.is_finite() {
-            return Err(format!("{} needs a number", self.label));
-        }
-        if v < self.min || v > self.max {
-            return Err(format!(
-                "{} must be between {} and {}; got {}",
-                self.label,
-                fmt(self.min),
-                fmt(self.max),
-                fmt(v)
-            ));
-        }
-        if self.integer && v.fract() != 0.0 {
-            return Err(format!("{} must be a whole number; got {}", self.label, fmt(v)));
-        }
-        Ok(v)
+        self.parameter.check(v).map_err(|e| e.to_string())
     }
 
     /// Slider position (0–1000) for a value.
     pub fn to_position(&self, v: f64) -> f64 {
-        let (lo, hi, x) = if self.log {
-            (self.min.log10(), self.max.log10(), v.max(self.min).log10())
-        } else {
-            (self.min, self.max, v)
-        };
+        let [min, max] = self.travel;
+        let (lo, hi, x) =
+            if self.parameter.log { (min.log10(), max.log10(), v.max(min).log10()) } else { (min, max, v) };
         (1000.0 * (x - lo) / (hi - lo)).clamp(0.0, 1000.0).round()
     }
 
     /// Value for a slider position (0–1000), rounded to 3 significant digits.
     pub fn from_position(&self, p: f64) -> f64 {
         let f = (p / 1000.0).clamp(0.0, 1.0);
-        let v = if self.log {
-            10f64.powf(self.min.log10() + f * (self.max.log10() - self.min.log10()))
+        let [min, max] = self.travel;
+        let v = if self.parameter.log {
+            10f64.powf(min.log10() + f * (max.log10() - min.log10()))
         } else {
-            self.min + f * (self.max - self.min)
+            min + f * (max - min)
         };
-        if self.integer {
+        if self.parameter.integer {
             v.round()
         } else {
             round_sig(v, 3)
@@ -161,21 +205,14 @@ pub fn round_sig(v: f64, digits: i32) -> f64 {
     (v * scale).round() / scale
 }
 
-/// A number as a short string (no trailing zeros).
-pub fn fmt(v: f64) -> String {
-    let r = round_sig(v, 4);
-    if r != 0.0 && (r.abs() < 1e-3 || r.abs() >= 1e6) {
-        format!("{r:e}")
-    } else {
-        format!("{r}")
-    }
-}
+/// A number as a short string (the core's: 4 significant digits, no trailing zeros).
+pub use stokesbed::parameters::fmt;
 
 /// The slider values a scene implies (sliders with no counterpart keep `previous`).
 pub fn values_of(scene: &Scene, previous: &Values, steps_per_frame: u32) -> Values {
     let mut v = previous.clone();
     let (u, width) = match scene.gas {
-        Gas::None => (0.0, previous.get("width").copied().unwrap_or(0.0)),
+        Gas::None => (0.0, previous.get(&Control::Width).copied().unwrap_or(0.0)),
         Gas::Uniform { u } => (u, 0.0),
         Gas::Spout { u, width } => (u, width),
     };
@@ -190,20 +227,20 @@ pub fn values_of(scene: &Scene, previous: &Values, steps_per_frame: u32) -> Valu
         _ => 1.0,
     };
     for (k, x) in [
-        ("st", scene.st),
-        ("u", u),
-        ("width", width.min(scene.cell[0])),
-        ("m", m),
-        ("n", n),
-        ("sf0", sf0),
-        ("fmax", fmax),
-        ("fraction", fraction),
-        ("dt", scene.dt),
-        ("count", count(scene) as f64),
-        ("l1", scene.cell[0]),
-        ("l3", scene.cell[2]),
-        ("seed", scene.seed as f64),
-        ("speed", steps_per_frame as f64),
+        (Control::St, scene.st),
+        (Control::U, u),
+        (Control::Width, width.min(scene.cell[0])),
+        (Control::M, m),
+        (Control::N, n),
+        (Control::Sf0, sf0),
+        (Control::Fmax, fmax),
+        (Control::Fraction, fraction),
+        (Control::Dt, scene.dt),
+        (Control::Count, count(scene) as f64),
+        (Control::L1, scene.cell[0]),
+        (Control::L3, scene.cell[2]),
+        (Control::Seed, scene.seed as f64),
+        (Control::Speed, steps_per_frame as f64),
     ] {
         v.insert(k, x);
     }
@@ -229,56 +266,56 @@ fn gas(u: f64, width: f64) -> Gas {
 }
 
 /// The change a slider's new value makes, checked against its range and the whole scene.
-pub fn apply(id: &str, v: f64, scene: &Scene, values: &Values) -> Result<Change, String> {
-    let slider = slider(id).ok_or_else(|| format!("unknown control {id}"))?;
+pub fn apply(id: Control, v: f64, scene: &Scene, values: &Values) -> Result<Change, String> {
+    let slider = slider(id).ok_or_else(|| format!("unknown control {}", id.name()))?;
     let v = slider.check(v)?;
-    let get = |k: &str| if k == id { v } else { values.get(k).copied().unwrap_or(0.0) };
+    let get = |k: Control| if k == id { v } else { values.get(&k).copied().unwrap_or(0.0) };
     let mut next = scene.clone();
     let (key, value) = match id {
-        "st" => {
+        Control::St => {
             next.st = v;
             ("st".to_string(), json!(v).to_string())
         }
-        "dt" => {
+        Control::Dt => {
             next.dt = v;
             ("dt".to_string(), json!(v).to_string())
         }
-        "u" | "width" => {
-            next.gas = gas(get("u"), get("width"));
+        Control::U | Control::Width => {
+            next.gas = gas(get(Control::U), get(Control::Width));
             ("gas".to_string(), serde_json::to_string(&next.gas).unwrap_or_default())
         }
-        "m" | "n" | "sf0" | "fmax" | "fraction" => {
-            next.cohesion = if get("fmax") == 0.0 {
+        Control::M | Control::N | Control::Sf0 | Control::Fmax | Control::Fraction => {
+            next.cohesion = if get(Control::Fmax) == 0.0 {
                 None
             } else {
                 let keep = scene.cohesion.as_ref().map(|c| c.cohesive.clone());
                 let y_images = scene.cohesion.as_ref().is_some_and(|c| c.y_images);
                 let cohesive = match keep {
-                    Some(c) if id != "fraction" => c,
-                    _ if get("fraction") >= 1.0 => Cohesive::All,
-                    _ => Cohesive::Fraction(get("fraction")),
+                    Some(c) if id != Control::Fraction => c,
+                    _ if get(Control::Fraction) >= 1.0 => Cohesive::All,
+                    _ => Cohesive::Fraction(get(Control::Fraction)),
                 };
                 Some(CohesionSpec {
-                    m: get("m"),
-                    n: get("n"),
-                    s_f0: get("sf0"),
-                    f_max: get("fmax"),
+                    m: get(Control::M),
+                    n: get(Control::N),
+                    s_f0: get(Control::Sf0),
+                    f_max: get(Control::Fmax),
                     cohesive,
                     y_images,
                 })
             };
             ("cohesion".to_string(), serde_json::to_string(&next.cohesion).unwrap_or_default())
         }
-        "speed" => return Ok(Change::Budget(v as u32)),
-        "count" => {
+        Control::Speed => return Ok(Change::Budget(v as u32)),
+        Control::Count => {
             let z_range = match &scene.mobile {
                 Mobile::Random { z_range, .. } => *z_range,
                 Mobile::Positions { .. } => None,
             };
             next.mobile = Mobile::Random { count: v as usize, z_range };
-            return restart(next, format!("{} spheres", v));
+            return restart(next, format!("{v} spheres"));
         }
-        "l1" => {
+        Control::L1 => {
             let ratio = v / scene.cell[0];
             next.cell[0] = v;
             next.fixed.iter_mut().for_each(|p| p[0] *= ratio);
@@ -290,7 +327,7 @@ pub fn apply(id: &str, v: f64, scene: &Scene, values: &Values) -> Result<Change,
             }
             return restart(next, format!("cell width L1 = {}", fmt(v)));
         }
-        "l3" => {
+        Control::L3 => {
             next.cell[2] = v;
             match &mut next.mobile {
                 Mobile::Random { z_range: Some(r), .. } => {
@@ -304,11 +341,10 @@ pub fn apply(id: &str, v: f64, scene: &Scene, values: &Values) -> Result<Change,
             }
             return restart(next, format!("cell height L3 = {}", fmt(v)));
         }
-        "seed" => {
+        Control::Seed => {
             next.seed = v as u64;
             return restart(next, format!("seed {}", v));
         }
-        _ => return Err(format!("unknown control {id}")),
     };
     next.validate().map_err(|e| e.to_string())?;
     Ok(Change::Live { key, value, scene: next })
@@ -332,21 +368,21 @@ pub fn apply_y_images(on: bool, scene: &Scene) -> Result<Change, String> {
 
 /// A select's new value: hydrodynamics tier, stepper, far-field evaluation or lubrication cutoff
 /// (all mid-run; a new far field or cutoff rebuilds the pair table or neighbour range in the worker).
-pub fn apply_choice(id: &str, value: &str, scene: &Scene) -> Result<Change, String> {
-    let (key, options) = match id {
-        "tier" => ("fidelity.hydrodynamics", TIERS),
-        "stepper" => ("fidelity.stepper", STEPPERS),
-        "far-field" => ("fidelity.far_field", fidelity::FAR_FIELDS),
-        "cutoff" => ("fidelity.lubrication_cutoff", fidelity::CUTOFFS),
-        _ => return Err(format!("unknown control {id}")),
+pub fn apply_choice(choice: Choice, value: &str, scene: &Scene) -> Result<Change, String> {
+    let key = match choice {
+        Choice::Tier => "fidelity.hydrodynamics",
+        Choice::Stepper => "fidelity.stepper",
+        Choice::FarField => "fidelity.far_field",
+        Choice::Cutoff => "fidelity.lubrication_cutoff",
     };
+    let options = options(choice);
     if !options.contains(&value) {
-        return Err(format!("{id} must be one of {}; got {value:?}", options.join(", ")));
+        return Err(format!("{} must be one of {}; got {value:?}", choice.id(), options.join(", ")));
     }
-    let json = match id {
-        "far-field" => serde_json::to_string(&fidelity::parse_far_field(value)?).map_err(|e| e.to_string())?,
-        "cutoff" => value.to_string(),
-        _ => json!(value).to_string(),
+    let json = match choice {
+        Choice::FarField => serde_json::to_string(&fidelity::parse_far_field(value)?).map_err(|e| e.to_string())?,
+        Choice::Cutoff => value.to_string(),
+        Choice::Tier | Choice::Stepper => json!(value).to_string(),
     };
     let next = scene.with_set(key, &json).map_err(|e| e.to_string())?;
     Ok(Change::Live { key: key.to_string(), value: json, scene: next })

@@ -3,6 +3,7 @@
 //! `stokesbed study`), the automatic choice (the cheapest studied setting within an error target)
 //! and the warning for an explicit stepper that will be refused. Pure Rust, tested natively.
 use std::sync::OnceLock;
+use stokesbed::integrate::{contact_lambda_max, rk4_stiffness, RK4_STABILITY_LIMIT as RK4_LIMIT};
 use stokesbed::scene::{FarField, Fidelity, Stepper};
 use stokesbed::study::{Cost, Measure, Row, StudyFile};
 
@@ -12,8 +13,6 @@ const STUDY_JSON: &str = include_str!("../../docs/accuracy/study.json");
 pub const FAR_FIELDS: &[&str] = &["table 0.1", "table 0.25", "table 0.5", "direct 1e-4", "direct 1e-8", "direct 1e-12"];
 /// Lubrication cutoffs offered (the study's).
 pub const CUTOFFS: &[&str] = &["3", "4", "6", "8", "12"];
-/// RK4's stability limit of h·λ_max/St (MODEL.md "Time integration").
-const RK4_LIMIT: f64 = 2.785;
 
 /// The embedded study, parsed once.
 pub fn study() -> Result<&'static StudyFile, String> {
@@ -24,16 +23,9 @@ pub fn study() -> Result<&'static StudyFile, String> {
         .map_err(Clone::clone)
 }
 
-/// Parses a far-field label back.
+/// Parses a far-field label back (the core's `FarField::parse`).
 pub fn parse_far_field(label: &str) -> Result<FarField, String> {
-    let bad = || format!("far field must be one of {}; got {label:?}", FAR_FIELDS.join(", "));
-    let (kind, v) = label.split_once(' ').ok_or_else(bad)?;
-    let v: f64 = v.parse().map_err(|_| bad())?;
-    match kind {
-        "table" if v > 0.0 => Ok(FarField::Table { spacing: v }),
-        "direct" if v > 0.0 => Ok(FarField::Direct { tolerance: v }),
-        _ => Err(bad()),
-    }
+    FarField::parse(label).map_err(|e| e.to_string())
 }
 
 fn percent(x: f64) -> String {
@@ -121,8 +113,9 @@ pub fn stepper_warning(fidelity: &Fidelity, dt: f64, st: f64) -> Option<String> 
     if fidelity.stepper != Stepper::Rk4 {
         return None;
     }
-    let ratio = dt / st;
-    let at_contact = ratio / (2.0 * fidelity.xi_min);
+    let ratio = rk4_stiffness(dt, 1.0, st);
+    let contact = contact_lambda_max(fidelity.xi_min);
+    let at_contact = rk4_stiffness(dt, contact, st);
     if ratio >= RK4_LIMIT {
         Some(format!(
             "RK4 is explicit and unstable here even without contacts: dt/St = {ratio:.3} ≥ {RK4_LIMIT}. \
@@ -131,10 +124,9 @@ pub fn stepper_warning(fidelity: &Fidelity, dt: f64, st: f64) -> Option<String> 
     } else if at_contact >= RK4_LIMIT {
         Some(format!(
             "RK4 is explicit: stable only while dt·λ_max(R)/St < {RK4_LIMIT}. Near contact λ_max reaches \
-             1/(2ξ_min) = {:.0} per contact, i.e. dt·λ_max/St ≈ {at_contact:.0} here, so steps are refused once \
-             spheres touch (the run pauses with the reason). Backward Euler and the exponential step are \
-             unconditionally stable.",
-            1.0 / (2.0 * fidelity.xi_min)
+             1/(2ξ_min) = {contact:.0} per contact, i.e. dt·λ_max/St ≈ {at_contact:.0} here, so steps are refused \
+             once spheres touch (the run pauses with the reason). Backward Euler and the exponential step are \
+             unconditionally stable."
         ))
     } else {
         None

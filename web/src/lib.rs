@@ -7,6 +7,9 @@
 pub mod controls;
 pub mod engine;
 pub mod fidelity;
+pub mod ids;
+pub mod mailbox;
+pub mod page;
 pub mod protocol;
 pub mod rate;
 pub mod share;
@@ -19,6 +22,14 @@ pub mod dom;
 #[cfg(target_arch = "wasm32")]
 pub mod export;
 #[cfg(target_arch = "wasm32")]
+pub mod link;
+#[cfg(target_arch = "wasm32")]
+pub mod plots;
+#[cfg(target_arch = "wasm32")]
 pub mod render;
 #[cfg(target_arch = "wasm32")]
 pub mod ui;
+#[cfg(target_arch = "wasm32")]
+pub mod view;
+#[cfg(target_arch = "wasm32")]
+pub mod wiring;

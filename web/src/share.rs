@@ -1,11 +1,19 @@
 //! Share links: the whole run (scene with every parameter and the fidelity, seed, paused state,
-//! steps per frame, share version) as JSON, base64url-encoded in the URL fragment `#s=…`.
-//! Opening the link re-creates the scene; the same seed gives the same trajectory.
+//! steps per frame, share version) as JSON, deflated and base64url-encoded in the URL fragment
+//! `#z=…`. A link taken from a running page also holds the mobile spheres' positions and
+//! velocities and the clock (`Mobile::Positions`, `Scene::time`), so opening it resumes the run
+//! where it was shared. Links of format 2 (`#s=…`, plain JSON) still open.
 use serde::{Deserialize, Serialize};
 use stokesbed::Scene;
 
 /// Bumped whenever a share link changes shape (the scene JSON inside it, or these fields).
-pub const SHARE_VERSION: u32 = 2;
+pub const SHARE_VERSION: u32 = 3;
+/// The oldest format that still opens (2: the same fields, not compressed).
+pub const OLDEST_SHARE_VERSION: u32 = 2;
+/// The longest fragment read (characters) and the most its JSON may inflate to (bytes): a link
+/// is refused before it can take more memory than this.
+pub const MAX_FRAGMENT: usize = 4 << 20;
+pub const MAX_JSON: usize = 32 << 20;
 
 /// What a share link holds.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -17,7 +25,8 @@ pub struct ShareState {
     pub steps_per_frame: u32,
 }
 
-const PREFIX: &str = "#s=";
+const PREFIX: &str = "#z=";
+const PLAIN_PREFIX: &str = "#s=";
 
 impl ShareState {
     pub fn new(scene: Scene, paused: bool, steps_per_frame: u32) -> ShareState {
@@ -27,38 +36,51 @@ impl ShareState {
     /// The URL fragment, including the leading `#`.
     pub fn to_fragment(&self) -> String {
         let json = serde_json::to_string(self).unwrap_or_default();
-        format!("{PREFIX}{}", base64url_encode(json.as_bytes()))
+        let packed = miniz_oxide::deflate::compress_to_vec(json.as_bytes(), 9);
+        format!("{PREFIX}{}", base64url_encode(&packed))
     }
 
-    /// Reads a fragment (`#s=…`); `Ok(None)` when the URL carries no share state. Every error is
-    /// a sentence for the page, which then opens the defaults.
+    /// Reads a fragment (`#z=…`, or `#s=…` of format 2); `Ok(None)` when the URL carries no
+    /// share state. Every error is a sentence for the page, which then opens the defaults.
     pub fn from_fragment(fragment: &str) -> Result<Option<ShareState>, String> {
         if fragment.is_empty() || fragment == "#" {
             return Ok(None);
         }
-        let Some(data) = fragment.strip_prefix(PREFIX) else {
-            return Err("this share link is not one of ours (expected #s=…); opened the defaults".into());
+        if fragment.len() > MAX_FRAGMENT {
+            return Err(format!(
+                "this share link is too long ({} characters, at most {MAX_FRAGMENT}); opened the defaults",
+                fragment.len()
+            ));
+        }
+        let damaged = |why: &str| format!("this share link is damaged ({why}); opened the defaults");
+        let bytes = if let Some(data) = fragment.strip_prefix(PREFIX) {
+            let packed = base64url_decode(data).ok_or_else(|| damaged("not base64"))?;
+            miniz_oxide::inflate::decompress_to_vec_with_limit(&packed, MAX_JSON)
+                .map_err(|_| damaged("not deflate data, or larger than a run can be"))?
+        } else if let Some(data) = fragment.strip_prefix(PLAIN_PREFIX) {
+            base64url_decode(data).ok_or_else(|| damaged("not base64"))?
+        } else {
+            return Err("this share link is not one of ours (expected #z=…); opened the defaults".into());
         };
-        let bytes = base64url_decode(data).ok_or("this share link is damaged (not base64); opened the defaults")?;
-        let text =
-            String::from_utf8(bytes).map_err(|_| "this share link is damaged (not text); opened the defaults")?;
-        let value: serde_json::Value = serde_json::from_str(&text)
-            .map_err(|e| format!("this share link is damaged ({e}); opened the defaults"))?;
+        let text = String::from_utf8(bytes).map_err(|_| damaged("not text"))?;
+        let value: serde_json::Value = serde_json::from_str(&text).map_err(|e| damaged(&e.to_string()))?;
         match value.get("version").and_then(|v| v.as_u64()) {
-            Some(v) if v == SHARE_VERSION as u64 => {}
+            Some(v) if (OLDEST_SHARE_VERSION as u64..=SHARE_VERSION as u64).contains(&v) => {}
             Some(v) => {
                 return Err(format!(
-                    "this share link is from an older version (format {v}, now {SHARE_VERSION}); opened the defaults"
+                    "this share link has format {v}, this page reads {OLDEST_SHARE_VERSION} to {SHARE_VERSION}; \
+                     opened the defaults"
                 ))
             }
             None => return Err("this share link has no version; opened the defaults".into()),
         }
-        let state: ShareState = serde_json::from_value(value)
+        let mut state: ShareState = serde_json::from_value(value)
             .map_err(|e| format!("this share link does not hold a valid run ({e}); opened the defaults"))?;
         state.scene.validate().map_err(|e| format!("the shared scene is invalid ({e}); opened the defaults"))?;
         if state.steps_per_frame == 0 || state.steps_per_frame > crate::protocol::MAX_STEPS_PER_FRAME {
             return Err("the shared speed is out of range; opened the defaults".into());
         }
+        state.version = SHARE_VERSION;
         Ok(Some(state))
     }
 }

@@ -1,33 +1,22 @@
 //! Builds the control panel's DOM from `controls::SLIDERS` (one source for ranges and labels):
 //! for each a label, a range slider, a typed number entry and a message slot.
-use crate::controls::{self, Slider, Values, SLIDERS, STEPPERS, TIERS};
+use crate::controls::{self, Control, Slider, Values, SLIDERS};
 use crate::dom::{append, by_id, element, input, select};
-
-/// Ids of a slider's elements.
-pub fn range_id(id: &str) -> String {
-    format!("range-{id}")
-}
-pub fn number_id(id: &str) -> String {
-    format!("in-{id}")
-}
-pub fn message_id(id: &str) -> String {
-    format!("msg-{id}")
-}
+use crate::ids::{self, Choice};
 
 /// Fills `#sliders` and the selects; safe to call once at start.
 pub fn build(presets: &[&str]) {
-    if let Some(parent) = by_id("sliders") {
+    if let Some(parent) = by_id(ids::SLIDERS) {
         for s in SLIDERS {
             if let Some(row) = slider_row(s) {
                 append(&parent, &row);
             }
         }
     }
-    fill_select("preset", presets);
-    fill_select("tier", TIERS);
-    fill_select("stepper", STEPPERS);
-    fill_select("far-field", crate::fidelity::FAR_FIELDS);
-    fill_select("cutoff", crate::fidelity::CUTOFFS);
+    fill_select(ids::PRESET, presets);
+    for choice in Choice::ALL {
+        fill_select(choice.id(), controls::options(choice));
+    }
 }
 
 fn fill_select(id: &str, options: &[&str]) {
@@ -41,9 +30,10 @@ fn fill_select(id: &str, options: &[&str]) {
 
 fn slider_row(s: &Slider) -> Option<web_sys::Element> {
     let row = element("div", &[("class", "ctl")], None)?;
-    let (rid, nid, mid) = (range_id(s.id), number_id(s.id), message_id(s.id));
-    let label = element("label", &[("for", &nid), ("title", s.help)], Some(s.label))?;
-    let scale = if s.log { " (log)" } else { "" };
+    let name = s.id.name();
+    let (rid, nid, mid) = (ids::range(name), ids::number(name), ids::message(name));
+    let label = element("label", &[("for", &nid), ("title", s.parameter.help)], Some(s.label))?;
+    let scale = if s.parameter.log { " (log)" } else { "" };
     let range = element(
         "input",
         &[
@@ -57,17 +47,17 @@ fn slider_row(s: &Slider) -> Option<web_sys::Element> {
         ],
         None,
     )?;
-    let step = if s.integer { "1" } else { "any" };
+    let step = if s.parameter.integer { "1" } else { "any" };
     let number = element(
         "input",
         &[
             ("type", "number"),
             ("id", &nid),
             ("step", step),
-            ("min", &controls::fmt(s.min)),
-            ("max", &controls::fmt(s.max)),
+            ("min", &controls::fmt(s.parameter.min)),
+            ("max", &controls::fmt(s.parameter.max)),
             ("aria-describedby", &mid),
-            ("title", s.help),
+            ("title", s.parameter.help),
         ],
         None,
     )?;
@@ -79,24 +69,24 @@ fn slider_row(s: &Slider) -> Option<web_sys::Element> {
 }
 
 /// Shows `values` in the sliders and number entries (not the one the user is typing in).
-pub fn show_values(values: &Values, except: Option<&str>) {
+pub fn show_values(values: &Values, except: Option<Control>) {
     for s in SLIDERS {
-        let Some(&v) = values.get(s.id) else { continue };
-        if let Some(r) = input(&range_id(s.id)) {
+        let Some(&v) = values.get(&s.id) else { continue };
+        if let Some(r) = input(&ids::range(s.id.name())) {
             r.set_value(&s.to_position(v).to_string());
         }
         if except != Some(s.id) {
-            if let Some(n) = input(&number_id(s.id)) {
+            if let Some(n) = input(&ids::number(s.id.name())) {
                 n.set_value(&controls::fmt(v));
             }
         }
     }
 }
 
-/// Shows a message beside a control ("" clears it).
-pub fn show_message(id: &str, text: &str) {
-    crate::dom::set_text(&message_id(id), text);
-    if let Some(n) = input(&number_id(id)) {
+/// Shows a message beside a control or panel ("" clears it).
+pub fn show_message(slot: &str, text: &str) {
+    crate::dom::set_text(&ids::message(slot), text);
+    if let Some(n) = input(&ids::number(slot)) {
         let _ =
             if text.is_empty() { n.remove_attribute("aria-invalid") } else { n.set_attribute("aria-invalid", "true") };
     }

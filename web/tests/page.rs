@@ -7,7 +7,8 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 use stokesbed::Scene;
-use stokesbed_web::controls::{self, Change};
+use stokesbed_web::controls::{self, Change, Control};
+use stokesbed_web::ids::Choice;
 use stokesbed_web::share::{base64url_decode, base64url_encode, ShareState};
 use stokesbed_web::units::Physical;
 
@@ -22,7 +23,7 @@ fn share_links_round_trip() {
         scene.seed = 987654321;
         let state = ShareState::new(scene, true, 37);
         let fragment = state.to_fragment();
-        assert!(fragment.starts_with("#s="));
+        assert!(fragment.starts_with("#z="));
         assert_eq!(ShareState::from_fragment(&fragment).unwrap(), Some(state), "{name}");
     }
     assert_eq!(ShareState::from_fragment("").unwrap(), None);
@@ -42,7 +43,9 @@ fn bad_or_old_share_links_are_errors_with_a_message() {
         ("#s=%%%", "damaged"),
         ("#s=bm90IGpzb24", "damaged"),
         ("#x=1", "not one of ours"),
-        (old.as_str(), "older version"),
+        ("#z=%%%", "damaged"),
+        ("#z=bm90IGpzb24", "deflate"),
+        (old.as_str(), "format 1"),
         (bad_scene.as_str(), "invalid"),
     ] {
         let e = ShareState::from_fragment(fragment).unwrap_err();
@@ -54,43 +57,46 @@ fn bad_or_old_share_links_are_errors_with_a_message() {
 fn controls_check_ranges_and_classify_changes() {
     let scene = Scene::preset("sedimentation").unwrap();
     let values = controls::values_of(&scene, &Default::default(), 10);
-    assert_eq!(values["st"], 10.0);
-    let e = controls::apply("st", 5000.0, &scene, &values).unwrap_err();
-    assert!(e.contains("St") && e.contains("1000"), "{e}");
-    assert!(controls::apply("count", 2.5, &scene, &values).unwrap_err().contains("whole"));
-    assert!(controls::apply("u", f64::NAN, &scene, &values).is_err());
-    match controls::apply("st", 2.5, &scene, &values).unwrap() {
+    assert_eq!(values[&Control::St], 10.0);
+    // The page refuses with the core's message (the CLI's and the scene file's).
+    let e = controls::apply(Control::St, 5e4, &scene, &values).unwrap_err();
+    assert_eq!(e, stokesbed::parameters::ST.check(5e4).unwrap_err().to_string());
+    assert!(e.starts_with("st: must be between 0.001 and 10000; got 50000"), "{e}");
+    assert!(controls::apply(Control::Count, 2.5, &scene, &values).unwrap_err().contains("whole"));
+    assert!(controls::apply(Control::U, f64::NAN, &scene, &values).is_err());
+    match controls::apply(Control::St, 2.5, &scene, &values).unwrap() {
         Change::Live { key, value, scene } => assert_eq!((key.as_str(), value.as_str(), scene.st), ("st", "2.5", 2.5)),
         other => panic!("{other:?}"),
     }
-    match controls::apply("u", 0.4, &scene, &values).unwrap() {
+    match controls::apply(Control::U, 0.4, &scene, &values).unwrap() {
         Change::Live { key, scene, .. } => {
             assert_eq!(key, "gas");
             assert_eq!(scene.gas, stokesbed::scene::Gas::Uniform { u: 0.4 });
         }
         other => panic!("{other:?}"),
     }
-    assert!(matches!(controls::apply("seed", 7.0, &scene, &values).unwrap(), Change::Restart { .. }));
-    assert!(matches!(controls::apply("count", 50.0, &scene, &values).unwrap(), Change::Restart { .. }));
-    assert!(controls::apply("count", 1000.0, &scene, &values).is_err(), "too dense to place");
-    match controls::apply("fmax", 20.0, &scene, &values).unwrap() {
+    assert!(matches!(controls::apply(Control::Seed, 7.0, &scene, &values).unwrap(), Change::Restart { .. }));
+    assert!(matches!(controls::apply(Control::Count, 50.0, &scene, &values).unwrap(), Change::Restart { .. }));
+    assert!(controls::apply(Control::Count, 1000.0, &scene, &values).is_err(), "too dense to place");
+    assert!(controls::apply(Control::Speed, 1001.0, &scene, &values).is_err());
+    match controls::apply(Control::Fmax, 20.0, &scene, &values).unwrap() {
         Change::Live { key, scene, .. } => assert!(key == "cohesion" && scene.cohesion.is_some()),
         other => panic!("{other:?}"),
     }
-    assert!(controls::apply_choice("tier", "magic", &scene).is_err());
-    assert!(matches!(controls::apply_choice("stepper", "rk4", &scene).unwrap(), Change::Live { .. }));
-    match controls::apply_choice("far-field", "direct 1e-8", &scene).unwrap() {
+    assert!(controls::apply_choice(Choice::Tier, "magic", &scene).is_err());
+    assert!(matches!(controls::apply_choice(Choice::Stepper, "rk4", &scene).unwrap(), Change::Live { .. }));
+    match controls::apply_choice(Choice::FarField, "direct 1e-8", &scene).unwrap() {
         Change::Live { key, scene, .. } => {
             assert_eq!(key, "fidelity.far_field");
             assert_eq!(scene.fidelity.far_field, stokesbed::scene::FarField::Direct { tolerance: 1e-8 });
         }
         other => panic!("{other:?}"),
     }
-    match controls::apply_choice("cutoff", "8", &scene).unwrap() {
+    match controls::apply_choice(Choice::Cutoff, "8", &scene).unwrap() {
         Change::Live { scene, .. } => assert_eq!(scene.fidelity.lubrication_cutoff, 8.0),
         other => panic!("{other:?}"),
     }
-    assert!(controls::apply_choice("cutoff", "100", &scene).is_err());
+    assert!(controls::apply_choice(Choice::Cutoff, "100", &scene).is_err());
     assert!(controls::apply_y_images(true, &scene).unwrap_err().contains("cohesion is off"));
     let cohesive = Scene::preset("mixed-cohesive").unwrap();
     match controls::apply_y_images(true, &cohesive).unwrap() {
@@ -100,16 +106,16 @@ fn controls_check_ranges_and_classify_changes() {
         }
         other => panic!("{other:?}"),
     }
-    assert!(controls::apply_choice("far-field", "table -1", &scene).is_err());
+    assert!(controls::apply_choice(Choice::FarField, "table -1", &scene).is_err());
     // The log slider maps its ends and round-trips a value.
-    let st = controls::slider("st").unwrap();
+    let st = controls::slider(Control::St).unwrap();
     assert_eq!((st.from_position(0.0), st.from_position(1000.0)), (0.01, 1000.0));
     assert_eq!(st.from_position(st.to_position(10.0)), 10.0);
 }
 
 #[test]
 fn units_match_model_md() {
-    // MODEL.md "Dimensional numbers": ρ_p 1670 in air (ρ_f 1.2, μ 1.825e-5, g 9.81).
+    // docs/MODEL.md §Dimensional numbers: ρ_p 1670 in air (ρ_f 1.2, μ 1.825e-5, g 9.81).
     for (a_um, u_t, st) in [(5.0, 4.98e-3, 0.507), (10.0, 1.99e-2, 4.05), (30.0, 0.179, 109.0)] {
         let d = Physical { radius: a_um * 1e-6, ..Physical::default() }.derived().unwrap();
         assert!((d.u_t / u_t - 1.0).abs() < 3e-3, "a = {a_um} µm: u_t {}", d.u_t);

@@ -1,0 +1,217 @@
+//! Every element of index.html the page reads or writes, named once; and the page's enumerated
+//! boundaries (charts, exports, selects) as serde enums whose spelling is the one used in ids.
+
+use serde::{Deserialize, Serialize};
+
+pub const CELL: &str = "cell";
+pub const STATUS: &str = "status";
+pub const PARAMS: &str = "params";
+pub const PERF: &str = "perf";
+pub const PLAY: &str = "play";
+pub const STEP: &str = "step";
+pub const RESET: &str = "reset";
+pub const CONFIRM: &str = "confirm";
+pub const CONFIRM_TEXT: &str = "confirm-text";
+pub const CONFIRM_YES: &str = "confirm-yes";
+pub const CONFIRM_NO: &str = "confirm-no";
+pub const PRESET: &str = "preset";
+pub const SLIDERS: &str = "sliders";
+pub const Y_IMAGES: &str = "y-images";
+pub const FIDELITY_WARNING: &str = "fidelity-warning";
+pub const FIDELITY_MEASURED: &str = "fidelity-measured";
+pub const AUTO_MEASURE: &str = "auto-measure";
+pub const AUTO_TARGET: &str = "auto-target";
+pub const AUTO_CHOOSE: &str = "auto-choose";
+pub const COST_RUN: &str = "cost-run";
+pub const COST_OUT: &str = "cost-out";
+pub const SHARE: &str = "share";
+pub const SHARE_URL: &str = "share-url";
+pub const IMPORT: &str = "import";
+pub const BENCH_RUN: &str = "bench-run";
+pub const BENCH_REPEATS: &str = "bench-repeats";
+pub const BENCH_OUT: &str = "bench-out";
+pub const LARGE: &str = "large";
+pub const COLOUR: &str = "colour";
+pub const GHOSTS: &str = "ghosts";
+pub const ARROWS: &str = "arrows";
+pub const TRAILS: &str = "trails";
+pub const PROBE: &str = "probe";
+pub const APPLY_ST: &str = "apply-st";
+pub const UNITS_FLAG: &str = "units-flag";
+/// Inputs of the units panel: radius (µm), ρ_p, ρ_f, μ, g, T.
+pub const UNIT_INPUTS: [&str; 6] = ["unit-a", "unit-rhop", "unit-rhof", "unit-mu", "unit-g", "unit-temp"];
+/// Outputs of the units panel: u_t, Re_p, St, Pe, t_p.
+pub const UNIT_OUTPUTS: [&str; 5] = ["unit-ut", "unit-rep", "unit-st", "unit-pe", "unit-tp"];
+
+/// The message slot beside a control or a panel.
+pub fn message(slot: &str) -> String {
+    format!("msg-{slot}")
+}
+/// A slider's range input.
+pub fn range(control: &str) -> String {
+    format!("range-{control}")
+}
+/// A slider's typed number entry.
+pub fn number(control: &str) -> String {
+    format!("in-{control}")
+}
+
+/// A live plot: its checkbox `show-…`, its figure `fig-chart-…` and canvas `chart-…`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Chart {
+    Com,
+    Ke,
+    Spread,
+    Profile,
+    Hist,
+    Probe,
+}
+
+impl Chart {
+    pub const ALL: [Chart; 6] = [Chart::Com, Chart::Ke, Chart::Spread, Chart::Profile, Chart::Hist, Chart::Probe];
+    /// Shown when the page opens (index.html ticks these).
+    pub const SHOWN_AT_START: [Chart; 4] = [Chart::Com, Chart::Ke, Chart::Spread, Chart::Profile];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Chart::Com => "com",
+            Chart::Ke => "ke",
+            Chart::Spread => "spread",
+            Chart::Profile => "profile",
+            Chart::Hist => "hist",
+            Chart::Probe => "probe",
+        }
+    }
+    pub fn canvas(self) -> String {
+        format!("chart-{}", self.name())
+    }
+    pub fn checkbox(self) -> String {
+        format!("show-{}", self.name())
+    }
+    pub fn figure(self) -> String {
+        format!("fig-chart-{}", self.name())
+    }
+}
+
+/// What an export button saves: `export-…`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Export {
+    Scene,
+    Csv,
+    Cell,
+    Plots,
+}
+
+impl Export {
+    pub const ALL: [Export; 4] = [Export::Scene, Export::Csv, Export::Cell, Export::Plots];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Export::Scene => "scene",
+            Export::Csv => "csv",
+            Export::Cell => "cell",
+            Export::Plots => "plots",
+        }
+    }
+    pub fn button(self) -> String {
+        format!("export-{}", self.name())
+    }
+}
+
+/// The fidelity panel's selects; the id is the name.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Choice {
+    Tier,
+    FarField,
+    Cutoff,
+    Stepper,
+}
+
+impl Choice {
+    pub const ALL: [Choice; 4] = [Choice::Tier, Choice::FarField, Choice::Cutoff, Choice::Stepper];
+
+    pub fn id(self) -> &'static str {
+        match self {
+            Choice::Tier => "tier",
+            Choice::FarField => "far-field",
+            Choice::Cutoff => "cutoff",
+            Choice::Stepper => "stepper",
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The serde spelling is the id's: one name per boundary.
+    #[test]
+    fn serde_names_are_the_ids() {
+        for c in Chart::ALL {
+            assert_eq!(serde_json::to_value(c).unwrap(), c.name());
+        }
+        for e in Export::ALL {
+            assert_eq!(serde_json::to_value(e).unwrap(), e.name());
+        }
+        for c in Choice::ALL {
+            assert_eq!(serde_json::to_value(c).unwrap(), c.id());
+        }
+    }
+
+    /// Every id named here is in index.html (the page cannot drift from its markup).
+    #[test]
+    fn every_id_is_in_index_html() {
+        let html = include_str!("../../index.html");
+        let mut ids = vec![
+            CELL,
+            STATUS,
+            PARAMS,
+            PERF,
+            PLAY,
+            STEP,
+            RESET,
+            CONFIRM,
+            CONFIRM_TEXT,
+            CONFIRM_YES,
+            CONFIRM_NO,
+            PRESET,
+            SLIDERS,
+            Y_IMAGES,
+            FIDELITY_WARNING,
+            FIDELITY_MEASURED,
+            AUTO_MEASURE,
+            AUTO_TARGET,
+            AUTO_CHOOSE,
+            COST_RUN,
+            COST_OUT,
+            SHARE,
+            SHARE_URL,
+            IMPORT,
+            BENCH_RUN,
+            BENCH_REPEATS,
+            BENCH_OUT,
+            LARGE,
+            COLOUR,
+            GHOSTS,
+            ARROWS,
+            TRAILS,
+            PROBE,
+            APPLY_ST,
+            UNITS_FLAG,
+        ]
+        .into_iter()
+        .map(String::from)
+        .collect::<Vec<_>>();
+        ids.extend(UNIT_INPUTS.iter().chain(&UNIT_OUTPUTS).map(|s| s.to_string()));
+        ids.extend(Chart::ALL.iter().flat_map(|c| [c.canvas(), c.checkbox(), c.figure()]));
+        ids.extend(Export::ALL.iter().map(|e| e.button()));
+        ids.extend(Choice::ALL.iter().map(|c| c.id().to_string()));
+        ids.extend(["probe", "auto", "import"].map(message));
+        for id in ids {
+            assert!(html.contains(&format!("id=\"{id}\"")), "index.html has no element with id {id}");
+        }
+    }
+}

@@ -1,0 +1,77 @@
+//! The page's end of the worker (wasm only): starts the module worker, holds messages until it is
+//! Ready (`mailbox::Outbox`), and turns what it posts into page events.
+use crate::mailbox::Outbox;
+use crate::page::{Event, Frame};
+use crate::protocol::FromWorker;
+use js_sys::{Float32Array, Reflect};
+use wasm_bindgen::prelude::*;
+use wasm_bindgen::JsCast;
+use web_sys::{MessageEvent, Worker, WorkerOptions, WorkerType};
+
+/// trunk's loader shim of the worker binary.
+const WORKER_SCRIPT: &str = "./worker_loader.js";
+
+pub struct Link {
+    worker: Worker,
+    outbox: Outbox,
+}
+
+impl Link {
+    /// Starts the worker; everything it posts reaches `dispatch` as an [`Event`].
+    pub fn start(dispatch: fn(Event)) -> Result<Link, JsValue> {
+        let options = WorkerOptions::new();
+        options.set_type(WorkerType::Module);
+        let worker = Worker::new_with_options(WORKER_SCRIPT, &options)?;
+        let onmessage = Closure::<dyn FnMut(MessageEvent)>::new(move |e: MessageEvent| dispatch(event_of(&e.data())));
+        worker.set_onmessage(Some(onmessage.as_ref().unchecked_ref()));
+        onmessage.forget();
+        let onerror = Closure::<dyn FnMut(web_sys::ErrorEvent)>::new(move |e: web_sys::ErrorEvent| {
+            e.prevent_default();
+            dispatch(Event::WorkerFailed(e.message()));
+        });
+        worker.set_onerror(Some(onerror.as_ref().unchecked_ref()));
+        onerror.forget();
+        Ok(Link { worker, outbox: Outbox::default() })
+    }
+
+    /// Posts `text`, or holds it until the worker is Ready.
+    pub fn post(&mut self, text: String) {
+        if let Some(text) = self.outbox.send(text) {
+            self.post_now(&text);
+        }
+    }
+
+    /// The worker said Ready: posts what was held.
+    pub fn ready(&mut self) {
+        for text in self.outbox.ready() {
+            self.post_now(&text);
+        }
+    }
+
+    fn post_now(&self, text: &str) {
+        if let Err(e) = self.worker.post_message(&text.into()) {
+            web_sys::console::error_2(&"stokesbed: postMessage to the worker failed".into(), &e);
+        }
+    }
+}
+
+/// A worker message as a page event: the JSON header, and for frames the transferred arrays.
+fn event_of(data: &JsValue) -> Event {
+    let header = Reflect::get(data, &"header".into()).ok().and_then(|h| h.as_string()).unwrap_or_default();
+    let array = |name: &str| {
+        Reflect::get(data, &name.into())
+            .ok()
+            .and_then(|p| p.dyn_into::<Float32Array>().ok())
+            .map(|a| a.to_vec())
+            .unwrap_or_default()
+    };
+    match FromWorker::parse(&header) {
+        Ok(FromWorker::Frame(header)) => Event::Frame(Box::new(Frame {
+            header: *header,
+            positions: array("positions"),
+            velocities: array("velocities"),
+        })),
+        Ok(msg) => Event::Worker(msg),
+        Err(e) => Event::WorkerGarbled(e),
+    }
+}

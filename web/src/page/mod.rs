@@ -1,0 +1,563 @@
+//! The page's model: everything the page knows (the run as the worker last reported it, the
+//! history, the controls' values, a restart waiting for confirmation, the share state, the
+//! messages for the user), changed only by [`Page::update`], which turns one [`Event`] into the
+//! [`Effect`]s the page must carry out. No DOM here: `view` reads a `&Page` and writes the DOM,
+//! `wiring` turns DOM events into events, `link` posts to the worker. Tested natively.
+mod controls;
+pub mod history;
+mod share;
+mod text;
+
+use crate::controls::{Control, Values};
+use crate::ids::{Chart, Choice, Export};
+use crate::protocol::{ErrorCode, FrameHeader, FromWorker, ToWorker, PROTOCOL_VERSION};
+use crate::share::ShareState;
+use history::History;
+use share::SnapshotFor;
+use std::collections::{BTreeSet, VecDeque};
+use stokesbed::study::Cost;
+use stokesbed::Scene;
+
+/// The preset a page without a share link opens.
+pub const DEFAULT_PRESET: &str = "sedimentation";
+/// Steps per frame of a page without a share link.
+pub const DEFAULT_STEPS_PER_FRAME: u32 = 10;
+/// Charts redraw at most this often; the cell redraws every animation frame.
+pub const CHART_INTERVAL_MS: f64 = 100.0;
+/// While running, the address bar's resumable state is refreshed this often.
+pub const SHARE_REFRESH_MS: f64 = 5_000.0;
+
+/// The latest frame from the worker.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Frame {
+    pub header: FrameHeader,
+    /// x, z of the mobile spheres, then of the fixed ones.
+    pub positions: Vec<f32>,
+    /// u_x, u_z of the mobile spheres.
+    pub velocities: Vec<f32>,
+}
+
+/// How the cell and the plots are drawn.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Display {
+    pub by_speed: bool,
+    pub ghosts: bool,
+    pub arrows: bool,
+    pub trails: bool,
+    /// Large mode (projectors): bigger text and plot canvases.
+    pub large: bool,
+    pub charts: BTreeSet<Chart>,
+}
+
+impl Default for Display {
+    fn default() -> Self {
+        Display {
+            by_speed: false,
+            ghosts: false,
+            arrows: false,
+            trails: false,
+            large: false,
+            charts: Chart::SHOWN_AT_START.into_iter().collect(),
+        }
+    }
+}
+
+/// A change of the display options.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum DisplayChange {
+    BySpeed(bool),
+    Ghosts(bool),
+    Arrows(bool),
+    Trails(bool),
+    Chart(Chart, bool),
+    ToggleLarge,
+}
+
+/// Something that happened: from the worker or from the user.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Event {
+    /// A frame and its arrays.
+    Frame(Box<Frame>),
+    /// Any other message from the worker.
+    Worker(FromWorker),
+    /// A worker message that did not parse.
+    WorkerGarbled(String),
+    /// The worker's `error` event (a trap, a failed load).
+    WorkerFailed(String),
+    Play,
+    Step,
+    Reset,
+    /// A slider moved to `position` (0–1000); `released` when the user let go.
+    Slide {
+        control: Control,
+        position: f64,
+        released: bool,
+    },
+    /// A value typed into a control's number entry.
+    Typed {
+        control: Control,
+        text: String,
+    },
+    /// A value from elsewhere (the units panel's St).
+    Value {
+        control: Control,
+        value: f64,
+    },
+    Choose {
+        choice: Choice,
+        value: String,
+    },
+    Preset(String),
+    /// The answer to "restart the run?".
+    Confirm(bool),
+    YImages(bool),
+    /// "Choose": the cheapest studied setting within `target` by `measure`.
+    Auto {
+        measure: String,
+        target: String,
+    },
+    MeasureCost,
+    Bench {
+        repeats: String,
+    },
+    Display(DisplayChange),
+    /// A new probe height, as typed.
+    Probe(String),
+    Export(Export),
+    Share,
+    /// A scene file's text, or why it could not be read.
+    Import(Result<String, String>),
+    /// The browser is about to paint.
+    AnimationFrame,
+    /// Test hook: a raw message for the worker.
+    Raw(String),
+    /// An effect could not be carried out (a download, say): why.
+    EffectFailed(String),
+}
+
+/// The event of a key pressed on the page (space plays or pauses, `s` steps, `r` resets); none
+/// while typing in a field, with a modifier held, or for space on a button (which clicks it).
+pub fn key_event(key: &str, target_tag: &str, modified: bool) -> Option<Event> {
+    if modified || matches!(target_tag, "INPUT" | "SELECT" | "TEXTAREA") {
+        return None;
+    }
+    match key {
+        " " if target_tag != "BUTTON" => Some(Event::Play),
+        "s" | "S" => Some(Event::Step),
+        "r" | "R" => Some(Event::Reset),
+        _ => None,
+    }
+}
+
+/// A file to save.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Download {
+    Text {
+        name: String,
+        mime: &'static str,
+        text: String,
+    },
+    /// The cell canvas as PNG.
+    Cell {
+        name: String,
+    },
+    /// The shown plots stacked into one PNG.
+    Plots {
+        name: String,
+        charts: Vec<Chart>,
+    },
+}
+
+/// What the page must do after an event. View effects name what to redraw from the `Page`.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Effect {
+    Post(ToWorker),
+    PostRaw(String),
+    /// Ask for an animation frame (answered by `Event::AnimationFrame`).
+    RequestDraw,
+    DrawCell,
+    DrawCharts,
+    /// The first frame is on screen (the page records the time for benchmarks).
+    FirstFrameDrawn,
+    ShowStatus,
+    /// The play button, the applied parameters and the performance line, from the last frame.
+    ShowRun,
+    /// Every control from the page's scene and values; clears the controls' messages.
+    ShowScene,
+    /// Slider positions and number entries, except the one being typed in.
+    ShowValues {
+        except: Option<Control>,
+    },
+    /// A number entry while its slider moves.
+    ShowNumber {
+        control: Control,
+        value: f64,
+    },
+    /// A message beside a control or panel (`slot`: a control's name, "auto", "probe", "import").
+    Message {
+        slot: &'static str,
+        text: String,
+    },
+    AskRestart(String),
+    CloseConfirm,
+    ShowFidelity,
+    ShowCosts,
+    ShowBench,
+    ShowChart(Chart, bool),
+    ResizeCharts(bool),
+    /// Replace the address bar's fragment.
+    SetUrl(String),
+    /// Show the share link (the fragment; the view adds the page's address).
+    ShowShareLink(String),
+    Download(Download),
+}
+
+/// A restart waiting for the user's answer.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Pending {
+    pub scene: Scene,
+    /// The control that asked, and its new value.
+    pub control: Option<(Control, f64)>,
+}
+
+/// The page's state.
+#[derive(Clone, Debug)]
+pub struct Page {
+    /// The page's copy of the run's scene: the configuration with every applied change.
+    pub scene: Scene,
+    pub values: Values,
+    pub steps_per_frame: u32,
+    pub running: bool,
+    pub frame: Option<Frame>,
+    pub history: History,
+    pub display: Display,
+    /// The last worker error (cleared by the next user action).
+    pub error: Option<String>,
+    /// The last message for the user (range checks, share links, imports).
+    pub notice: Option<String>,
+    pub pending: Option<Pending>,
+    /// This browser's cost of every studied setting ("Measure cost here"), and whether all came.
+    pub costs: Vec<Cost>,
+    pub costs_done: Option<bool>,
+    pub bench: Option<String>,
+    /// Mean time the page spends on its statistics per frame (ms).
+    pub observe_ms: f64,
+    /// The exact state (mobile spheres and time) of the last snapshot of this run, for links.
+    resume: Option<Scene>,
+    snapshots: VecDeque<(SnapshotFor, u64)>,
+    /// Counts restarts: a snapshot asked for before one belongs to an older run.
+    generation: u64,
+    /// Re-read the scene from the worker's echo (after the worker refused a change).
+    resync: bool,
+    draw_pending: bool,
+    charts_dirty: bool,
+    chart_drawn_at: f64,
+    first_frame_drawn: bool,
+    snapshot_asked_at: f64,
+    clock: fn() -> f64,
+}
+
+impl Page {
+    /// The page for a URL fragment (a share link, or none) and the effects that start it. A bad
+    /// link opens the defaults and says why.
+    pub fn open(fragment: &str, clock: fn() -> f64) -> Result<(Page, Vec<Effect>), String> {
+        let defaults = || Scene::preset(DEFAULT_PRESET).map_err(|e| e.to_string());
+        let (scene, paused, steps_per_frame, notice) = match ShareState::from_fragment(fragment) {
+            Ok(Some(s)) => {
+                let notice = if s.scene.time > 0.0 {
+                    format!("opened a run shared at time {}", crate::controls::fmt(s.scene.time))
+                } else {
+                    "opened a shared run".to_string()
+                };
+                (s.scene, s.paused, s.steps_per_frame, Some(notice))
+            }
+            Ok(None) => (defaults()?, false, DEFAULT_STEPS_PER_FRAME, None),
+            Err(msg) => (defaults()?, false, DEFAULT_STEPS_PER_FRAME, Some(msg)),
+        };
+        let mut page = Page {
+            values: crate::controls::values_of(&scene, &Values::new(), steps_per_frame),
+            resume: matches!(scene.mobile, stokesbed::scene::Mobile::Positions { .. }).then(|| scene.clone()),
+            scene,
+            steps_per_frame,
+            running: !paused,
+            frame: None,
+            history: History::default(),
+            display: Display::default(),
+            error: None,
+            notice,
+            pending: None,
+            costs: Vec::new(),
+            costs_done: None,
+            bench: None,
+            observe_ms: 0.0,
+            snapshots: VecDeque::new(),
+            generation: 0,
+            resync: false,
+            draw_pending: false,
+            charts_dirty: false,
+            chart_drawn_at: f64::NEG_INFINITY,
+            first_frame_drawn: false,
+            snapshot_asked_at: clock(),
+            clock,
+        };
+        let mut out = vec![Effect::Post(page.init()), Effect::Post(ToWorker::SetBudget { steps_per_frame })];
+        if page.running {
+            out.push(Effect::Post(ToWorker::Run));
+        }
+        out.extend([Effect::ShowScene, Effect::ShowStatus]);
+        page.values = crate::controls::values_of(&page.scene, &page.values, steps_per_frame);
+        Ok((page, out))
+    }
+
+    fn init(&self) -> ToWorker {
+        ToWorker::Init {
+            version: PROTOCOL_VERSION,
+            preset: None,
+            scene: Some(Box::new(self.scene.clone())),
+            seed: None,
+        }
+    }
+
+    /// Applies one event; returns what the page must do, in order.
+    pub fn update(&mut self, event: Event) -> Vec<Effect> {
+        let mut out = Vec::new();
+        match event {
+            Event::Frame(frame) => self.on_frame(*frame, &mut out),
+            Event::Worker(msg) => self.on_worker(msg, &mut out),
+            Event::WorkerGarbled(e) => self.fail(e, &mut out),
+            Event::WorkerFailed(e) => {
+                // A trap follows the worker's own panic report; keep the report, it says more.
+                if self.error.is_none() {
+                    self.error = Some(format!("worker error: {e}"));
+                }
+                out.push(Effect::ShowStatus);
+            }
+            Event::Play => {
+                self.error = None;
+                self.notice = None;
+                out.push(Effect::Post(if self.running { ToWorker::Pause } else { ToWorker::Run }));
+                out.push(Effect::ShowStatus);
+            }
+            Event::Step => out.push(Effect::Post(ToWorker::Step { n: self.steps_per_frame })),
+            Event::Reset => {
+                out.push(Effect::Post(ToWorker::Reset { seed: None }));
+                self.notify("reset to the start of the run", &mut out);
+            }
+            Event::Slide { control, position, released } => self.on_slide(control, position, released, &mut out),
+            Event::Typed { control, text } => self.on_value(control, text.trim().parse().unwrap_or(f64::NAN), &mut out),
+            Event::Value { control, value } => self.on_value(control, value, &mut out),
+            Event::Choose { choice, value } => self.on_choice(choice, &value, &mut out),
+            Event::Preset(name) => self.on_preset(&name, &mut out),
+            Event::Confirm(yes) => self.on_confirm(yes, &mut out),
+            Event::YImages(on) => self.on_y_images(on, &mut out),
+            Event::Auto { measure, target } => self.on_auto(&measure, &target, &mut out),
+            Event::MeasureCost => {
+                self.costs.clear();
+                self.costs_done = Some(false);
+                out.push(Effect::ShowCosts);
+                out.push(Effect::Post(ToWorker::Cost { steps: stokesbed::study::COST_STEPS as u32 }));
+            }
+            Event::Bench { repeats } => {
+                let repeats = repeats.trim().parse::<u32>().unwrap_or(5).clamp(1, 50);
+                self.bench = None;
+                out.push(Effect::ShowBench);
+                out.push(Effect::Post(ToWorker::Bench { repeats }));
+            }
+            Event::Display(change) => self.on_display(change, &mut out),
+            Event::Probe(text) => self.on_probe(&text, &mut out),
+            Event::Export(kind) => self.on_export(kind, &mut out),
+            Event::Share => self.ask_snapshot(SnapshotFor::Share, &mut out),
+            Event::Import(Ok(text)) => self.on_import(&text, &mut out),
+            Event::Import(Err(e)) => self.notify(format!("import failed: {e}"), &mut out),
+            Event::AnimationFrame => self.on_animation_frame(&mut out),
+            Event::Raw(text) => out.push(Effect::PostRaw(text)),
+            Event::EffectFailed(e) => self.notify(e, &mut out),
+        }
+        out
+    }
+
+    fn on_frame(&mut self, frame: Frame, out: &mut Vec<Effect>) {
+        out.push(Effect::Post(ToWorker::FrameAck));
+        let started = (self.clock)();
+        let previous = self.frame.take().filter(|p| p.header.step != frame.header.step).map(|p| p.positions);
+        self.history.record(&frame.header, &frame.positions, &frame.velocities, previous);
+        let now = (self.clock)();
+        self.observe_ms = 0.9 * self.observe_ms + 0.1 * (now - started);
+        if frame.header.fresh {
+            self.resume = None;
+        }
+        if std::mem::take(&mut self.resync) {
+            self.sync_from_echo(&frame.header.params);
+            out.extend([Effect::ShowScene]);
+        }
+        let was_running = self.running;
+        self.running = frame.header.running;
+        self.frame = Some(frame);
+        self.charts_dirty = true;
+        out.push(Effect::ShowRun);
+        if was_running && !self.running {
+            self.ask_snapshot(SnapshotFor::Url, out);
+        } else if was_running != self.running {
+            out.push(Effect::SetUrl(self.fragment()));
+        } else if self.running && now - self.snapshot_asked_at >= SHARE_REFRESH_MS {
+            self.ask_snapshot(SnapshotFor::Url, out);
+        }
+        self.request_draw(out);
+    }
+
+    fn on_worker(&mut self, msg: FromWorker, out: &mut Vec<Effect>) {
+        match msg {
+            FromWorker::Ready { version } => {
+                if version != PROTOCOL_VERSION {
+                    self.error = Some(format!("worker protocol {version} ≠ page {PROTOCOL_VERSION}; reload"));
+                    out.push(Effect::ShowStatus);
+                }
+            }
+            FromWorker::Frame(header) => {
+                let frame = Frame { header: *header, positions: Vec::new(), velocities: Vec::new() };
+                self.on_frame(frame, out);
+            }
+            FromWorker::Snapshot { t, scene } => self.on_snapshot(t, *scene, out),
+            FromWorker::Cost { rows, done } => {
+                self.costs = rows;
+                self.costs_done = Some(done);
+                out.push(Effect::ShowCosts);
+                if done {
+                    out.push(Effect::ShowFidelity);
+                    self.notice = Some("cost measured in this browser".into());
+                    out.push(Effect::ShowStatus);
+                }
+            }
+            FromWorker::Bench { text } => {
+                self.bench = Some(text);
+                out.push(Effect::ShowBench);
+                self.notice = Some("benchmark done".into());
+                out.push(Effect::ShowStatus);
+            }
+            FromWorker::Error { code, message } => {
+                self.resync |= matches!(code, ErrorCode::Invalid | ErrorCode::RestartNeeded);
+                self.error = Some(format!("{message} [{}]", code.as_str()));
+                out.push(Effect::ShowStatus);
+            }
+        }
+    }
+
+    fn fail(&mut self, e: String, out: &mut Vec<Effect>) {
+        self.error = Some(e);
+        out.push(Effect::ShowStatus);
+    }
+
+    /// Shows `text` as the message of the moment (and clears the last error).
+    fn notify(&mut self, text: impl Into<String>, out: &mut Vec<Effect>) {
+        self.error = None;
+        self.notice = Some(text.into());
+        out.push(Effect::ShowStatus);
+    }
+
+    fn request_draw(&mut self, out: &mut Vec<Effect>) {
+        if !self.draw_pending {
+            self.draw_pending = true;
+            out.push(Effect::RequestDraw);
+        }
+    }
+
+    fn on_animation_frame(&mut self, out: &mut Vec<Effect>) {
+        self.draw_pending = false;
+        if self.frame.is_some() {
+            out.push(Effect::DrawCell);
+            if !self.first_frame_drawn {
+                self.first_frame_drawn = true;
+                out.push(Effect::FirstFrameDrawn);
+            }
+            let now = (self.clock)();
+            if self.charts_dirty && now - self.chart_drawn_at >= CHART_INTERVAL_MS {
+                self.chart_drawn_at = now;
+                self.charts_dirty = false;
+                out.push(Effect::DrawCharts);
+            } else if self.charts_dirty {
+                self.request_draw(out);
+            }
+        }
+        out.push(Effect::ShowStatus);
+    }
+
+    fn on_display(&mut self, change: DisplayChange, out: &mut Vec<Effect>) {
+        let d = &mut self.display;
+        match change {
+            DisplayChange::BySpeed(on) => d.by_speed = on,
+            DisplayChange::Ghosts(on) => d.ghosts = on,
+            DisplayChange::Arrows(on) => d.arrows = on,
+            DisplayChange::Trails(on) => d.trails = on,
+            DisplayChange::Chart(chart, on) => {
+                if on {
+                    d.charts.insert(chart);
+                } else {
+                    d.charts.remove(&chart);
+                }
+                out.push(Effect::ShowChart(chart, on));
+                self.charts_dirty = true;
+            }
+            DisplayChange::ToggleLarge => {
+                d.large = !d.large;
+                out.push(Effect::ResizeCharts(d.large));
+                self.charts_dirty = true;
+            }
+        }
+        self.request_draw(out);
+    }
+
+    fn on_probe(&mut self, text: &str, out: &mut Vec<Effect>) {
+        let v = text.trim().parse::<f64>().unwrap_or(f64::NAN);
+        let l3 = self.scene.cell[2];
+        if !(v.is_finite() && (0.0..l3).contains(&v)) {
+            let msg = format!("probe height must be between 0 and {}", crate::controls::fmt(l3));
+            out.push(Effect::Message { slot: "probe", text: msg.clone() });
+            return self.notify(msg, out);
+        }
+        out.push(Effect::Message { slot: "probe", text: String::new() });
+        self.history.probe_height = v;
+        if let Some(cell) = self.frame.as_ref().map(|f| f.header.cell) {
+            self.history.restart_stats(cell);
+        }
+    }
+
+    /// Starts the worker on `scene`, keeping the play state.
+    fn restart(&mut self, scene: Scene, out: &mut Vec<Effect>) {
+        self.scene = scene;
+        self.generation += 1;
+        self.resume = None;
+        out.push(Effect::Post(self.init()));
+        if self.running {
+            out.push(Effect::Post(ToWorker::Run));
+        }
+        self.values = crate::controls::values_of(&self.scene, &self.values, self.steps_per_frame);
+        out.push(Effect::ShowScene);
+        out.push(Effect::SetUrl(self.fragment()));
+    }
+
+    fn on_import(&mut self, text: &str, out: &mut Vec<Effect>) {
+        match Scene::from_json(text) {
+            Ok(scene) => {
+                out.push(Effect::Message { slot: "import", text: String::new() });
+                let name = scene.name.clone();
+                self.restart(scene, out);
+                self.notify(format!("imported scene {name}"), out);
+            }
+            Err(e) => {
+                let msg = format!("import failed: {e}");
+                out.push(Effect::Message { slot: "import", text: msg.clone() });
+                self.notify(msg, out);
+            }
+        }
+    }
+
+    /// Whether a redraw is already asked for.
+    pub fn draw_pending(&self) -> bool {
+        self.draw_pending
+    }
+
+    /// The volume fraction profile and velocity distributions of the page's statistics.
+    pub fn stats(&self) -> Option<&history::Stats> {
+        self.history.stats.as_ref()
+    }
+}

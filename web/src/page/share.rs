@@ -1,0 +1,74 @@
+//! Exports and share links: what a snapshot of the worker's state is for (a scene file, the
+//! share box, the address bar), and the link of the run.
+use super::{Download, Effect, Page};
+use crate::ids::Export;
+use crate::protocol::ToWorker;
+use crate::share::ShareState;
+use stokesbed::Scene;
+
+/// Why a snapshot was asked for; answers come back in order.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum SnapshotFor {
+    Export,
+    Share,
+    Url,
+}
+
+impl Page {
+    pub(super) fn on_export(&mut self, kind: Export, out: &mut Vec<Effect>) {
+        let name = &self.scene.name;
+        let download = match kind {
+            Export::Scene => return self.ask_snapshot(SnapshotFor::Export, out),
+            Export::Csv => {
+                Download::Text { name: format!("{name}-series.csv"), mime: "text/csv", text: self.history.csv() }
+            }
+            Export::Cell => Download::Cell { name: format!("{name}-cell.png") },
+            Export::Plots => Download::Plots {
+                name: format!("{name}-plots.png"),
+                charts: self.display.charts.iter().copied().collect(),
+            },
+        };
+        out.push(Effect::Download(download));
+        self.notify(format!("exported the {}", kind.name()), out);
+    }
+
+    pub(super) fn ask_snapshot(&mut self, purpose: SnapshotFor, out: &mut Vec<Effect>) {
+        self.snapshots.push_back((purpose, self.generation));
+        self.snapshot_asked_at = (self.clock)();
+        out.push(Effect::Post(ToWorker::Snapshot));
+    }
+
+    pub(super) fn on_snapshot(&mut self, t: f64, scene: Scene, out: &mut Vec<Effect>) {
+        let Some((purpose, generation)) = self.snapshots.pop_front() else { return };
+        if purpose == SnapshotFor::Export {
+            let name = format!("{}-t{}.json", scene.name, crate::controls::fmt(t));
+            out.push(Effect::Download(Download::Text {
+                name: name.clone(),
+                mime: "application/json",
+                text: scene.to_json(),
+            }));
+            return self.notify(format!("exported {name}"), out);
+        }
+        if generation != self.generation {
+            return; // asked for before a restart: the state of a run that is gone
+        }
+        self.resume = Some(scene);
+        let fragment = self.fragment();
+        out.push(Effect::SetUrl(fragment.clone()));
+        if purpose == SnapshotFor::Share {
+            out.push(Effect::ShowShareLink(fragment));
+            self.notify(format!("share link below: it resumes the run at t = {}", crate::controls::fmt(t)), out);
+        }
+    }
+
+    /// The share link of the run: the page's scene (every applied parameter), with the mobile
+    /// spheres and the clock of the last snapshot of this run when there is one.
+    pub fn fragment(&self) -> String {
+        let mut scene = self.scene.clone();
+        if let Some(state) = &self.resume {
+            scene.mobile = state.mobile.clone();
+            scene.time = state.time;
+        }
+        ShareState::new(scene, !self.running, self.steps_per_frame).to_fragment()
+    }
+}

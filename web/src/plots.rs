@@ -1,0 +1,101 @@
+//! Draws the page's cell and live plots from a `&Page` (wasm only): the cell with `render`, the
+//! plots with `chart`.
+use crate::chart::{self, Line};
+use crate::controls::fmt;
+use crate::dom::by_id;
+use crate::ids::{self, Chart};
+use crate::page::Page;
+use crate::render::{self, View};
+use stokesbed::Sample;
+use wasm_bindgen::JsCast;
+use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement};
+
+/// Points drawn per line (the series is decimated for drawing only).
+const PLOT_POINTS: usize = 600;
+
+pub fn draw_cell(page: &Page) {
+    let Some(f) = &page.frame else { return };
+    let Some(canvas) = by_id(ids::CELL).and_then(|e| e.dyn_into::<HtmlCanvasElement>().ok()) else { return };
+    let Ok(Some(ctx)) = canvas.get_context("2d") else { return };
+    let Ok(ctx) = ctx.dyn_into::<CanvasRenderingContext2d>() else { return };
+    let d = &page.display;
+    let trails: Vec<Vec<f32>> = if d.trails { page.history.trails.iter().cloned().collect() } else { Vec::new() };
+    let view = View {
+        cell: f.header.cell,
+        positions: &f.positions,
+        velocities: &f.velocities,
+        n_mobile: f.header.n_mobile,
+        cohesive: &page.history.cohesive,
+        gas: f.header.params.gas,
+        by_speed: d.by_speed,
+        ghosts: d.ghosts,
+        arrows: d.arrows,
+        trails: &trails,
+    };
+    render::draw_cell(&ctx, canvas.width() as f64, canvas.height() as f64, &view);
+}
+
+fn series(page: &Page, f: impl Fn(&Sample) -> f64) -> Vec<(f64, f64)> {
+    let all: Vec<(f64, f64)> = page.history.series.iter().map(|s| (s.t, f(s))).collect();
+    chart::decimate(&all, PLOT_POINTS)
+}
+
+/// Draws every shown plot; a plot that fails is reported on the console.
+pub fn draw_charts(page: &Page) {
+    let font = if page.display.large { 1.5 } else { 1.0 };
+    for &chart in &page.display.charts {
+        if let Err(e) = draw_chart(page, chart, font) {
+            web_sys::console::warn_1(&e.into());
+        }
+    }
+}
+
+fn draw_chart(page: &Page, chart: Chart, font: f64) -> Result<(), String> {
+    let t = "t (a/u_t)";
+    let id = &chart.canvas();
+    match chart {
+        Chart::Com => {
+            let p = series(page, |s| s.com_height);
+            chart::draw_lines(id, "centre-of-mass height h(t)", t, "h (a)", &[Line { name: "h", points: &p }], font)
+        }
+        Chart::Ke => {
+            let p = series(page, |s| s.kinetic_energy);
+            let title = "kinetic energy per sphere E(t)";
+            chart::draw_lines(id, title, t, "E (u_t²)", &[Line { name: "E", points: &p }], font)
+        }
+        Chart::Spread => {
+            let (a, b, c) = (series(page, |s| s.std_ux), series(page, |s| s.std_uz), series(page, |s| s.std_speed));
+            let lines = [
+                Line { name: "std u_x", points: &a },
+                Line { name: "std u_z", points: &b },
+                Line { name: "std |u|", points: &c },
+            ];
+            chart::draw_lines(id, "velocity spread", t, "std (u_t)", &lines, font)
+        }
+        Chart::Profile => {
+            let Some(stats) = page.stats() else { return Ok(()) };
+            let prof = &stats.profile;
+            let h = prof.heights();
+            let mean: Vec<(f64, f64)> = prof.mean().iter().zip(&h).map(|(v, z)| (*v, *z)).collect();
+            let last: Vec<(f64, f64)> = prof.last().iter().zip(&h).map(|(v, z)| (*v, *z)).collect();
+            let lines = [Line { name: "time average", points: &mean }, Line { name: "now", points: &last }];
+            chart::draw_lines(id, "volume fraction against height", "volume fraction", "h (a)", &lines, font)
+        }
+        Chart::Hist => {
+            let Some(stats) = page.stats() else { return Ok(()) };
+            let vd = &stats.velocities;
+            let pdf =
+                |k: usize| -> Vec<(f64, f64)> { vd.mean[k].centres().into_iter().zip(vd.mean[k].density()).collect() };
+            let (a, b, c) = (pdf(0), pdf(1), pdf(2));
+            let lines =
+                [Line { name: "u_x", points: &a }, Line { name: "u_z", points: &b }, Line { name: "|u|", points: &c }];
+            chart::draw_lines(id, "velocity distributions (time average)", "u (u_t)", "pdf (1/u_t)", &lines, font)
+        }
+        Chart::Probe => {
+            let all: Vec<(f64, f64)> = page.history.probe.iter().copied().collect();
+            let p = chart::decimate(&all, PLOT_POINTS);
+            let title = format!("volume fraction at h = {}", fmt(page.history.probe_height));
+            chart::draw_lines(id, &title, t, "volume fraction", &[Line { name: "vf", points: &p }], font)
+        }
+    }
+}

@@ -1,0 +1,150 @@
+//! Writes the DOM from a `&Page`, one view effect at a time (wasm only). Reads nothing but the
+//! page (and, for the units panel, its own inputs).
+use crate::controls::{self, fmt, SLIDERS};
+use crate::dom::{self, by_id, input, set_text};
+use crate::ids::{self, Choice};
+use crate::page::{Effect, Page};
+use crate::units::Physical;
+use crate::{plots, ui};
+use wasm_bindgen::JsCast;
+use web_sys::HtmlCanvasElement;
+
+fn name_of<T: serde::Serialize>(v: &T) -> String {
+    serde_json::to_value(v).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default()
+}
+
+/// Carries out one view effect (the others are the shell's: posting, downloads, the URL).
+pub fn show(page: &Page, effect: &Effect) {
+    match effect {
+        Effect::DrawCell => plots::draw_cell(page),
+        Effect::DrawCharts => plots::draw_charts(page),
+        Effect::ShowStatus => set_text(ids::STATUS, &page.status_text()),
+        Effect::ShowRun => show_run(page),
+        Effect::ShowScene => show_scene(page),
+        Effect::ShowValues { except } => ui::show_values(&page.values, *except),
+        Effect::ShowNumber { control, value } => {
+            if let Some(n) = input(&ids::number(control.name())) {
+                n.set_value(&fmt(*value));
+            }
+        }
+        Effect::Message { slot, text } => ui::show_message(slot, text),
+        Effect::AskRestart(text) => {
+            set_text(ids::CONFIRM_TEXT, text);
+            dom::set_hidden(ids::CONFIRM, false);
+            if let Some(b) = by_id(ids::CONFIRM_YES).and_then(|e| e.dyn_into::<web_sys::HtmlElement>().ok()) {
+                let _ = b.focus();
+            }
+        }
+        Effect::CloseConfirm => dom::set_hidden(ids::CONFIRM, true),
+        Effect::ShowFidelity => show_fidelity(page),
+        Effect::ShowCosts => set_text(ids::COST_OUT, &page.costs_text()),
+        Effect::ShowBench => set_text(ids::BENCH_OUT, &page.bench_text()),
+        Effect::ShowChart(chart, shown) => dom::set_hidden(&chart.figure(), !shown),
+        Effect::ResizeCharts(large) => resize_charts(*large),
+        Effect::ShowShareLink(fragment) => {
+            let base = web_sys::window().and_then(|w| w.location().href().ok()).unwrap_or_default();
+            let base = base.split('#').next().unwrap_or_default().to_string();
+            if let Some(i) = input(ids::SHARE_URL) {
+                i.set_value(&format!("{base}{fragment}"));
+                i.select();
+            }
+        }
+        Effect::Post(_)
+        | Effect::PostRaw(_)
+        | Effect::RequestDraw
+        | Effect::FirstFrameDrawn
+        | Effect::SetUrl(_)
+        | Effect::Download(_) => {}
+    }
+}
+
+fn show_run(page: &Page) {
+    if let Some(b) = by_id(ids::PLAY) {
+        if b.text_content().as_deref() != Some(page.play_label()) {
+            b.set_text_content(Some(page.play_label()));
+        }
+    }
+    set_text(ids::PARAMS, &page.params_text());
+    set_text(ids::PERF, &page.perf_text());
+}
+
+/// Shows the page's scene in every control.
+fn show_scene(page: &Page) {
+    let s = &page.scene;
+    ui::show_values(&page.values, None);
+    ui::set_select(Choice::Tier.id(), &name_of(&s.fidelity.hydrodynamics));
+    ui::set_select(Choice::Stepper.id(), &name_of(&s.fidelity.stepper));
+    ui::set_select(Choice::FarField.id(), &s.fidelity.far_field.label());
+    ui::set_select(Choice::Cutoff.id(), &fmt(s.fidelity.lubrication_cutoff));
+    ui::set_select(ids::PRESET, &s.name);
+    for slider in SLIDERS {
+        ui::show_message(slider.id.name(), "");
+    }
+    show_fidelity(page);
+}
+
+fn show_fidelity(page: &Page) {
+    if let Some(b) = input(ids::Y_IMAGES) {
+        b.set_checked(page.scene.cohesion.as_ref().is_some_and(|c| c.y_images));
+        b.set_disabled(page.scene.cohesion.is_none());
+    }
+    let (text, warning) = page.fidelity_text();
+    set_text(ids::FIDELITY_MEASURED, &text);
+    set_text(ids::FIDELITY_WARNING, warning.as_deref().unwrap_or(""));
+    dom::set_hidden(ids::FIDELITY_WARNING, warning.is_none());
+}
+
+/// Re-sizes the plot canvases themselves: CSS scaling would blur them on a projector.
+fn resize_charts(large: bool) {
+    if let Some(body) = dom::document().and_then(|d| d.body()) {
+        let _ = body.class_list().toggle_with_force("large", large);
+    }
+    if let Some(b) = by_id(ids::LARGE) {
+        let _ = b.set_attribute("aria-pressed", if large { "true" } else { "false" });
+    }
+    let (w, h) = if large { (600, 380) } else { (290, 210) };
+    for chart in ids::Chart::ALL {
+        if let Some(c) = by_id(&chart.canvas()).and_then(|e| e.dyn_into::<HtmlCanvasElement>().ok()) {
+            c.set_width(w);
+            c.set_height(h);
+        }
+    }
+}
+
+fn read_units() -> Result<Physical, String> {
+    let get = |id: &str| -> f64 { input(id).map_or(f64::NAN, |i| i.value().trim().parse().unwrap_or(f64::NAN)) };
+    let [a, rho_p, rho_f, mu, g, temperature] = ids::UNIT_INPUTS.map(get);
+    let p = Physical { radius: a * 1e-6, rho_p, rho_f, mu, g, temperature };
+    p.validate()?;
+    Ok(p)
+}
+
+/// Recomputes the units panel (thesis §2.8); returns St, rounded for the slider, when valid.
+pub fn show_units() -> Option<f64> {
+    let flag = |text: &str, class: &str| {
+        set_text(ids::UNITS_FLAG, text);
+        if let Some(el) = by_id(ids::UNITS_FLAG) {
+            let _ = el.set_attribute("class", class);
+        }
+    };
+    match read_units().and_then(|p| p.derived()) {
+        Ok(d) => {
+            let [ut, rep, st, pe, tp] = ids::UNIT_OUTPUTS;
+            set_text(ut, &format!("{:.3e} m/s", d.u_t));
+            set_text(rep, &format!("{:.3e}", d.re_p));
+            set_text(st, &format!("{:.3}", d.st));
+            set_text(pe, &format!("{:.3e}", d.pe));
+            set_text(tp, &format!("{:.3e} s", d.t_p));
+            if d.outside_stokes {
+                flag("⚠ Re_p ≳ 1: outside the Stokes regime the model assumes", "warn");
+            } else {
+                flag("Stokes regime (Re_p ≪ 1)", "ok");
+            }
+            Some(controls::round_sig(d.st, 3))
+        }
+        Err(e) => {
+            flag(&e, "warn");
+            None
+        }
+    }
+}

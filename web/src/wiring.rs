@@ -1,0 +1,124 @@
+//! Maps DOM events to page events (wasm only): every listener reads what the user did and
+//! dispatches one [`Event`]; nothing here decides anything.
+use crate::controls::{Apply, SLIDERS};
+use crate::dom::{self, input, listen, listen_id};
+use crate::export;
+use crate::ids::{self, Chart, Choice, Export};
+use crate::page::{key_event, DisplayChange, Event};
+use crate::view;
+use wasm_bindgen::prelude::*;
+use wasm_bindgen::JsCast;
+
+fn value(id: &str) -> String {
+    input(id).map(|i| i.value()).or_else(|| dom::select(id).map(|s| s.value())).unwrap_or_default()
+}
+
+/// Attaches every listener of the page.
+pub fn wire(dispatch: fn(Event)) {
+    listen_id(ids::PLAY, "click", move |_| dispatch(Event::Play));
+    listen_id(ids::STEP, "click", move |_| dispatch(Event::Step));
+    listen_id(ids::RESET, "click", move |_| dispatch(Event::Reset));
+    listen_id(ids::CONFIRM_YES, "click", move |_| dispatch(Event::Confirm(true)));
+    listen_id(ids::CONFIRM_NO, "click", move |_| dispatch(Event::Confirm(false)));
+    for s in SLIDERS {
+        let (control, range, number) = (s.id, ids::range(s.id.name()), ids::number(s.id.name()));
+        let restart = s.apply == Apply::Restart;
+        let position = move |id: &str| value(id).parse::<f64>().ok();
+        let r = range.clone();
+        listen_id(&range, "input", move |_| {
+            if let Some(position) = position(&r) {
+                dispatch(Event::Slide { control, position, released: false });
+            }
+        });
+        // A live control already applied its value while sliding; a restart asks on release.
+        let r = range.clone();
+        listen_id(&range, "change", move |_| {
+            if let (true, Some(position)) = (restart, position(&r)) {
+                dispatch(Event::Slide { control, position, released: true });
+            }
+        });
+        let n = number.clone();
+        listen_id(&number, "change", move |_| dispatch(Event::Typed { control, text: value(&n) }));
+    }
+    listen_id(ids::PRESET, "change", move |_| dispatch(Event::Preset(value(ids::PRESET))));
+    for choice in Choice::ALL {
+        listen_id(choice.id(), "change", move |_| dispatch(Event::Choose { choice, value: value(choice.id()) }));
+    }
+    listen_id(ids::AUTO_CHOOSE, "click", move |_| {
+        dispatch(Event::Auto { measure: value(ids::AUTO_MEASURE), target: value(ids::AUTO_TARGET) })
+    });
+    listen_id(ids::Y_IMAGES, "change", move |_| dispatch(Event::YImages(dom::checked(ids::Y_IMAGES))));
+    listen_id(ids::COST_RUN, "click", move |_| dispatch(Event::MeasureCost));
+    listen_id(ids::BENCH_RUN, "click", move |_| dispatch(Event::Bench { repeats: value(ids::BENCH_REPEATS) }));
+    wire_display(dispatch);
+    listen_id(ids::PROBE, "change", move |_| dispatch(Event::Probe(value(ids::PROBE))));
+    for kind in Export::ALL {
+        listen_id(&kind.button(), "click", move |_| dispatch(Event::Export(kind)));
+    }
+    listen_id(ids::SHARE, "click", move |_| dispatch(Event::Share));
+    listen_id(ids::IMPORT, "change", move |_| read_import(dispatch));
+    for id in ids::UNIT_INPUTS {
+        listen_id(id, "input", |_| {
+            view::show_units();
+        });
+    }
+    listen_id(ids::APPLY_ST, "click", move |_| {
+        if let Some(value) = view::show_units() {
+            dispatch(Event::Value { control: crate::controls::Control::St, value });
+        }
+    });
+    if let Some(doc) = dom::document() {
+        listen(&doc, "keydown", move |e| {
+            let Some(k) = e.dyn_ref::<web_sys::KeyboardEvent>() else { return };
+            let tag = e
+                .target()
+                .and_then(|t| t.dyn_into::<web_sys::Element>().ok())
+                .map(|el| el.tag_name())
+                .unwrap_or_default();
+            let modified = k.ctrl_key() || k.meta_key() || k.alt_key();
+            if let Some(event) = key_event(&k.key(), &tag, modified) {
+                e.prevent_default();
+                dispatch(event);
+            }
+        });
+    }
+    if let Some(w) = web_sys::window() {
+        // A pasted share link changes only the fragment: reload to open it.
+        listen(&w, "hashchange", |_| {
+            if let Some(w) = web_sys::window() {
+                let _ = w.location().reload();
+            }
+        });
+    }
+}
+
+fn wire_display(dispatch: fn(Event)) {
+    listen_id(ids::COLOUR, "change", move |_| {
+        dispatch(Event::Display(DisplayChange::BySpeed(value(ids::COLOUR) == "speed")))
+    });
+    let checkbox = |id: &'static str, change: fn(bool) -> DisplayChange| {
+        listen_id(id, "change", move |_| dispatch(Event::Display(change(dom::checked(id)))));
+    };
+    checkbox(ids::GHOSTS, DisplayChange::Ghosts);
+    checkbox(ids::ARROWS, DisplayChange::Arrows);
+    checkbox(ids::TRAILS, DisplayChange::Trails);
+    for chart in Chart::ALL {
+        let id = chart.checkbox();
+        let box_id = id.clone();
+        listen_id(&id, "change", move |_| dispatch(Event::Display(DisplayChange::Chart(chart, dom::checked(&box_id)))));
+    }
+    listen_id(ids::LARGE, "click", move |_| dispatch(Event::Display(DisplayChange::ToggleLarge)));
+}
+
+/// Reads the chosen scene file and dispatches its text (or why it could not be read).
+fn read_import(dispatch: fn(Event)) {
+    let Some(file) = input(ids::IMPORT).and_then(|i| i.files()).and_then(|f| f.get(0)) else { return };
+    let ok = Closure::<dyn FnMut(JsValue)>::new(move |text: JsValue| {
+        dispatch(Event::Import(Ok(text.as_string().unwrap_or_default())))
+    });
+    let fail = Closure::<dyn FnMut(JsValue)>::new(move |e: JsValue| dispatch(Event::Import(Err(export::js_error(e)))));
+    let _ = file.text().then2(&ok, &fail);
+    // One import per file choice: the closures live as long as the page (a few bytes each).
+    ok.forget();
+    fail.forget();
+}

@@ -1,0 +1,578 @@
+//! The page model (`stokesbed_web::page`), natively and in the browser page: events in, effects
+//! out, with a real engine on the other end of the loop where a worker would be.
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
+#[cfg(target_arch = "wasm32")]
+wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
+
+use std::cell::{Cell, RefCell};
+use std::collections::VecDeque;
+use stokesbed::scene::{Gas, Mobile};
+use stokesbed::Scene;
+use stokesbed_web::controls::Control;
+use stokesbed_web::engine::{Engine, Outgoing};
+use stokesbed_web::ids::{Chart, Choice, Export};
+use stokesbed_web::mailbox::{Mailbox, Outbox};
+use stokesbed_web::page::history::{Ring, TRAIL_FRAMES};
+use stokesbed_web::page::{key_event, DisplayChange, Download, Effect, Event, Frame, Page};
+use stokesbed_web::protocol::{ErrorCode, FromWorker, ToWorker, PROTOCOL_VERSION};
+use stokesbed_web::share::ShareState;
+
+thread_local! {
+    static NOW: Cell<f64> = const { Cell::new(0.0) };
+}
+
+/// The test's clock: moved on by hand.
+fn now() -> f64 {
+    NOW.with(|t| t.get())
+}
+fn advance_clock(ms: f64) {
+    NOW.with(|t| t.set(t.get() + ms));
+}
+
+fn posts(effects: &[Effect]) -> Vec<&ToWorker> {
+    effects.iter().filter_map(|e| if let Effect::Post(m) = e { Some(m) } else { None }).collect()
+}
+
+fn url(effects: &[Effect]) -> Option<&String> {
+    effects.iter().rev().find_map(|e| if let Effect::SetUrl(f) = e { Some(f) } else { None })
+}
+
+/// A page and an engine wired back to back, as the worker link would wire them. What the engine
+/// posts waits in `inbox` until the loop delivers it: a running engine answers every
+/// acknowledgement with a new frame, so a delivery stops after a few frames.
+struct Loop {
+    page: Page,
+    engine: Engine,
+    inbox: VecDeque<Outgoing>,
+    /// Every effect the page asked for, in order.
+    effects: Vec<Effect>,
+}
+
+/// Frames delivered per event: enough for the engine to answer what the event asked.
+const FRAMES_PER_EVENT: usize = 3;
+
+impl Loop {
+    fn open(fragment: &str) -> Loop {
+        let (page, effects) = Page::open(fragment, now).unwrap();
+        let mut l = Loop { page, engine: Engine::default(), inbox: VecDeque::new(), effects: Vec::new() };
+        l.carry(effects);
+        l.deliver(FRAMES_PER_EVENT);
+        l
+    }
+
+    /// Sends an event to the page, its posts to the engine and the engine's answers back.
+    fn send(&mut self, event: Event) -> Vec<Effect> {
+        let effects = self.page.update(event);
+        self.carry(effects.clone());
+        self.deliver(FRAMES_PER_EVENT);
+        effects
+    }
+
+    /// Posts the page's messages to the engine.
+    fn carry(&mut self, effects: Vec<Effect>) {
+        for e in &effects {
+            if let Effect::Post(msg) = e {
+                self.inbox.extend(self.engine.collect(msg.clone(), &now));
+            }
+        }
+        self.effects.extend(effects);
+    }
+
+    /// Delivers what the engine posted, up to `frames` frames.
+    fn deliver(&mut self, frames: usize) {
+        let mut delivered = 0;
+        while let Some(out) = self.inbox.pop_front() {
+            let event = match out {
+                Outgoing::Frame(header, positions, velocities) => {
+                    if delivered == frames {
+                        self.inbox.push_front(Outgoing::Frame(header, positions, velocities));
+                        return;
+                    }
+                    delivered += 1;
+                    Event::Frame(Box::new(Frame { header: *header, positions, velocities }))
+                }
+                Outgoing::Message(m) => Event::Worker(m),
+            };
+            let effects = self.page.update(event);
+            self.carry(effects);
+        }
+    }
+
+    /// Delivers the next frame.
+    fn frame(&mut self) {
+        self.deliver(1);
+    }
+
+    fn t(&self) -> f64 {
+        self.page.frame.as_ref().map_or(-1.0, |f| f.header.t)
+    }
+}
+
+fn paused_link(scene: Scene) -> String {
+    ShareState::new(scene, true, 5).to_fragment()
+}
+
+#[test]
+fn opens_the_default_preset_running() {
+    let (page, effects) = Page::open("", now).unwrap();
+    assert_eq!(page.scene.name, "sedimentation");
+    assert!(page.running);
+    let p = posts(&effects);
+    assert!(matches!(p[0], ToWorker::Init { version: PROTOCOL_VERSION, scene: Some(_), .. }));
+    assert_eq!(p[1], &ToWorker::SetBudget { steps_per_frame: 10 });
+    assert_eq!(p[2], &ToWorker::Run);
+    assert!(effects.contains(&Effect::ShowScene) && effects.contains(&Effect::ShowStatus));
+    assert_eq!(page.status_text(), "loading the worker…");
+}
+
+#[test]
+fn a_bad_share_link_opens_the_defaults_and_says_why() {
+    for bad in ["#nonsense", "#z=!!!", "#z=AAAA", "#s=e30"] {
+        let (page, _) = Page::open(bad, now).unwrap();
+        assert_eq!(page.scene.name, "sedimentation", "{bad}");
+        assert!(page.status_text().contains("opened the defaults"), "{bad}: {}", page.status_text());
+    }
+}
+
+#[test]
+fn every_frame_is_acknowledged_before_anything_else() {
+    let mut l = Loop::open("");
+    let effects = l.send(Event::Step);
+    assert!(effects.iter().any(|e| matches!(e, Effect::Post(ToWorker::Step { n: 10 }))));
+    let first_frame = l.effects.iter().position(|e| *e == Effect::Post(ToWorker::FrameAck));
+    assert!(first_frame.is_some(), "no frame acknowledged");
+    assert!(l.page.frame.is_some());
+}
+
+#[test]
+fn frames_fill_the_series_and_probe_and_a_fresh_frame_clears_them() {
+    let mut l = Loop::open("");
+    for _ in 0..5 {
+        l.frame();
+    }
+    let n = l.page.history.series.len();
+    assert!(n >= 40, "10 samples per frame: {n}");
+    assert!(l.page.history.probe.len() >= 4);
+    let last = l.page.history.series.last().unwrap().t;
+    assert!((last - l.t()).abs() < 1e-9, "the last sample is the frame's time");
+    l.send(Event::Reset);
+    let first = l.page.history.series.iter().next().unwrap().t;
+    assert!(first <= 0.1 && l.page.history.series.len() < n, "reset starts a new history at t = {first}");
+}
+
+#[test]
+fn rings_drop_the_oldest_beyond_their_cap() {
+    let mut r = Ring::new(3);
+    for i in 0..5 {
+        r.push(i);
+    }
+    assert_eq!(r.iter().copied().collect::<Vec<_>>(), vec![2, 3, 4]);
+    assert_eq!(r.len(), 3);
+}
+
+#[test]
+fn trails_keep_earlier_positions_up_to_their_cap() {
+    let mut l = Loop::open("");
+    for _ in 0..(TRAIL_FRAMES + 5) {
+        l.frame();
+    }
+    assert_eq!(l.page.history.trails.len(), TRAIL_FRAMES);
+    let n = l.page.frame.as_ref().unwrap().positions.len();
+    assert!(l.page.history.trails.iter().all(|t| t.len() == n));
+}
+
+#[test]
+fn the_cohesive_spheres_are_the_cores() {
+    let mut l = Loop::open("");
+    l.send(Event::Preset("mixed-cohesive".into()));
+    l.send(Event::Confirm(true));
+    let expected = l.engine.simulation().unwrap().cohesive().to_vec();
+    assert!(expected.iter().any(|&c| c) && expected.iter().any(|&c| !c));
+    assert_eq!(l.page.history.cohesive, expected);
+}
+
+#[test]
+fn csv_has_one_row_per_sample_and_the_probe_where_frames_end() {
+    let mut l = Loop::open("");
+    for _ in 0..3 {
+        l.frame();
+    }
+    let csv = l.page.history.csv();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines[0], "t,kinetic_energy,com_height,std_ux,std_uz,std_speed,vf_probe");
+    assert_eq!(lines.len() - 1, l.page.history.series.len());
+    let with_probe = lines[1..].iter().filter(|l| !l.ends_with(',')).count();
+    assert_eq!(with_probe, l.page.history.probe.len(), "one probe value per frame");
+    let last: Vec<f64> = lines.last().unwrap().split(',').map(|x| x.parse().unwrap()).collect();
+    let s = l.page.history.series.last().unwrap();
+    assert_eq!(last[..3], [s.t, s.kinetic_energy, s.com_height]);
+}
+
+#[test]
+fn a_live_slider_sets_the_value_mid_run_and_updates_the_link() {
+    let mut l = Loop::open("");
+    let effects = l.send(Event::Typed { control: Control::St, text: "2.5".into() });
+    assert!(posts(&effects).contains(&&ToWorker::Set { key: "st".into(), value: "2.5".into() }));
+    assert_eq!(l.page.scene.st, 2.5);
+    assert_eq!(l.page.values[&Control::St], 2.5);
+    let link = ShareState::from_fragment(url(&effects).unwrap()).unwrap().unwrap();
+    assert_eq!(link.scene.st, 2.5);
+    l.frame();
+    assert_eq!(l.page.frame.as_ref().unwrap().header.params.st, 2.5, "the worker applied it");
+}
+
+#[test]
+fn sliding_shows_the_number_and_applies_live_values_at_once() {
+    let mut l = Loop::open("");
+    let effects = l.send(Event::Slide { control: Control::U, position: 500.0, released: false });
+    assert!(effects.iter().any(|e| matches!(e, Effect::ShowNumber { control: Control::U, .. })));
+    assert!(matches!(l.page.scene.gas, Gas::Uniform { u } if u > 0.0));
+    // A restart control asks only when released.
+    let effects = l.send(Event::Slide { control: Control::Count, position: 100.0, released: false });
+    assert!(l.page.pending.is_none() && !effects.iter().any(|e| matches!(e, Effect::AskRestart(_))));
+    l.send(Event::Slide { control: Control::Count, position: 100.0, released: true });
+    assert!(l.page.pending.is_some());
+}
+
+#[test]
+fn an_out_of_range_value_is_refused_beside_the_control_and_posts_nothing() {
+    let mut l = Loop::open("");
+    let st = l.page.scene.st;
+    let effects = l.send(Event::Typed { control: Control::St, text: "1e300".into() });
+    assert!(posts(&effects).is_empty());
+    let msg = effects.iter().find_map(|e| match e {
+        Effect::Message { slot: "st", text } if !text.is_empty() => Some(text.clone()),
+        _ => None,
+    });
+    let msg = msg.expect("a message beside St");
+    assert!(msg.len() < 80 && msg.contains("1e300"), "readable numbers: {msg}");
+    assert_eq!(l.page.scene.st, st);
+    assert!(l.page.status_text().contains(&msg));
+    let effects = l.send(Event::Typed { control: Control::St, text: "abc".into() });
+    assert!(posts(&effects).is_empty());
+}
+
+#[test]
+fn a_restart_waits_for_confirmation_and_cancel_keeps_the_run() {
+    let mut l = Loop::open("");
+    let effects = l.send(Event::Typed { control: Control::Seed, text: "7".into() });
+    assert!(effects.iter().any(|e| matches!(e, Effect::AskRestart(t) if t.contains("seed 7"))));
+    assert!(posts(&effects).is_empty(), "nothing restarts before the answer");
+    let effects = l.send(Event::Confirm(false));
+    assert!(effects.contains(&Effect::CloseConfirm) && posts(&effects).is_empty());
+    assert_ne!(l.page.scene.seed, 7);
+    assert!(l.page.status_text().contains("change cancelled"));
+    l.send(Event::Typed { control: Control::Seed, text: "7".into() });
+    let effects = l.send(Event::Confirm(true));
+    assert!(matches!(posts(&effects)[0], ToWorker::Init { scene: Some(s), .. } if s.seed == 7));
+    assert_eq!(l.engine.simulation().unwrap().scene().seed, 7);
+    assert!(l.page.status_text().contains("restarted"));
+}
+
+#[test]
+fn a_preset_change_restarts_after_confirmation() {
+    let mut l = Loop::open("");
+    l.send(Event::Preset("bubbling".into()));
+    assert_eq!(l.page.scene.name, "sedimentation");
+    l.send(Event::Confirm(true));
+    assert_eq!(l.page.scene.name, "bubbling");
+    assert_eq!(l.page.frame.as_ref().unwrap().header.params.name, "bubbling");
+    let effects = l.send(Event::Preset("no-such-preset".into()));
+    assert!(posts(&effects).is_empty() && l.page.pending.is_none());
+}
+
+#[test]
+fn a_refused_change_takes_the_workers_echo() {
+    let mut l = Loop::open("");
+    let st = l.page.scene.st;
+    l.page.scene.st = 99.0; // the page believes a change the worker never applied
+    l.send(Event::Worker(FromWorker::Error { code: ErrorCode::Invalid, message: "st refused".into() }));
+    assert!(l.page.status_text().contains("st refused [invalid]"));
+    let effects = {
+        l.frame();
+        l.effects.clone()
+    };
+    assert_eq!(l.page.scene.st, st, "synced from the echo");
+    assert!(effects.contains(&Effect::ShowScene));
+}
+
+#[test]
+fn errors_show_until_the_next_action_and_a_trap_keeps_the_panic_report() {
+    let mut l = Loop::open("");
+    l.send(Event::Worker(FromWorker::Error { code: ErrorCode::Panic, message: "panic in the worker: boom".into() }));
+    l.send(Event::WorkerFailed("unreachable executed".into()));
+    assert!(l.page.status_text().contains("boom") && !l.page.status_text().contains("unreachable"));
+    l.send(Event::Play);
+    assert!(!l.page.status_text().contains("error"));
+    l.send(Event::WorkerGarbled("malformed worker message".into()));
+    assert!(l.page.status_text().contains("malformed worker message"));
+}
+
+#[test]
+fn a_worker_of_another_protocol_is_reported() {
+    let mut l = Loop::open("");
+    l.send(Event::Worker(FromWorker::Ready { version: PROTOCOL_VERSION + 1 }));
+    assert!(l.page.status_text().contains("reload"));
+}
+
+#[test]
+fn play_and_pause_follow_the_worker_and_pausing_stores_the_state_in_the_link() {
+    let mut l = Loop::open("");
+    l.frame();
+    l.frame();
+    assert!(l.page.running && l.page.play_label() == "Pause");
+    let before = l.effects.len();
+    l.send(Event::Play); // pause
+    assert!(!l.page.running && l.page.play_label() == "Play");
+    let link = url(&l.effects[before..]).expect("the link is refreshed on pause");
+    let state = ShareState::from_fragment(link).unwrap().unwrap();
+    assert!(state.paused);
+    assert!((state.scene.time - l.t()).abs() < 1e-12 && l.t() > 0.0, "link at t = {}", state.scene.time);
+    assert!(matches!(state.scene.mobile, Mobile::Positions { velocities: Some(_), .. }));
+}
+
+#[test]
+fn a_shared_link_resumes_the_run_where_it_was() {
+    let mut l = Loop::open("");
+    for _ in 0..4 {
+        l.frame();
+    }
+    l.send(Event::Play); // pause, so the shared state is the engine's state now
+    let effects = l.send(Event::Share);
+    assert!(posts(&effects).contains(&&ToWorker::Snapshot));
+    let link = l
+        .effects
+        .iter()
+        .rev()
+        .find_map(|e| if let Effect::ShowShareLink(f) = e { Some(f.clone()) } else { None })
+        .expect("a share link");
+    let a = l.engine.simulation().unwrap();
+    assert!(a.time() > 0.0);
+    // A fresh page opens the link: the worker starts at the shared time and positions.
+    let other = Loop::open(&link);
+    assert!(other.page.status_text().contains("run shared at time"), "{}", other.page.status_text());
+    assert!(!other.page.running, "shared paused, opens paused");
+    let b = other.engine.simulation().unwrap();
+    assert_eq!(b.time(), a.time());
+    assert_eq!(b.positions(), a.positions());
+    assert_eq!(b.velocities(), a.velocities());
+    assert_eq!(other.page.frame.as_ref().unwrap().header.t, a.time(), "the page shows the shared time");
+}
+
+#[test]
+fn a_snapshot_asked_for_before_a_restart_does_not_reach_the_link() {
+    let mut l = Loop::open("");
+    l.frame();
+    l.page.update(Event::Share); // not carried to the engine: the answer comes late
+    l.send(Event::Preset("bubbling".into()));
+    l.send(Event::Confirm(true));
+    let old = Engine::default().collect(
+        ToWorker::Init { version: PROTOCOL_VERSION, preset: Some("sedimentation".into()), scene: None, seed: None },
+        &now,
+    );
+    assert!(!old.is_empty());
+    let stale = FromWorker::Snapshot { t: 3.0, scene: Box::new(Scene::preset("sedimentation").unwrap()) };
+    let effects = l.send(Event::Worker(stale));
+    assert!(url(&effects).is_none(), "a stale state never becomes the link");
+}
+
+#[test]
+fn the_running_link_is_refreshed_every_few_seconds() {
+    let mut l = Loop::open("");
+    l.frame();
+    let asked = |l: &Loop| l.effects.iter().filter(|e| **e == Effect::Post(ToWorker::Snapshot)).count();
+    let before = asked(&l);
+    l.frame();
+    assert_eq!(asked(&l), before, "not on every frame");
+    advance_clock(stokesbed_web::page::SHARE_REFRESH_MS + 1.0);
+    l.frame();
+    assert_eq!(asked(&l), before + 1);
+}
+
+#[test]
+fn exports_save_the_scene_the_series_the_cell_and_the_shown_plots() {
+    let mut l = Loop::open("");
+    l.frame();
+    let effects = l.send(Event::Export(Export::Csv));
+    assert!(matches!(&effects[0], Effect::Download(Download::Text { name, mime: "text/csv", text })
+        if name == "sedimentation-series.csv" && text.starts_with("t,")));
+    let before = l.effects.len();
+    l.send(Event::Export(Export::Scene));
+    let scene = l.effects[before..].iter().find_map(|e| match e {
+        Effect::Download(Download::Text { name, text, .. }) if name.ends_with(".json") => Some(text.clone()),
+        _ => None,
+    });
+    let scene = Scene::from_json(&scene.expect("a scene download")).unwrap();
+    assert!(scene.time > 0.0 && matches!(scene.mobile, Mobile::Positions { .. }), "resumable");
+    l.send(Event::Display(DisplayChange::Chart(Chart::Hist, true)));
+    l.send(Event::Display(DisplayChange::Chart(Chart::Ke, false)));
+    let effects = l.send(Event::Export(Export::Plots));
+    let Effect::Download(Download::Plots { charts, .. }) = &effects[0] else { panic!("{effects:?}") };
+    assert_eq!(charts, &[Chart::Com, Chart::Spread, Chart::Profile, Chart::Hist]);
+    let effects = l.send(Event::EffectFailed("export failed: no canvas".into()));
+    assert!(effects.contains(&Effect::ShowStatus) && l.page.status_text().contains("no canvas"));
+}
+
+#[test]
+fn import_restarts_from_a_scene_file_or_says_what_is_wrong() {
+    let mut l = Loop::open("");
+    let mut s = Scene::preset("bubbling").unwrap();
+    s.name = "mine".into();
+    l.send(Event::Import(Ok(s.to_json())));
+    assert_eq!(l.engine.simulation().unwrap().scene().name, "mine");
+    let effects = l.send(Event::Import(Ok("{\"st\": 1".into())));
+    assert!(effects
+        .iter()
+        .any(|e| matches!(e, Effect::Message { slot: "import", text } if text.contains("import failed"))));
+    assert_eq!(l.page.scene.name, "mine");
+}
+
+#[test]
+fn redraws_are_asked_once_and_charts_are_throttled() {
+    let mut l = Loop::open("");
+    l.frame();
+    l.frame();
+    let asked = l.effects.iter().filter(|e| **e == Effect::RequestDraw).count();
+    assert_eq!(asked, 1, "one animation frame pending at a time");
+    let effects = l.send(Event::AnimationFrame);
+    assert!(effects.contains(&Effect::DrawCell) && effects.contains(&Effect::DrawCharts));
+    assert!(effects.contains(&Effect::FirstFrameDrawn));
+    l.frame();
+    let effects = l.send(Event::AnimationFrame);
+    assert!(effects.contains(&Effect::DrawCell) && !effects.contains(&Effect::DrawCharts), "charts wait 100 ms");
+    assert!(effects.contains(&Effect::RequestDraw) && !effects.contains(&Effect::FirstFrameDrawn));
+    advance_clock(stokesbed_web::page::CHART_INTERVAL_MS);
+    assert!(l.send(Event::AnimationFrame).contains(&Effect::DrawCharts));
+}
+
+#[test]
+fn display_options_change_the_drawing_only() {
+    let mut l = Loop::open("");
+    let effects = l.send(Event::Display(DisplayChange::Trails(true)));
+    assert!(l.page.display.trails && posts(&effects).is_empty());
+    let effects = l.send(Event::Display(DisplayChange::ToggleLarge));
+    assert!(effects.contains(&Effect::ResizeCharts(true)) && l.page.display.large);
+    let effects = l.send(Event::Display(DisplayChange::Chart(Chart::Probe, true)));
+    assert!(effects.contains(&Effect::ShowChart(Chart::Probe, true)));
+}
+
+#[test]
+fn the_probe_height_is_checked_and_restarts_the_statistics() {
+    let mut l = Loop::open("");
+    l.frame();
+    l.frame();
+    let effects = l.send(Event::Probe("-3".into()));
+    assert!(effects.iter().any(|e| matches!(e, Effect::Message { slot: "probe", text } if text.contains("between 0"))));
+    let t = l.t();
+    l.send(Event::Probe("12".into()));
+    assert_eq!(l.page.history.probe_height, 12.0);
+    assert!(l.page.history.probe.iter().all(|p| p.0 > t), "the probe's series starts again");
+}
+
+#[test]
+fn fidelity_selects_and_the_automatic_choice_apply_mid_run() {
+    let mut l = Loop::open("");
+    let effects = l.send(Event::Choose { choice: Choice::Stepper, value: "backward-euler".into() });
+    assert!(posts(&effects).iter().any(|m| matches!(m, ToWorker::Set { key, .. } if key == "fidelity.stepper")));
+    l.frame();
+    assert_eq!(l.page.frame.as_ref().unwrap().header.params.stepper, stokesbed::scene::Stepper::BackwardEuler);
+    let effects = l.send(Event::Choose { choice: Choice::Tier, value: "magic".into() });
+    assert!(posts(&effects).is_empty() && l.page.status_text().contains("must be one of"));
+    let effects = l.send(Event::Auto { measure: "trajectory".into(), target: "0.5".into() });
+    assert!(posts(&effects).iter().any(|m| matches!(m, ToWorker::Set { key, .. } if key == "fidelity")));
+    assert!(l.page.status_text().contains("chose"));
+    let effects = l.send(Event::Auto { measure: "trajectory".into(), target: "x".into() });
+    assert!(posts(&effects).is_empty());
+    assert!(l.page.fidelity_text().0.len() > 20);
+}
+
+#[test]
+fn y_images_need_cohesion() {
+    let mut l = Loop::open("");
+    let effects = l.send(Event::YImages(true));
+    assert!(posts(&effects).is_empty() && l.page.status_text().contains("cohesion is off"));
+}
+
+#[test]
+fn bench_and_cost_run_in_the_worker_and_fill_their_boxes() {
+    let mut l = Loop::open("");
+    let effects = l.page.update(Event::Bench { repeats: "500".into() });
+    assert!(posts(&effects).contains(&&ToWorker::Bench { repeats: 50 }), "repeats clamped");
+    l.page.update(Event::Worker(FromWorker::Bench { text: "N table".into() }));
+    assert_eq!(l.page.bench_text(), "N table");
+    l.page.update(Event::MeasureCost);
+    assert!(l.page.costs_text().contains("measuring"));
+    l.page.update(Event::Worker(FromWorker::Cost { rows: Vec::new(), done: true }));
+    assert!(l.page.costs_text().contains("wasm in this browser"));
+}
+
+#[test]
+fn keys_play_step_and_reset_except_while_typing() {
+    assert_eq!(key_event(" ", "BODY", false), Some(Event::Play));
+    assert_eq!(key_event("s", "CANVAS", false), Some(Event::Step));
+    assert_eq!(key_event("R", "DIV", false), Some(Event::Reset));
+    assert_eq!(key_event(" ", "BUTTON", false), None);
+    assert_eq!(key_event("s", "INPUT", false), None);
+    assert_eq!(key_event("r", "BODY", true), None);
+}
+
+#[test]
+fn events_raised_while_one_is_handled_are_queued_never_dropped() {
+    let mailbox = Mailbox::default();
+    let seen = RefCell::new(Vec::new());
+    mailbox.dispatch(1, |e| {
+        seen.borrow_mut().push(e);
+        if e == 1 {
+            // An effect fires two DOM events synchronously.
+            mailbox.dispatch(2, |_| panic!("handled re-entrantly"));
+            mailbox.dispatch(3, |_| panic!("handled re-entrantly"));
+        }
+    });
+    assert_eq!(*seen.borrow(), vec![1, 2, 3]);
+    assert_eq!(mailbox.waiting(), 0);
+}
+
+#[test]
+fn messages_wait_for_the_worker_to_be_ready() {
+    let mut o = Outbox::default();
+    assert_eq!(o.send("a".into()), None);
+    assert_eq!(o.send("b".into()), None);
+    assert_eq!(o.ready(), vec!["a".to_string(), "b".to_string()]);
+    assert_eq!(o.send("c".into()), Some("c".to_string()));
+    assert!(o.is_ready());
+}
+
+#[test]
+fn old_format_links_still_open() {
+    let scene = Scene::preset("bubbling").unwrap();
+    let json = serde_json::json!({"version": 2, "scene": scene, "paused": true, "steps_per_frame": 5});
+    let plain = format!("#s={}", stokesbed_web::share::base64url_encode(json.to_string().as_bytes()));
+    let (page, _) = Page::open(&plain, now).unwrap();
+    assert_eq!(page.scene.name, "bubbling");
+    assert!(!page.running && page.steps_per_frame == 5);
+    let (page, _) = Page::open(&paused_link(scene), now).unwrap();
+    assert_eq!(page.scene.name, "bubbling");
+}
+
+/// Fragment lengths of resumable links (recorded in docs/BENCHMARKS.md): N = 100 and 2000.
+#[test]
+fn resumable_links_stay_short_enough_to_paste() {
+    for (n, limit) in [(100usize, 8_000usize), (2000, 150_000)] {
+        let mut scene = Scene::preset("sedimentation").unwrap();
+        scene = scene
+            .with_set("cell", "[120, 2, 150]")
+            .and_then(|s| s.with_set("mobile.random.z_range", "[3, 150]"))
+            .unwrap();
+        // N spheres in all: the distributor's fixed ones and the mobile ones.
+        let mobile = n - scene.fixed.len();
+        scene = scene.with_set("mobile.random.count", &mobile.to_string()).unwrap();
+        let sim = stokesbed::Simulation::new(&scene).unwrap();
+        let state = sim.state_scene();
+        let fragment = ShareState::new(state.clone(), true, 10).to_fragment();
+        println!("resumable link, N = {n}: {} characters", fragment.len());
+        assert!(fragment.len() < limit, "N = {n}: {} characters", fragment.len());
+        let back = ShareState::from_fragment(&fragment).unwrap().unwrap();
+        assert_eq!(back.scene, state, "exact round trip");
+    }
+}
