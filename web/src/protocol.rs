@@ -164,14 +164,6 @@ impl std::fmt::Display for ErrorCode {
     }
 }
 
-/// Transitional: lets a page written against string codes (`code == "invalid"`) compile; match the
-/// variants instead.
-impl PartialEq<&str> for ErrorCode {
-    fn eq(&self, other: &&str) -> bool {
-        self.as_str() == *other
-    }
-}
-
 impl FromWorker {
     /// An error message with its code.
     pub fn error(code: ErrorCode, message: impl Into<String>) -> FromWorker {
