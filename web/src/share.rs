@@ -25,6 +25,9 @@ pub struct ShareState {
     pub steps_per_frame: u32,
 }
 
+/// Deflate level of links: 6 of 10 gives nearly all of level 9's size at half its time, which
+/// matters on the page's main thread when it refreshes a 2000-sphere link every few seconds.
+const DEFLATE_LEVEL: u8 = 6;
 const PREFIX: &str = "#z=";
 const PLAIN_PREFIX: &str = "#s=";
 
@@ -36,7 +39,7 @@ impl ShareState {
     /// The URL fragment, including the leading `#`.
     pub fn to_fragment(&self) -> String {
         let json = serde_json::to_string(self).unwrap_or_default();
-        let packed = miniz_oxide::deflate::compress_to_vec(json.as_bytes(), 9);
+        let packed = miniz_oxide::deflate::compress_to_vec(json.as_bytes(), DEFLATE_LEVEL);
         format!("{PREFIX}{}", base64url_encode(&packed))
     }
 
