@@ -13,6 +13,8 @@ pub mod scene;
 pub mod simulation;
 pub mod stats;
 pub mod study;
+#[cfg(feature = "analysis")]
+pub mod sweep;
 
 pub use cell::Cell;
 pub use error::{Error, Result};

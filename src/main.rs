@@ -73,6 +73,52 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// A parameter sweep: DIR/points/<id>/ per grid point × seed, DIR/sweep.json and DIR/jobs.txt
+    /// (one `stokesbed run …` per unfinished point; finished points are skipped). --jobs prints
+    /// the lines for GNU parallel, --slurm writes DIR/sweep.slurm, --run -j N runs them here.
+    Sweep {
+        /// Preset name, a scene JSON file, or - for stdin.
+        scene: String,
+        /// A swept key and its values (a --set key): --grid st=1,10,100. Repeat for more axes.
+        #[arg(long = "grid", value_name = "KEY=V1,V2,…")]
+        grids: Vec<String>,
+        /// A key swept over N values spaced evenly in log: --log-grid st=0.1:1000:9.
+        #[arg(long = "log-grid", value_name = "KEY=LO:HI:N")]
+        log_grids: Vec<String>,
+        /// A --set every point shares: --set mobile.random.count=20.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+        /// Seeds per point: 1 … K.
+        #[arg(long, default_value_t = 1)]
+        seeds: u64,
+        /// Simulated time of every run.
+        #[arg(long, default_value_t = 100.0)]
+        until: f64,
+        /// Output directory.
+        #[arg(long)]
+        out: PathBuf,
+        /// Print one `stokesbed run …` command per unfinished point (for GNU parallel).
+        #[arg(long)]
+        jobs: bool,
+        /// Write DIR/sweep.slurm, a Slurm job array over DIR/jobs.txt.
+        #[arg(long)]
+        slurm: bool,
+        /// Run the unfinished points here, -j at a time, as child processes.
+        #[arg(long, conflicts_with = "jobs")]
+        run: bool,
+        /// Local processes with --run.
+        #[arg(short = 'j', long = "parallel", default_value_t = 1, requires = "run")]
+        parallel: usize,
+        /// The binary the command lines call [default: this binary's absolute path]; e.g.
+        /// `stokesbed` when it is on PATH on other hosts.
+        #[arg(long)]
+        bin: Option<String>,
+    },
+    /// Aggregate a sweep's finished points into DIR/map.json, map.csv and map.png.
+    Map {
+        /// The sweep's output directory (holding sweep.json).
+        dir: PathBuf,
+    },
     /// Terminal velocities of a case (JSON file or - for stdin): prints {"velocities": [[ux, uz], …]}.
     Solve {
         /// Case JSON: cell, particles, fixed, hydrodynamics, gas, self_image_lubrication, … (issue 3).
@@ -198,6 +244,23 @@ fn main() -> ExitCode {
             cli::run::run(cli::run::RunOptions { scene, sets, until, seed, out })
                 .map(|dir| eprintln!("wrote {}", dir.display()))
         }
+        Command::Sweep { scene, grids, log_grids, sets, seeds, until, out, jobs, slurm, run, parallel, bin } => {
+            cli::sweep::sweep(cli::sweep::SweepOptions {
+                scene,
+                sets,
+                grids,
+                log_grids,
+                seeds,
+                until,
+                out,
+                jobs,
+                slurm,
+                run,
+                parallel,
+                bin,
+            })
+        }
+        Command::Map { dir } => cli::map::map(&dir).map(|d| eprintln!("wrote {}", d.join("map.json").display())),
         Command::Solve { case, mobility, resistance } => solve(&case, mobility, resistance),
         Command::Bench { json, repeats, seed } => bench(json, repeats, seed),
         Command::Study { cost: true, steps, .. } => cli::study::cost(steps),

@@ -15,3 +15,5 @@ mod scenes;
 mod stability;
 mod stats;
 mod steppers;
+#[cfg(feature = "analysis")]
+mod sweep;

@@ -1,0 +1,135 @@
+//! `stokesbed map DIR`: the finished points of a sweep (DIR/sweep.json) aggregated per grid point
+//! into DIR/map.json, map.csv and map.png (labels as colours, agreement as strength; two axes a
+//! grid, one axis a strip).
+use plotters::prelude::*;
+use std::path::{Path, PathBuf};
+use stokesbed::sweep::{self, MapPoint, SweepFile};
+
+static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+
+/// A colour per label (Okabe–Ito, then greys); `unclassified` is light grey.
+fn colour(label: &str, labels: &[String]) -> RGBColor {
+    const PALETTE: [RGBColor; 8] = [
+        RGBColor(0, 114, 178),
+        RGBColor(213, 94, 0),
+        RGBColor(0, 158, 115),
+        RGBColor(204, 121, 167),
+        RGBColor(230, 159, 0),
+        RGBColor(86, 180, 233),
+        RGBColor(240, 228, 66),
+        RGBColor(0, 0, 0),
+    ];
+    if label == "unclassified" {
+        return RGBColor(170, 170, 170);
+    }
+    let i = labels.iter().filter(|l| *l != "unclassified").position(|l| l == label).unwrap_or(0);
+    PALETTE.get(i).copied().unwrap_or(RGBColor(100, 100, 100))
+}
+
+/// The colour faded towards white by the agreement (0.25 + 0.75 · agreement of full strength).
+fn faded(c: RGBColor, agreement: Option<f64>) -> RGBColor {
+    let a = 0.25 + 0.75 * agreement.unwrap_or(1.0).clamp(0.0, 1.0);
+    let mix = |x: u8| (255.0 - a * (255.0 - x as f64)).round() as u8;
+    RGBColor(mix(c.0), mix(c.1), mix(c.2))
+}
+
+pub fn map(dir: &Path) -> Result<PathBuf, String> {
+    let path = dir.join("sweep.json");
+    let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let file: SweepFile = serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+    let points = sweep::map_points(dir, &file)?;
+    let json = serde_json::json!({ "axes": file.axes, "points": points });
+    let write = |name: &str, text: &str| std::fs::write(dir.join(name), text).map_err(|e| format!("{name}: {e}"));
+    write("map.json", &serde_json::to_string_pretty(&json).expect("json"))?;
+    write("map.csv", &sweep::map_csv(&file.axes, &points))?;
+    let finished: usize = points.iter().map(|p| p.seeds).sum();
+    eprintln!("map: {} points, {finished} of {} runs finished", points.len(), file.points.len());
+    if file.axes.len() <= 2 {
+        png(&dir.join("map.png"), &file, &points)?;
+    } else {
+        eprintln!("map: no map.png for more than two axes (map.json and map.csv hold every point)");
+    }
+    Ok(dir.to_path_buf())
+}
+
+/// The grid (or strip) of labelled cells with a legend of the labels on the right.
+fn png(path: &Path, file: &SweepFile, points: &[MapPoint]) -> Result<(), String> {
+    let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
+    let e = |e: DrawingAreaErrorKind<_>| e.to_string();
+    let x = &file.axes[0];
+    let y = file.axes.get(1);
+    let (nx, ny) = (x.values.len(), y.map_or(1, |a| a.values.len()));
+    let mut labels: Vec<String> = points.iter().filter_map(|p| p.label.clone()).collect();
+    labels.sort();
+    labels.dedup();
+    let root = BitMapBackend::new(path, (1000, if y.is_some() { 700 } else { 320 })).into_drawing_area();
+    root.fill(&WHITE).map_err(e)?;
+    let (plot, legend) = root.split_horizontally(800);
+    let title = match y {
+        Some(y) => format!("regime over {} × {} (strength: agreement)", x.key, y.key),
+        None => format!("regime over {} (strength: agreement)", x.key),
+    };
+    let mut chart = ChartBuilder::on(&plot)
+        .caption(title, ("sans-serif", 20))
+        .margin(12)
+        .x_label_area_size(44)
+        .y_label_area_size(if y.is_some() { 70 } else { 10 })
+        .build_cartesian_2d(0f64..nx as f64, 0f64..ny as f64)
+        .map_err(e)?;
+    let xv = x.values.clone();
+    let yv = y.map(|a| a.values.clone()).unwrap_or_default();
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_labels(nx * 2 + 1)
+        .y_labels(ny * 2 + 1)
+        .x_label_formatter(&|v: &f64| cell_label(&xv, *v))
+        .y_label_formatter(&|v: &f64| cell_label(&yv, *v))
+        .x_desc(x.key.as_str())
+        .y_desc(y.map_or("", |a| a.key.as_str()))
+        .draw()
+        .map_err(e)?;
+    for p in points {
+        let index = |key: &str, values: &[String]| {
+            let v = p.params.get(key)?;
+            values.iter().position(|s| sweep::json_value(s) == *v)
+        };
+        let Some(i) = index(&x.key, &x.values) else { continue };
+        let j = match y {
+            Some(y) => match index(&y.key, &y.values) {
+                Some(j) => j,
+                None => continue,
+            },
+            None => 0,
+        };
+        let fill = match &p.label {
+            Some(l) => faded(colour(l, &labels), p.agreement),
+            None => WHITE,
+        };
+        let (x0, y0) = (i as f64, j as f64);
+        chart
+            .draw_series(std::iter::once(Rectangle::new([(x0, y0), (x0 + 1.0, y0 + 1.0)], fill.filled())))
+            .map_err(e)?;
+        chart
+            .draw_series(std::iter::once(Rectangle::new([(x0, y0), (x0 + 1.0, y0 + 1.0)], BLACK.mix(0.3))))
+            .map_err(e)?;
+    }
+    for (k, l) in labels.iter().enumerate() {
+        let top = 40 + 30 * k as i32;
+        legend.draw(&Rectangle::new([(10, top), (34, top + 20)], colour(l, &labels).filled())).map_err(e)?;
+        legend.draw(&Text::new(l.clone(), (42, top + 3), ("sans-serif", 16))).map_err(e)?;
+    }
+    let note = 40 + 30 * labels.len() as i32 + 10;
+    legend.draw(&Text::new("faded: low agreement", (10, note), ("sans-serif", 13))).map_err(e)?;
+    root.present().map_err(e)
+}
+
+/// The axis value at the centre of a cell (ticks at half-integers), nothing elsewhere.
+fn cell_label(values: &[String], v: f64) -> String {
+    let i = (v - 0.5).round();
+    if (v - 0.5 - i).abs() < 1e-6 && i >= 0.0 {
+        values.get(i as usize).cloned().unwrap_or_default()
+    } else {
+        String::new()
+    }
+}
