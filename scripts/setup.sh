@@ -34,6 +34,12 @@ if ! command -v chromium >/dev/null || ! command -v chromedriver >/dev/null; the
   DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends chromium chromium-driver
 fi
 
+if ! command -v parallel >/dev/null; then
+  step "apt-get install parallel (GNU parallel, for stokesbed sweep)"
+  apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends parallel
+fi
+
 if [ ! -x node_modules/.bin/wasm-opt ] && [ -f package.json ]; then
   step "npm ci (binaryen wasm-opt)"
   npm ci --no-audit --no-fund

@@ -20,7 +20,7 @@ layer() {
   "$@" 2>&1 | tee "$LOGS/$name.log"
   local rc=${PIPESTATUS[0]}
   local p f
-  p=$(grep -hoE '(test result: (ok|FAILED)\. |=+ ([0-9]+ failed, )?|links: )[0-9]+ passed' "$LOGS/$name.log" | grep -oE '[0-9]+ passed' | grep -oE '[0-9]+' | awk '{s+=$1} END {print s+0}')
+  p=$(grep -hoE '(test result: (ok|FAILED)\. |=+ ([0-9]+ failed, )?|links: |sweep: )[0-9]+ passed' "$LOGS/$name.log" | grep -oE '[0-9]+ passed' | grep -oE '[0-9]+' | awk '{s+=$1} END {print s+0}')
   f=$(grep -hoE '[0-9]+ failed' "$LOGS/$name.log" | grep -oE '[0-9]+' | awk '{s+=$1} END {print s+0}')
   passed=$((passed + ${p:-0})); failed=$((failed + ${f:-0}))
   if [ "$rc" -ne 0 ]; then
@@ -35,6 +35,7 @@ layer links python3 scripts/check_links.py
 layer clippy-native cargo clippy --workspace --all-targets --locked -- -D warnings
 layer clippy-wasm cargo clippy --workspace --all-targets --locked --target wasm32-unknown-unknown --no-default-features -- -D warnings
 layer native cargo test --workspace --locked
+layer sweep bash scripts/sweep_check.sh
 layer wasm-worker cargo test --locked --target wasm32-unknown-unknown --no-default-features -p stokesbed
 layer wasm-page cargo test --locked --target wasm32-unknown-unknown -p stokesbed-web
 layer page-build trunk build --release
