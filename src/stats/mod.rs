@@ -18,6 +18,7 @@ pub mod observer;
 pub mod pair;
 pub mod porosity;
 pub mod profile;
+pub mod regime;
 pub mod running;
 pub mod slug;
 pub mod spectrum;
@@ -28,6 +29,7 @@ pub use observer::{Observer, ObserverConfig, Row};
 pub use pair::{PairConfig, PairDistribution};
 pub use porosity::{Porosity, PorosityConfig};
 pub use profile::{ProfileMode, VolumeFractionProfile};
+pub use regime::{Regime, RegimeClassifier, RegimeSummary, WindowLabel};
 pub use running::Welford;
 pub use slug::{SlugConfig, SlugTracker};
 #[cfg(feature = "analysis")]

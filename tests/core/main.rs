@@ -9,6 +9,7 @@ mod ewald;
 mod lubrication;
 mod neighbors;
 mod parameters;
+mod regime;
 mod resistance;
 mod rng;
 mod scenes;

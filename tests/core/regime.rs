@@ -1,0 +1,183 @@
+//! Regime classifier (issue 11, docs/REGIMES.md) on synthetic configurations of known structure:
+//! a packed bed, one circular void, a void spanning the width, a vertical channel, a central jet;
+//! and (natively) short runs of presets.
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
+
+use crate::rng::Rng;
+
+use stokesbed::hydro::config::Gas;
+use stokesbed::stats::regime::{self, Regime, RegimeClassifier, WindowLabel};
+use stokesbed::stats::{Observer, ObserverConfig};
+use stokesbed::Scene;
+
+const L1: f64 = 17.5;
+/// Bed rows: 8 spheres per row (x spacing L1/8 = 2.1875), staggered, row spacing 1.75: area
+/// fraction π/(2.1875·1.75) = 0.82, no overlaps (neighbours across rows 2.05 apart).
+const DX: f64 = L1 / 8.0;
+const DZ: f64 = 1.75;
+
+/// The bubbling preset's cell and distributor (5 fixed spheres at z = 1) with this gas.
+fn scene(gas: Gas) -> Scene {
+    let mut s = Scene::preset("bubbling").expect("preset");
+    s.gas = gas;
+    s
+}
+
+/// A staggered bed from z = 3 to `top`, without the spheres whose centre `hole` rejects.
+fn bed(top: f64, hole: impl Fn(f64, f64) -> bool) -> Vec<[f64; 2]> {
+    let mut pos = Vec::new();
+    let mut k = 0;
+    while 3.0 + k as f64 * DZ <= top {
+        let z = 3.0 + k as f64 * DZ;
+        for i in 0..8 {
+            let x = (i as f64 + 0.5 + 0.5 * (k % 2) as f64) * DX;
+            if !hole(x, z) {
+                pos.push([x % L1, z]);
+            }
+        }
+        k += 1;
+    }
+    pos
+}
+
+/// Velocities of random sign and size `u` per component (zero mean to 1/√N), so E ≈ 2u².
+fn jiggle(n: usize, u: f64, seed: u64) -> Vec<[f64; 2]> {
+    let mut rng = Rng(seed);
+    (0..n).map(|_| [u * (2.0 * rng.next() - 1.0), u * (2.0 * rng.next() - 1.0)]).collect()
+}
+
+/// Records the same configuration at t = 0, 1, …, 20 into windows of 20; the one window.
+fn classify(scene: &Scene, pos: &[[f64; 2]], vel: &[[f64; 2]]) -> WindowLabel {
+    let mut obs = Observer::new(ObserverConfig::default(), scene.cell, &scene.fixed);
+    let mut c = RegimeClassifier::with_window(scene, 21.0);
+    for k in 0..=20 {
+        obs.record(k as f64, pos, vel);
+        assert!(c.record(&obs, pos, vel).is_none(), "one window only");
+    }
+    let w = c.finish().expect("a window");
+    assert_eq!(w.evidence.samples, 21);
+    w
+}
+
+#[test]
+fn labels_are_kebab_case_and_distinct() {
+    let names: Vec<String> = Regime::ALL.iter().map(|r| serde_json::to_string(r).unwrap()).collect();
+    assert_eq!(
+        names.join(","),
+        "\"packed\",\"settling\",\"homogeneous\",\"bubbling\",\"slugging\",\"channeling\",\"spouting\",\
+         \"transport\",\"agglomerated\""
+    );
+    for r in Regime::ALL {
+        assert_eq!(serde_json::to_string(&r).unwrap(), format!("\"{}\"", r.name()));
+    }
+}
+
+#[test]
+fn a_packed_bed_at_rest_is_packed_with_expansion_one() {
+    let s = scene(Gas::Uniform { u: 0.05 });
+    let pos = bed(25.0, |_, _| false);
+    let w = classify(&s, &pos, &vec![[0.0, 0.0]; pos.len()]);
+    assert_eq!(w.label, Regime::Packed, "{w:?}");
+    let e = &w.evidence;
+    // Packed height N·π/(L1·0.82) of this bed is its built height (rows × 1.75; φ = 0.8207).
+    let rows = (pos.len() / 8) as f64;
+    assert!((e.packed_height / (rows * DZ) - 1.0).abs() < 0.005, "{}", e.packed_height);
+    let expansion = e.expansion.expect("floor");
+    assert!((0.9..1.35).contains(&expansion), "expansion {expansion}");
+    assert_eq!(e.surface, 1.0);
+    assert_eq!((e.spanning, e.channel), (0.0, 0.0));
+}
+
+#[test]
+fn one_circular_void_of_eight_radii_in_a_moving_bed_is_bubbling() {
+    let s = scene(Gas::Uniform { u: 0.2 });
+    let (xc, zc, d) = (8.75, 14.0, 8.0);
+    let pos = bed(30.0, |x, z| (x - xc).hypot(z - zc) < 0.5 * d + 1.0);
+    let w = classify(&s, &pos, &jiggle(pos.len(), 0.2, 3));
+    assert_eq!(w.label, Regime::Bubbling, "{w:?}");
+    let e = &w.evidence;
+    assert!((e.voids - 1.0).abs() < 1e-12, "one void per sample: {}", e.voids);
+    // The void between the sphere surfaces is 8 radii across; the coarse grid sees 6–11.
+    assert!((6.0..11.0).contains(&e.void_diameter_max), "{}", e.void_diameter_max);
+    assert!(e.void_diameter_over_width < 0.65);
+    assert_eq!((e.spanning, e.channel), (0.0, 0.0));
+}
+
+#[test]
+fn a_void_spanning_the_width_is_slugging() {
+    let s = scene(Gas::Uniform { u: 0.3 });
+    let pos = bed(32.0, |_, z| (12.0..19.0).contains(&z));
+    let w = classify(&s, &pos, &jiggle(pos.len(), 0.2, 4));
+    assert_eq!(w.label, Regime::Slugging, "{w:?}");
+    assert_eq!(w.evidence.spanning, 1.0);
+    assert_eq!(w.evidence.channel, 0.0);
+}
+
+#[test]
+fn a_vertical_channel_from_distributor_to_surface_is_channeling() {
+    let s = scene(Gas::Uniform { u: 0.15 });
+    let pos = bed(28.0, |x, _| (x - 8.75).abs() < 3.0);
+    let w = classify(&s, &pos, &jiggle(pos.len(), 0.1, 5));
+    assert_eq!(w.label, Regime::Channeling, "{w:?}");
+    assert_eq!(w.evidence.channel, 1.0);
+    assert_eq!(w.evidence.spanning, 0.0);
+}
+
+#[test]
+fn a_central_jet_carrying_spheres_up_is_spouting() {
+    let s = scene(Gas::Spout { u: 1.0, width: 3.5 });
+    let mut pos = bed(28.0, |x, _| (x - 8.75).abs() < 3.0);
+    let n_annulus = pos.len();
+    pos.extend((0..4).map(|k| [8.75, 6.0 + 6.0 * k as f64]));
+    let mut vel = vec![[0.0, 0.0]; n_annulus];
+    vel.extend(vec![[0.0, 1.0]; 4]);
+    let w = classify(&s, &pos, &vel);
+    assert_eq!(w.label, Regime::Spouting, "{w:?}");
+    let e = &w.evidence;
+    assert!((e.jet_uz.unwrap() - 1.0).abs() < 1e-12 && e.annulus_uz.unwrap().abs() < 1e-12, "{e:?}");
+    assert!(e.jet_porosity.unwrap() - e.annulus_porosity.unwrap() >= regime::SPOUT_POROSITY_CONTRAST);
+}
+
+#[test]
+fn falling_spheres_settle_and_a_dilute_suspension_is_transport() {
+    let s = scene(Gas::None);
+    let pos = bed(25.0, |_, _| false);
+    let w = classify(&s, &pos, &vec![[0.0, -0.5]; pos.len()]);
+    assert_eq!(w.label, Regime::Settling, "{w:?}");
+    // 40 spheres spread over the whole cell: no row reaches half the packed fraction.
+    let mut rng = Rng(9);
+    let spread: Vec<[f64; 2]> = (0..40).map(|k| [L1 * rng.next(), 3.0 + 1.15 * k as f64]).collect();
+    let w = classify(&scene(Gas::Uniform { u: 1.5 }), &spread, &vec![[0.0, 0.5]; 40]);
+    assert_eq!(w.label, Regime::Transport, "{w:?}");
+    assert_eq!(w.evidence.surface, 0.0);
+}
+
+#[test]
+fn the_run_label_is_the_second_half_majority() {
+    let w = |index: usize, label: Regime| WindowLabel {
+        index,
+        t_start: 50.0 * index as f64,
+        t_end: 50.0 * index as f64 + 49.9,
+        label,
+        evidence: Default::default(),
+    };
+    use Regime::*;
+    let windows = [w(0, Settling), w(1, Settling), w(2, Bubbling), w(3, Bubbling), w(4, Slugging), w(5, Bubbling)];
+    let s = regime::summarize(&windows, 50.0).unwrap();
+    assert_eq!((s.label, s.evidence.windows, s.evidence.t_from), (Bubbling, 3, 150.0));
+    assert!((s.agreement - 2.0 / 3.0).abs() < 1e-12);
+    // A last window shorter than half a window labels its rows but does not vote.
+    let mut short = windows.to_vec();
+    short.push(WindowLabel { t_end: 310.0, ..w(6, Packed) });
+    assert_eq!(regime::summarize(&short, 50.0).unwrap().label, Bubbling);
+    assert!(regime::summarize(&[], 50.0).is_none());
+}
+
+#[test]
+fn a_periodic_height_has_its_period() {
+    let h: Vec<f64> = (0..50).map(|k| (2.0 * std::f64::consts::PI * k as f64 / 12.5).sin()).collect();
+    let p = regime::period(&h, 1.0).expect("periodic");
+    assert!((p - 12.5).abs() <= 1.0, "{p}");
+    assert!(regime::period(&[1.0; 50], 1.0).is_none());
+}
