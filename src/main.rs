@@ -119,6 +119,15 @@ enum Command {
         /// The sweep's output directory (holding sweep.json).
         dir: PathBuf,
     },
+    /// The regime of a finished run from DIR/regime.json (docs/REGIMES.md): prints {"label",
+    /// "agreement", "evidence"} as in DIR/summary.json.
+    Classify {
+        /// A run's output directory (`stokesbed run … --out DIR`).
+        dir: PathBuf,
+        /// Also print one line per window: index, t_start, t_end, label.
+        #[arg(long)]
+        windows: bool,
+    },
     /// Terminal velocities of a case (JSON file or - for stdin): prints {"velocities": [[ux, uz], …]}.
     Solve {
         /// Case JSON: cell, particles, fixed, hydrodynamics, gas, self_image_lubrication, … (issue 3).
@@ -261,6 +270,7 @@ fn main() -> ExitCode {
             })
         }
         Command::Map { dir } => cli::map::map(&dir).map(|d| eprintln!("wrote {}", d.join("map.json").display())),
+        Command::Classify { dir, windows } => cli::classify::classify(&dir, windows),
         Command::Solve { case, mobility, resistance } => solve(&case, mobility, resistance),
         Command::Bench { json, repeats, seed } => bench(json, repeats, seed),
         Command::Study { cost: true, steps, .. } => cli::study::cost(steps),

@@ -7,6 +7,7 @@ use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
+use stokesbed::stats::regime::{self, RegimeClassifier, WindowLabel};
 use stokesbed::stats::{Observer, ObserverConfig, Row};
 use stokesbed::{Scene, Simulation};
 
@@ -74,7 +75,10 @@ pub fn run(opts: RunOptions) -> Result<PathBuf, String> {
     let mut observer = Observer::new(ObserverConfig::default(), scene.cell, &scene.fixed);
     let mut series = create(&dir, "series.csv")?;
     let io = |e: std::io::Error| format!("series.csv: {e}");
-    writeln!(series, "{}", Row::HEADER).map_err(io)?;
+    writeln!(series, "{},regime", Row::HEADER).map_err(io)?;
+    // Rows wait for their window's label (at most one window of lines, docs/REGIMES.md).
+    let mut classifier = RegimeClassifier::new(&scene);
+    let mut pending: Vec<String> = Vec::new();
 
     let stop = Arc::new(AtomicBool::new(false));
     let flag = stop.clone();
@@ -91,7 +95,8 @@ pub fn run(opts: RunOptions) -> Result<PathBuf, String> {
     let keep_every = (steps / 2000).max(1);
     let mut outcome = Ok(());
     let row = observer.record(sim.time(), sim.positions(), sim.velocities());
-    writeln!(series, "{}", row.to_csv_line()).map_err(io)?;
+    classifier.record(&observer, sim.positions(), sim.velocities());
+    pending.push(row.to_csv_line());
     rows.push(row);
     for i in 0..steps {
         if stop.load(Ordering::SeqCst) {
@@ -103,7 +108,10 @@ pub fn run(opts: RunOptions) -> Result<PathBuf, String> {
             break;
         }
         let row = observer.record(sim.time(), sim.positions(), sim.velocities());
-        writeln!(series, "{}", row.to_csv_line()).map_err(io)?;
+        if let Some(w) = classifier.record(&observer, sim.positions(), sim.velocities()) {
+            flush_window(&mut series, &mut pending, &w).map_err(io)?;
+        }
+        pending.push(row.to_csv_line());
         if (i + 1) % keep_every == 0 {
             rows.push(row);
         }
@@ -114,18 +122,44 @@ pub fn run(opts: RunOptions) -> Result<PathBuf, String> {
         }
     }
     bar.finish_and_clear();
+    if let Some(w) = classifier.finish() {
+        flush_window(&mut series, &mut pending, &w).map_err(io)?;
+    }
     series.flush().map_err(io)?;
-    finish(&dir, &sim, &observer, &rows)?;
+    write(&dir, "regime.json", &windows_json(&classifier))?;
+    finish(&dir, &sim, &observer, &rows, &classifier)?;
     outcome.map(|_| dir)
 }
 
+/// Writes the window's held rows with its label as the last column.
+fn flush_window(series: &mut impl Write, pending: &mut Vec<String>, w: &WindowLabel) -> std::io::Result<()> {
+    for line in pending.drain(..) {
+        writeln!(series, "{line},{}", w.label.name())?;
+    }
+    Ok(())
+}
+
+/// DIR/regime.json: the window length and every labelled window with its evidence, what
+/// `stokesbed classify DIR` reads.
+fn windows_json(classifier: &RegimeClassifier) -> String {
+    let record = serde_json::json!({"window": classifier.window(), "windows": classifier.windows()});
+    serde_json::to_string_pretty(&record).expect("json")
+}
+
 /// Distributions, the final state, a summary and the plots.
-fn finish(dir: &Path, sim: &Simulation, obs: &Observer, rows: &[Row]) -> Result<(), String> {
+fn finish(
+    dir: &Path,
+    sim: &Simulation,
+    obs: &Observer,
+    rows: &[Row],
+    regimes: &RegimeClassifier,
+) -> Result<(), String> {
     write(dir, "profile.csv", &obs.profile().to_csv())?;
     write(dir, "velocity_histograms.csv", &obs.velocity_distributions().to_csv())?;
     write(dir, "spectrum.csv", &obs.spectrum().to_csv())?;
     write(dir, "pair_distribution.csv", &obs.pair_distribution().to_csv())?;
     write(dir, "bubbles.csv", &obs.bubbles().to_csv())?;
+    write(dir, "voids.csv", &obs.bubbles().distribution_csv())?;
     write(dir, "final.json", &sim.state_scene().to_json())?;
     let (ke, com) = (obs.kinetic_energy(), obs.com_height());
     let summary = serde_json::json!({
@@ -135,8 +169,10 @@ fn finish(dir: &Path, sim: &Simulation, obs: &Observer, rows: &[Row]) -> Result<
         "com_height": {"mean": com.mean(), "std": com.std()},
         "slug_velocity": obs.slug().velocity(),
         "porosity": {"mean": obs.porosity().stats().mean(), "std": obs.porosity().stats().std()},
-        "bubble_diameter": {"mean": obs.bubbles().diameter().mean(), "count": obs.bubbles().diameter().count()},
+        "bubble_diameter": {"mean": obs.bubbles().diameter().mean(), "std": obs.bubbles().diameter().std(), "count": obs.bubbles().diameter().count()},
+        "largest_void": {"mean": obs.bubbles().largest().mean(), "std": obs.bubbles().largest().std(), "records": obs.bubbles().largest().count(), "of_records": obs.bubbles().records()},
         "bubble_rise_velocity": {"mean": obs.bubbles().rise_velocity().mean(), "count": obs.bubbles().rise_velocity().count()},
+        "regime": regime::summarize(regimes.windows(), regimes.window()),
     });
     write(dir, "summary.json", &serde_json::to_string_pretty(&summary).expect("json"))?;
     let col = |f: fn(&Row) -> f64| rows.iter().map(|r| (r.sample.t, f(r))).collect::<Vec<_>>();

@@ -107,6 +107,7 @@ impl Regime {
 
 /// The numbers of one window (means over its samples unless said otherwise).
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct Evidence {
     pub samples: usize,
     /// E = ⟨|U|²⟩ (u_t²).

@@ -181,3 +181,37 @@ fn a_periodic_height_has_its_period() {
     assert!((p - 12.5).abs() <= 1.0, "{p}");
     assert!(regime::period(&[1.0; 50], 1.0).is_none());
 }
+
+/// `stokesbed run --out DIR` writes summary.json's "regime" and series.csv's last column, and
+/// `stokesbed classify DIR` prints the same summary from DIR/regime.json.
+#[cfg(not(target_arch = "wasm32"))]
+#[test]
+fn run_writes_the_regime_and_classify_prints_the_same() {
+    use std::process::Command;
+    let dir = std::env::temp_dir().join(format!("stokesbed-regime-{}", std::process::id()));
+    let out = dir.to_string_lossy().into_owned();
+    let bin = env!("CARGO_BIN_EXE_stokesbed");
+    let sets = ["--set", "mobile.random.count=12", "--set", "mobile.random.z_range=[3,20]"];
+    let args = [&["run", "sedimentation", "--until", "60", "--out", &out][..], &sets[..]].concat();
+    let run = Command::new(bin).args(&args).output().unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    let regime = &summary["regime"];
+    let label = regime["label"].as_str().expect("label");
+    assert!(Regime::ALL.iter().any(|r| r.name() == label), "{regime}");
+    assert!(regime["agreement"].as_f64().unwrap() > 0.0 && regime["evidence"]["windows"].as_u64().unwrap() >= 1);
+    let csv = std::fs::read_to_string(dir.join("series.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert!(lines.next().unwrap().ends_with(",bubbles,regime"));
+    let rows: Vec<&str> = lines.collect();
+    assert_eq!(rows.len(), 601, "t = 0 … 60 at dt 0.1");
+    // Rows of t < 50 carry window 0's label, the rest window 1's (10 rows of which vote nothing).
+    let labels: Vec<&str> = rows.iter().map(|r| r.rsplit(',').next().unwrap()).collect();
+    assert!(labels[..500].iter().all(|l| *l == labels[0]) && labels[500..].iter().all(|l| *l == labels[500]));
+    let classify = Command::new(bin).args(["classify", &out]).output().unwrap();
+    assert!(classify.status.success(), "{}", String::from_utf8_lossy(&classify.stderr));
+    let printed: serde_json::Value = serde_json::from_slice(&classify.stdout).unwrap();
+    assert_eq!(&printed, regime);
+    let _ = std::fs::remove_dir_all(&dir);
+}
