@@ -1,6 +1,6 @@
 //! CLI subcommands that need more than a few lines.
-pub mod map;
 pub mod classify;
+pub mod map;
 pub mod plots;
 pub mod run;
 pub mod study;
