@@ -1,38 +1,73 @@
 //! Bubble (void) detection with size and rise velocity (article §§5, 7: bubble sizes of about 18
 //! and 12 radii near the distributor, rise velocities against models).
 //!
-//! Per record: (1) rasterise the disks of radius 1 (mobile and fixed, x–z plane, periodic) on a fine
-//! grid, `subsamples`² points per coarse cell of about `grid` radii, giving each coarse cell its
-//! covered area fraction; (2) cells below `threshold` are void; (3) void cells are joined into
-//! 4-connected components, periodic in x. With a bed floor (`base`, by default the top of the fixed
-//! spheres) rows below it are ignored, z does not wrap, the bed surface is the highest row whose
-//! mean area fraction reaches `surface_fraction`, and a component reaching above it is open to the
-//! freeboard (a burst bubble) and dropped. Without a floor (no fixed spheres, no `base`) z wraps and
-//! every component is a void (a slug spans the width). Components under `min_cells` are dropped. Area = cells × cell area, diameter
-//! D = 2√(area/π), centroid weighted by the void area (1 − fraction) of each cell.
+//! Per record: (1) a fine grid of spacing about [`FINE_SPACING`] covers the x–z plane (periodic);
+//! a point is a void core if no disk of radius 1 (mobile or fixed) comes within `clearance` of it,
+//! i.e. no centre lies within 1 + `clearance`. (2) Cores are joined into 4-connected components,
+//! periodic in x. (3) Each component is opened: its void is every point within `clearance` of one
+//! of its cores (the union of the disks of radius `clearance` that fit between the spheres), so a
+//! disk of diameter D free of sphere material comes back with its full area (the erosion eats
+//! exactly `clearance` from its rim and the opening gives it back); area = points × point area,
+//! D = 2√(area/π), centroid = mean of the void's points. With a bed floor (`base`, by default the
+//! top of the fixed spheres) points below it are never void, z does not wrap, the bed surface is
+//! the top of the highest coarse row (cells of about `grid` radii, area fraction rasterised with
+//! `subsamples`² points per cell) whose mean area fraction reaches `surface_fraction`, and a
+//! component whose cores reach above it (or the top of the cell) is open to the freeboard (a burst
+//! bubble) and dropped. Without a floor (no fixed spheres, no `base`) z wraps and every component
+//! is a void. A void whose points cover every column of the cell spans the width
+//! ([`Bubble::spans_width`]: a slug; its diameter is still that of its area). Voids under
+//! `min_diameter` are dropped. Calibration: tests/core/voids.rs (hexagonal and random packings at
+//! area fractions 0.5–0.75 with a hole of known diameter; docs/REPRODUCTION.md §Void detector).
 //! Tracking: bubbles of consecutive records are paired greedily by nearest centroid (minimum
 //! image, ≤ `match_radius`); rise velocity = Δz/Δt per record and, over a track, since its birth.
-use super::{csv, running::Welford};
+//! Distributions: diameters of all voids, and the largest void of each record
+//! ([`BubbleTracker::size_distribution`], [`BubbleTracker::largest_distribution`]).
+use super::{csv, running::Welford, Histogram, HistogramConfig};
 use crate::cell::min_image;
 use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// Target spacing of the void grid in radii (adjusted to tile the cell). The opened area of a
+/// disk of diameter D is quantised to about ±πD·h/4 (half a point along its rim), a relative
+/// diameter error ≤ h/(2D): 2 % at D = 6 with h = 0.25, while a record of the presets' 17.5 × 50
+/// cell costs 14 000 points.
+pub const FINE_SPACING: f64 = 0.25;
+
+/// Default `clearance` (radii of free gap around a void core). A core must lie ≥ 1 + clearance
+/// from every centre. The deepest interstice of a hexagonal packing of area fraction φ lies
+/// s/√3 − 1 from the surfaces (s = (2π/(√3 φ))^½): 0.10 at φ 0.75, 0.26 at 0.6, 0.47 at 0.5, and
+/// random packings at 0.5 leave gaps to about 1 (measured, tests/core/voids.rs), so 1.5 finds no
+/// void in a bed of area fraction ≥ 0.5 while a hole of D = 4 still holds a core (radius 0.5).
+/// Larger clearances lose the small voids; smaller ones let interstices merge into voids.
+pub const CLEARANCE: f64 = 1.5;
+
+/// Default `min_diameter`: a lone core opens into a disk of diameter 2 × `clearance` = 3; voids
+/// below 4 radii (room for fewer than 4 spheres) are interstices, not bubbles.
+pub const MIN_DIAMETER: f64 = 4.0;
+
+/// Bin width (radii) of the void-size distributions.
+pub const SIZE_BIN: f64 = 1.0;
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct BubbleConfig {
-    /// Target coarse cell size in radii (adjusted to tile the cell).
+    /// Target coarse cell size in radii (adjusted to tile the cell), for the area fraction and the
+    /// bed surface.
     pub grid: f64,
     /// Fine raster points per coarse cell side.
     pub subsamples: usize,
-    /// Void if the cell's area fraction is below this.
-    pub threshold: f64,
+    /// Target void-grid spacing in radii ([`FINE_SPACING`]).
+    pub spacing: f64,
+    /// Free gap around a void core, in radii ([`CLEARANCE`]).
+    pub clearance: f64,
     /// A row with at least this mean area fraction is inside the bed.
     pub surface_fraction: f64,
     /// Bed floor; `None`: top of the fixed spheres, or no floor (periodic z) without fixed spheres.
     pub base: Option<f64>,
     /// Largest centroid displacement between records that continues a track.
     pub match_radius: f64,
-    /// Smallest void kept, in coarse cells (single empty cells are common interstices).
-    pub min_cells: usize,
+    /// Smallest void kept, equivalent diameter in radii ([`MIN_DIAMETER`]).
+    pub min_diameter: f64,
 }
 
 impl Default for BubbleConfig {
@@ -40,11 +75,12 @@ impl Default for BubbleConfig {
         BubbleConfig {
             grid: 2.5,
             subsamples: 8,
-            threshold: 0.15,
+            spacing: FINE_SPACING,
+            clearance: CLEARANCE,
             surface_fraction: 0.3,
             base: None,
             match_radius: 5.0,
-            min_cells: 2,
+            min_diameter: MIN_DIAMETER,
         }
     }
 }
@@ -61,7 +97,10 @@ pub struct Bubble {
     /// Centroid, wrapped into the cell.
     pub x: f64,
     pub z: f64,
+    /// Void-grid points of the (opened) void.
     pub cells: usize,
+    /// The void covers every column of the cell (connected across the width: a slug).
+    pub spans_width: bool,
     /// Records since the track began (0: new).
     pub age: u64,
     /// Δz/Δt since the previous record (NaN for a new track).
@@ -86,8 +125,12 @@ pub struct BubbleTracker {
     n: [usize; 2],
     fine: Vec<bool>,
     frac: Vec<f64>,
+    /// Void grid [columns, rows], its cores, component labels, unwrapped coordinates and owners.
+    nv: [usize; 2],
+    core: Vec<bool>,
     label: Vec<usize>,
     unwrapped: Vec<[i64; 2]>,
+    owner: Vec<usize>,
     bubbles: Vec<Bubble>,
     tracks: Vec<Track>,
     t_last: Option<f64>,
@@ -97,6 +140,10 @@ pub struct BubbleTracker {
     track_velocity: Welford,
     /// Per coarse row of the centroid: diameter and rise velocity.
     by_row: Vec<[Welford; 2]>,
+    sizes: Histogram,
+    largest: Histogram,
+    largest_stats: Welford,
+    records: u64,
 }
 
 impl BubbleTracker {
@@ -106,6 +153,13 @@ impl BubbleTracker {
         let config = BubbleConfig { subsamples: s, ..config };
         let top = fixed.iter().map(|p| p[1] + 1.0).fold(f64::NEG_INFINITY, f64::max);
         let base = config.base.or(if fixed.is_empty() { None } else { Some(top) });
+        let nv = [super::bin_count(cell[0], config.spacing), super::bin_count(cell[2], config.spacing)];
+        let sizes = HistogramConfig {
+            lo: 0.0,
+            hi: SIZE_BIN * (2.0 * (cell[0] * cell[2] / PI).sqrt() / SIZE_BIN).ceil(),
+            bins: 1,
+        };
+        let sizes = HistogramConfig { bins: (sizes.hi / SIZE_BIN).round().max(1.0) as usize, ..sizes };
         BubbleTracker {
             config,
             cell,
@@ -114,8 +168,11 @@ impl BubbleTracker {
             n,
             fine: vec![false; n[0] * n[1] * s * s],
             frac: vec![0.0; n[0] * n[1]],
-            label: vec![usize::MAX; n[0] * n[1]],
-            unwrapped: vec![[0; 2]; n[0] * n[1]],
+            nv,
+            core: vec![false; nv[0] * nv[1]],
+            label: vec![usize::MAX; nv[0] * nv[1]],
+            unwrapped: vec![[0; 2]; nv[0] * nv[1]],
+            owner: vec![usize::MAX; nv[0] * nv[1]],
             bubbles: Vec::new(),
             tracks: Vec::new(),
             t_last: None,
@@ -124,6 +181,10 @@ impl BubbleTracker {
             rise: Welford::new(),
             track_velocity: Welford::new(),
             by_row: vec![[Welford::new(); 2]; n[1]],
+            sizes: Histogram::new(sizes),
+            largest: Histogram::new(sizes),
+            largest_stats: Welford::new(),
+            records: 0,
         }
     }
 
@@ -169,64 +230,136 @@ impl BubbleTracker {
         }
     }
 
-    /// Voids of one configuration: (cells, centroid x, centroid z), unmatched.
-    fn detect(&mut self, pos: &[[f64; 2]]) -> Vec<(usize, f64, f64)> {
+    /// Void-grid spacing [hx, hz].
+    fn void_spacing(&self) -> [f64; 2] {
+        [self.cell[0] / self.nv[0] as f64, self.cell[2] / self.nv[1] as f64]
+    }
+
+    /// Marks the void cores: eligible points ≥ 1 + clearance from every centre (periodic).
+    fn erode(&mut self, pos: &[[f64; 2]]) {
+        let [nx, nz] = self.nv;
+        let h = self.void_spacing();
+        let l = [self.cell[0], self.cell[2]];
+        let r = 1.0 + self.config.clearance;
+        let base = self.base;
+        for (i, c) in self.core.iter_mut().enumerate() {
+            *c = base.is_none_or(|b| ((i / nx) as f64 + 0.5) * h[1] >= b);
+        }
+        for p in pos.iter().chain(&self.fixed) {
+            let c = [p[0].rem_euclid(l[0]), p[1].rem_euclid(l[1])];
+            let lo = |d: usize| ((c[d] - r) / h[d] - 0.5).ceil() as i64;
+            let hi = |d: usize| ((c[d] + r) / h[d] - 0.5).floor() as i64;
+            for k in lo(1)..=hi(1) {
+                let dz = (k as f64 + 0.5) * h[1] - c[1];
+                let kk = k.rem_euclid(nz as i64) as usize;
+                for i in lo(0)..=hi(0) {
+                    let dx = (i as f64 + 0.5) * h[0] - c[0];
+                    if dx * dx + dz * dz < r * r {
+                        self.core[kk * nx + i.rem_euclid(nx as i64) as usize] = false;
+                    }
+                }
+            }
+        }
+    }
+
+    /// Voids of one configuration: (points, centroid x, centroid z, spans width), unmatched.
+    fn detect(&mut self, pos: &[[f64; 2]]) -> Vec<(usize, f64, f64, bool)> {
         self.rasterise(pos);
-        let [nx, nz] = self.n;
-        let ([_, _], [hx, hz]) = self.grid();
-        let eligible = |r: usize| self.base.is_none_or(|b| (r as f64 + 0.5) * hz >= b);
-        // Bed surface: the highest eligible row dense enough (bed mode only).
-        let surface = if self.base.is_some() {
-            match (0..nz).rev().find(|&r| {
-                eligible(r)
-                    && self.frac[r * nx..(r + 1) * nx].iter().sum::<f64>() / nx as f64 >= self.config.surface_fraction
+        let [cx, cz] = self.n;
+        let ([_, _], [_, hcz]) = self.grid();
+        // Bed surface: the top of the highest eligible coarse row dense enough (bed mode only).
+        let top = if let Some(b) = self.base {
+            match (0..cz).rev().find(|&r| {
+                (r as f64 + 0.5) * hcz >= b
+                    && self.frac[r * cx..(r + 1) * cx].iter().sum::<f64>() / cx as f64 >= self.config.surface_fraction
             }) {
-                Some(r) => r,
+                Some(r) => (r + 1) as f64 * hcz,
                 None => return Vec::new(),
             }
         } else {
-            nz
+            f64::INFINITY
         };
-        let void: Vec<bool> = (0..nx * nz).map(|i| eligible(i / nx) && self.frac[i] < self.config.threshold).collect();
-        self.label.iter_mut().for_each(|l| *l = usize::MAX);
+        self.erode(pos);
+        let [nx, nz] = self.nv;
+        let [hx, hz] = self.void_spacing();
         let wrap_z = self.base.is_none();
+        // Opening stencil: offsets within `clearance`.
+        let (rx, rz) = ((self.config.clearance / hx) as i64, (self.config.clearance / hz) as i64);
+        let c2 = self.config.clearance * self.config.clearance + 1e-9;
+        let stencil: Vec<[i64; 2]> = (-rz..=rz)
+            .flat_map(|k| (-rx..=rx).map(move |i| [i, k]))
+            .filter(|&[i, k]| (i as f64 * hx).powi(2) + (k as f64 * hz).powi(2) <= c2)
+            .collect();
+        self.label.iter_mut().for_each(|l| *l = usize::MAX);
+        self.owner.iter_mut().for_each(|l| *l = usize::MAX);
         let mut found = Vec::new();
-        let mut stack = Vec::new();
+        let (mut stack, mut members) = (Vec::new(), Vec::new());
+        let mut columns = vec![usize::MAX; nx];
         for seed in 0..nx * nz {
-            if !void[seed] || self.label[seed] != usize::MAX {
+            if !self.core[seed] || self.label[seed] != usize::MAX {
                 continue;
             }
             self.label[seed] = seed;
             self.unwrapped[seed] = [(seed % nx) as i64, (seed / nx) as i64];
             stack.push(seed);
-            let (mut cells, mut open, mut w, mut sx, mut sz) = (0usize, false, 0.0, 0.0, 0.0);
+            members.clear();
+            let mut open = false;
             while let Some(i) = stack.pop() {
                 let (c, r) = (i % nx, i / nx);
                 let u = self.unwrapped[i];
-                cells += 1;
-                open |= r > surface && !wrap_z;
-                let wi = 1.0 - self.frac[i];
-                w += wi;
-                sx += wi * (u[0] as f64 + 0.5) * hx;
-                sz += wi * (u[1] as f64 + 0.5) * hz;
-                let mut next = vec![([(c + nx - 1) % nx, r], [-1, 0]), ([(c + 1) % nx, r], [1, 0])];
+                members.push(i);
+                open |= !wrap_z && ((r as f64 + 0.5) * hz > top || r + 1 == nz);
+                let mut next = [None; 4];
+                next[0] = Some(([(c + nx - 1) % nx, r], [-1, 0]));
+                next[1] = Some(([(c + 1) % nx, r], [1, 0]));
                 if r > 0 || wrap_z {
-                    next.push(([c, (r + nz - 1) % nz], [0, -1]));
+                    next[2] = Some(([c, (r + nz - 1) % nz], [0, -1]));
                 }
                 if r + 1 < nz || wrap_z {
-                    next.push(([c, (r + 1) % nz], [0, 1]));
+                    next[3] = Some(([c, (r + 1) % nz], [0, 1]));
                 }
-                for ([cj, rj], d) in next {
+                for ([cj, rj], d) in next.into_iter().flatten() {
                     let j = rj * nx + cj;
-                    if void[j] && self.label[j] == usize::MAX {
+                    if self.core[j] && self.label[j] == usize::MAX {
                         self.label[j] = seed;
                         self.unwrapped[j] = [u[0] + d[0], u[1] + d[1]];
                         stack.push(j);
                     }
                 }
             }
-            if !open && cells >= self.config.min_cells {
-                found.push((cells, (sx / w).rem_euclid(self.cell[0]), (sz / w).rem_euclid(self.cell[2])));
+            if open {
+                continue;
+            }
+            // Opening: every eligible point within `clearance` of a core, counted once.
+            let (mut count, mut sx, mut sz, mut covered) = (0usize, 0.0, 0.0, 0usize);
+            for &i in &members {
+                let u = self.unwrapped[i];
+                for o in &stencil {
+                    let (ui, uk) = (u[0] + o[0], u[1] + o[1]);
+                    if !wrap_z && (uk < 0 || uk >= nz as i64) {
+                        continue;
+                    }
+                    let (ci, rk) = (ui.rem_euclid(nx as i64) as usize, uk.rem_euclid(nz as i64) as usize);
+                    let j = rk * nx + ci;
+                    let z = (rk as f64 + 0.5) * hz;
+                    if self.owner[j] == seed || self.base.is_some_and(|b| z < b) {
+                        continue;
+                    }
+                    self.owner[j] = seed;
+                    count += 1;
+                    sx += (ui as f64 + 0.5) * hx;
+                    sz += (uk as f64 + 0.5) * hz;
+                    if columns[ci] != seed {
+                        columns[ci] = seed;
+                        covered += 1;
+                    }
+                }
+            }
+            let diameter = 2.0 * (count as f64 * hx * hz / PI).sqrt();
+            if count > 0 && diameter >= self.config.min_diameter {
+                let (x, z) =
+                    ((sx / count as f64).rem_euclid(self.cell[0]), (sz / count as f64).rem_euclid(self.cell[2]));
+                found.push((count, x, z, covered == nx));
             }
         }
         found
@@ -235,7 +368,8 @@ impl BubbleTracker {
     /// Detects and tracks the voids of one record; returns the current bubbles.
     pub fn record(&mut self, t: f64, pos: &[[f64; 2]]) -> &[Bubble] {
         let found = self.detect(pos);
-        let ([_, nz], [hx, hz]) = self.grid();
+        let ([_, nz], [_, hz]) = self.grid();
+        let [vx, vz] = self.void_spacing();
         let dt = self.t_last.map(|tl| t - tl).filter(|&d| d > 0.0);
         let (l1, l3) = (self.cell[0], self.cell[2]);
         let mut pairs = Vec::new();
@@ -265,15 +399,16 @@ impl BubbleTracker {
         }
         let mut bubbles = Vec::with_capacity(found.len());
         let mut tracks = Vec::with_capacity(found.len());
-        for (i, &(cells, x, z)) in found.iter().enumerate() {
-            let area = cells as f64 * hx * hz;
+        for (i, &(cells, x, z, spans_width)) in found.iter().enumerate() {
+            let area = cells as f64 * vx * vz;
             let mut b = Bubble {
                 id: self.next_id,
                 area,
-                diameter: 2.0 * (area / std::f64::consts::PI).sqrt(),
+                diameter: 2.0 * (area / PI).sqrt(),
                 x,
                 z,
                 cells,
+                spans_width,
                 age: 0,
                 rise_velocity: f64::NAN,
                 track_velocity: f64::NAN,
@@ -296,6 +431,7 @@ impl BubbleTracker {
             };
             let row = ((z / hz) as usize).min(nz - 1);
             self.diameter.push(b.diameter);
+            self.sizes.add(b.diameter);
             self.by_row[row][0].push(b.diameter);
             if b.rise_velocity.is_finite() {
                 self.rise.push(b.rise_velocity);
@@ -304,6 +440,12 @@ impl BubbleTracker {
             bubbles.push(b);
             tracks.push(track);
         }
+        let largest = bubbles.iter().map(|b| b.diameter).fold(f64::NAN, f64::max);
+        if largest.is_finite() {
+            self.largest.add(largest);
+            self.largest_stats.push(largest);
+        }
+        self.records += 1;
         self.bubbles = bubbles;
         self.tracks = tracks;
         self.t_last = Some(t);
@@ -328,6 +470,39 @@ impl BubbleTracker {
     /// Track-averaged rise velocity over ended tracks that lived at least two records.
     pub fn track_velocity(&self) -> Welford {
         self.track_velocity
+    }
+
+    /// Equivalent diameters of all void observations, bins of [`SIZE_BIN`] from 0.
+    pub fn size_distribution(&self) -> &Histogram {
+        &self.sizes
+    }
+
+    /// The largest void's diameter of each record that has a void, bins as `size_distribution`.
+    pub fn largest_distribution(&self) -> &Histogram {
+        &self.largest
+    }
+
+    /// Mean, spread and count of the largest void per record (records with a void).
+    pub fn largest(&self) -> Welford {
+        self.largest_stats
+    }
+
+    /// Diameter of the largest void of the last record (NaN: none).
+    pub fn largest_last(&self) -> f64 {
+        self.bubbles.iter().map(|b| b.diameter).fold(f64::NAN, f64::max)
+    }
+
+    /// Records seen.
+    pub fn records(&self) -> u64 {
+        self.records
+    }
+
+    /// `diameter,voids,largest_per_record`: bin centres, void observations per bin, and records
+    /// whose largest void falls in the bin (the distributions of the void size).
+    pub fn distribution_csv(&self) -> String {
+        let to_f = |h: &Histogram| h.counts().iter().map(|&c| c as f64).collect::<Vec<f64>>();
+        let (d, v, l) = (self.sizes.centres(), to_f(&self.sizes), to_f(&self.largest));
+        csv::table(&["diameter", "voids", "largest_per_record"], &[&d, &v, &l])
     }
 
     /// Tracks started so far.

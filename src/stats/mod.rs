@@ -23,7 +23,7 @@ pub mod running;
 pub mod slug;
 pub mod spectrum;
 
-pub use bubbles::{Bubble, BubbleConfig, BubbleTracker};
+pub use bubbles::{Bubble, BubbleConfig, BubbleTracker, CLEARANCE, FINE_SPACING, MIN_DIAMETER, SIZE_BIN};
 pub use histogram::{Histogram, HistogramConfig, VelocityDistributions};
 pub use observer::{Observer, ObserverConfig, Row};
 pub use pair::{PairConfig, PairDistribution};

@@ -18,3 +18,4 @@ mod stats;
 mod steppers;
 #[cfg(feature = "analysis")]
 mod sweep;
+mod voids;

@@ -257,7 +257,8 @@ fn a_hole_in_a_bed_is_one_bubble_of_its_size_rising_at_its_speed() {
         let found = b.record(0.0, &holed_bed([x, 15.0], r));
         assert_eq!(found.len(), 1, "R {r} at x {x}");
         let dx = found[0].x - x;
-        assert!((found[0].diameter - 2.0 * r).abs() <= hx, "R {r}: diameter {}", found[0].diameter);
+        // Cleared of material to radius R: a cut of the centres to R + 1 (tests/core/voids.rs).
+        assert!((found[0].diameter - 2.0 * (r + 1.0)).abs() <= hx, "R {r}: diameter {}", found[0].diameter);
         assert!((dx - CELL[0] * (dx / CELL[0]).round()).abs() < 1.0 && (found[0].z - 15.0).abs() < 1.5);
     }
     // A hole reaching the bed surface (z ≈ 40) is open to the freeboard: not a bubble.
