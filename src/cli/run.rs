@@ -168,7 +168,7 @@ fn finish(
         "kinetic_energy": {"mean": ke.mean(), "std": ke.std()},
         "com_height": {"mean": com.mean(), "std": com.std()},
         "slug_velocity": obs.slug().velocity(),
-        "porosity": {"mean": obs.porosity().stats().mean(), "std": obs.porosity().stats().std()},
+        "porosity": {"mean": obs.porosity().stats().mean(), "std": obs.porosity().stats().std(), "area_mean": obs.porosity().area_stats().mean(), "area_std": obs.porosity().area_stats().std(), "slab": obs.porosity().slab()},
         "bubble_diameter": {"mean": obs.bubbles().diameter().mean(), "std": obs.bubbles().diameter().std(), "count": obs.bubbles().diameter().count()},
         "largest_void": {"mean": obs.bubbles().largest().mean(), "std": obs.bubbles().largest().std(), "records": obs.bubbles().largest().count(), "of_records": obs.bubbles().records()},
         "bubble_rise_velocity": {"mean": obs.bubbles().rise_velocity().mean(), "count": obs.bubbles().rise_velocity().count()},

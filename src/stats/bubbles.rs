@@ -16,8 +16,9 @@
 //! bubble) and dropped. Without a floor (no fixed spheres, no `base`) z wraps and every component
 //! is a void. A void whose points cover every column of the cell spans the width
 //! ([`Bubble::spans_width`]: a slug; its diameter is still that of its area). Voids under
-//! `min_diameter` are dropped. Calibration: tests/core/voids.rs (hexagonal and random packings at
-//! area fractions 0.5–0.75 with a hole of known diameter; docs/REPRODUCTION.md §Void detector).
+//! `min_diameter` are dropped. Calibration: tests/core/voids.rs, hexagonal and random packings at
+//! area fractions 0.5–0.75 with a hole of known diameter, tabulated in
+//! docs/REPRODUCTION.md §Void detector and porosity definitions, before and after.
 //! Tracking: bubbles of consecutive records are paired greedily by nearest centroid (minimum
 //! image, ≤ `match_radius`); rise velocity = Δz/Δt per record and, over a track, since its birth.
 //! Distributions: diameters of all voids, and the largest void of each record

@@ -316,6 +316,8 @@ fn porosity_of_a_known_packing() {
     p.record(&sq);
     p.record(&sq);
     assert!((p.stats().mean() - (1.0 - PI / 6.0)).abs() < 1e-12 && p.stats().std() < 1e-12);
+    // In the plane: disks of radius 1 on a square of side 2 cover π/4.
+    assert!((p.area_stats().mean() - (1.0 - PI / 4.0)).abs() < 1e-12);
 }
 
 #[test]
