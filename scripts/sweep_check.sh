@@ -11,8 +11,9 @@ check() {  # check NAME COMMAND...: one named check
 }
 finish() { echo "sweep: $passed passed, $failed failed"; [ "$failed" -eq 0 ]; }
 
-cargo build --release --locked --quiet || { failed=1; finish; exit 1; }
-BIN="$PWD/target/release/stokesbed"
+# The test profile: after the native tests only the CLI binary itself is left to build.
+cargo build --profile test --locked --quiet || { failed=1; finish; exit 1; }
+BIN="$PWD/target/debug/stokesbed"
 command -v parallel >/dev/null || { echo "GNU parallel missing (scripts/setup.sh installs it)"; failed=1; finish; exit 1; }
 DIR=$(mktemp -d)
 trap 'rm -rf "$DIR"' EXIT
