@@ -11,8 +11,10 @@ check() {  # check NAME COMMAND...: one named check
 }
 finish() { echo "sweep: $passed passed, $failed failed"; [ "$failed" -eq 0 ]; }
 
-# The test profile: after the native tests only the CLI binary itself is left to build.
-cargo build --profile test --locked --quiet || { failed=1; finish; exit 1; }
+# The CLI binary the native tests build (cargo test builds a package's binaries for its
+# integration tests): right after the native layer this is a no-op; `cargo build` with other
+# features or profiles would compile the core again.
+cargo test --workspace --locked --no-run --quiet || { failed=1; finish; exit 1; }
 BIN="$PWD/target/debug/stokesbed"
 command -v parallel >/dev/null || { echo "GNU parallel missing (scripts/setup.sh installs it)"; failed=1; finish; exit 1; }
 DIR=$(mktemp -d)

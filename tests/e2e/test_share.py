@@ -44,12 +44,16 @@ def test_shared_link_resumes_at_the_shared_time(page, fresh_page):
     d = page
     if "paused" in d.status():
         d.click("play")
-    d.wait_running()
-    d.wait_for(lambda: (d.t() or 0) > 3, 30, "the run to pass t = 3")
+    # The worker's own word: a frame that says running, then one that says paused.
+    d.wait_for(lambda: " running" in d.status(), 10, lambda: f"running (status {d.status()!r})")
+    t0 = d.t()
+    d.wait_for(lambda: (d.t() or 0) > t0 + 3, 30, "the run to go on for 3 time units")
     d.click("play")
-    d.wait_for(lambda: "paused" in d.status(), 10, "paused")
+    d.wait_for(lambda: " paused" in d.status(), 10, "paused")
     t = d.t()
     want = d.params()
+    # The box may still hold an earlier test's link: wait for the new one.
+    d.js("document.getElementById('share-url').value = '';")
     d.click("share")
     link = d.wait_for(lambda: d.js("return document.getElementById('share-url').value;"), 10, "the share link")
     other = fresh_page(link[link.index("#"):])
