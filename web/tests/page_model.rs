@@ -556,6 +556,9 @@ fn old_format_links_still_open() {
 }
 
 /// Fragment lengths of resumable links (recorded in docs/BENCHMARKS.md): N = 100 and 2000.
+/// Native only: placing 2000 spheres takes seconds in a debug wasm build, and a browser test
+/// that holds the page's thread that long trips the runner's 20 s WebDriver timeout.
+#[cfg(not(target_arch = "wasm32"))]
 #[test]
 fn resumable_links_stay_short_enough_to_paste() {
     for (n, limit) in [(100usize, 8_000usize), (2000, 150_000)] {
