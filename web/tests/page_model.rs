@@ -53,7 +53,11 @@ struct Loop {
 const FRAMES_PER_EVENT: usize = 3;
 
 impl Loop {
+    /// Opens `fragment`; "" opens the default preset, free-draining so that the browser runs
+    /// these tests quickly (the hydrodynamics are the core's tests; here only the page matters).
     fn open(fragment: &str) -> Loop {
+        let cheap = cheap_default();
+        let fragment = if fragment.is_empty() { cheap.as_str() } else { fragment };
         let (page, effects) = Page::open(fragment, now).unwrap();
         let mut l = Loop { page, engine: Engine::default(), inbox: VecDeque::new(), effects: Vec::new() };
         l.carry(effects);
@@ -107,6 +111,13 @@ impl Loop {
     fn t(&self) -> f64 {
         self.page.frame.as_ref().map_or(-1.0, |f| f.header.t)
     }
+}
+
+/// The default preset, running, with free-draining hydrodynamics.
+fn cheap_default() -> String {
+    let scene =
+        Scene::preset("sedimentation").unwrap().with_set("fidelity.hydrodynamics", "\"free-draining\"").unwrap();
+    ShareState::new(scene, false, 10).to_fragment()
 }
 
 fn paused_link(scene: Scene) -> String {
