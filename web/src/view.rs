@@ -9,10 +9,6 @@ use crate::{plots, ui};
 use wasm_bindgen::JsCast;
 use web_sys::HtmlCanvasElement;
 
-fn name_of<T: serde::Serialize>(v: &T) -> String {
-    serde_json::to_value(v).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default()
-}
-
 /// Carries out one view effect (the others are the shell's: posting, downloads, the URL).
 pub fn show(page: &Page, effect: &Effect) {
     match effect {
@@ -72,8 +68,8 @@ fn show_run(page: &Page) {
 fn show_scene(page: &Page) {
     let s = &page.scene;
     ui::show_values(&page.values, None);
-    ui::set_select(Choice::Tier.id(), &name_of(&s.fidelity.hydrodynamics));
-    ui::set_select(Choice::Stepper.id(), &name_of(&s.fidelity.stepper));
+    ui::set_select(Choice::Tier.id(), s.fidelity.hydrodynamics.name());
+    ui::set_select(Choice::Stepper.id(), s.fidelity.stepper.name());
     ui::set_select(Choice::FarField.id(), &s.fidelity.far_field.label());
     ui::set_select(Choice::Cutoff.id(), &fmt(s.fidelity.lubrication_cutoff));
     ui::set_select(ids::PRESET, &s.name);

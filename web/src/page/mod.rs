@@ -274,9 +274,10 @@ impl Page {
             Ok(None) => (defaults()?, false, DEFAULT_STEPS_PER_FRAME, None),
             Err(msg) => (defaults()?, false, DEFAULT_STEPS_PER_FRAME, Some(msg)),
         };
-        let mut page = Page {
+        let page = Page {
             values: crate::controls::values_of(&scene, &Values::new(), steps_per_frame),
-            resume: matches!(scene.mobile, stokesbed::scene::Mobile::Positions { .. }).then(|| scene.clone()),
+            // A shared state is the scene itself; `resume` holds later snapshots of this run.
+            resume: None,
             scene,
             steps_per_frame,
             running: !paused,
@@ -305,7 +306,6 @@ impl Page {
             out.push(Effect::Post(ToWorker::Run));
         }
         out.extend([Effect::ShowScene, Effect::ShowStatus]);
-        page.values = crate::controls::values_of(&page.scene, &page.values, steps_per_frame);
         Ok((page, out))
     }
 
@@ -549,11 +549,6 @@ impl Page {
                 self.notify(msg, out);
             }
         }
-    }
-
-    /// Whether a redraw is already asked for.
-    pub fn draw_pending(&self) -> bool {
-        self.draw_pending
     }
 
     /// The volume fraction profile and velocity distributions of the page's statistics.

@@ -7,10 +7,6 @@ use crate::protocol::Params;
 use stokesbed::scene::{FarField, Gas};
 use stokesbed::study::{Cost, COST_SCENE, COST_STEPS, COST_WARMUP};
 
-fn name_of<T: serde::Serialize>(v: &T) -> String {
-    serde_json::to_value(v).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default()
-}
-
 impl Page {
     /// `t = … · N steps/s · running`, then the last error or notice.
     pub fn status_text(&self) -> String {
@@ -59,8 +55,8 @@ impl Page {
             h.steps_per_second,
             h.ms_per_step,
             self.observe_ms,
-            name_of(&p.hydrodynamics),
-            name_of(&p.stepper),
+            p.hydrodynamics.name(),
+            p.stepper.name(),
             fmt(p.dt)
         )
     }
@@ -124,8 +120,8 @@ pub fn params_text(p: &Params) -> String {
         p.name,
         fmt(p.st),
         fmt(p.dt),
-        name_of(&p.hydrodynamics),
-        name_of(&p.stepper),
+        p.hydrodynamics.name(),
+        p.stepper.name(),
         p.far_field.label(),
         fmt(p.lubrication_cutoff),
         p.seed,
