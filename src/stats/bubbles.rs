@@ -231,6 +231,17 @@ impl BubbleTracker {
         }
     }
 
+    /// Area fraction of each fine raster column (`subsamples` per coarse cell) between heights
+    /// `z0` and `z1` in the last record: the bed's column profile.
+    pub fn column_fractions(&self, z0: f64, z1: f64) -> Vec<f64> {
+        let s = self.config.subsamples;
+        let f = [self.n[0] * s, self.n[1] * s];
+        let hz = self.cell[2] / f[1] as f64;
+        let rows: Vec<usize> = (0..f[1]).filter(|&k| (z0..z1).contains(&((k as f64 + 0.5) * hz))).collect();
+        let covered = |i: usize| rows.iter().filter(|&&k| self.fine[k * f[0] + i]).count();
+        (0..f[0]).map(|i| covered(i) as f64 / rows.len().max(1) as f64).collect()
+    }
+
     /// Void-grid spacing [hx, hz].
     fn void_spacing(&self) -> [f64; 2] {
         [self.cell[0] / self.nv[0] as f64, self.cell[2] / self.nv[1] as f64]

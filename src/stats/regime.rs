@@ -53,9 +53,15 @@ pub const SLUG_DIAMETER_FRACTION: f64 = 0.6;
 /// Slugging: at least this fraction of samples have a void row spanning the whole width inside
 /// the bed or a void of at least `SLUG_DIAMETER_FRACTION`·L1.
 pub const SLUG_PERSISTENCE: f64 = 0.3;
-/// Channeling: at least this fraction of samples have a void path from the distributor to the
-/// surface (a persistent channel, not one bubble passing).
-pub const CHANNEL_PERSISTENCE: f64 = 0.5;
+/// Channeling: over a window, the least dense band `CHANNEL_BAND` wide of the time-averaged
+/// column profile (floor to surface) is at least this much less dense than the bed's mean
+/// (1 − band/mean): a preferential gas path that persists, not one bubble passing.
+pub const CHANNEL_CONTRAST: f64 = 0.15;
+/// Width of that band, radii: one sphere diameter.
+pub const CHANNEL_BAND: f64 = 2.0;
+/// Channeling: the bed keeps at least this area fraction (median column, floor to surface)
+/// while it moves: the gas passes through it instead of expanding it.
+pub const CHANNEL_BED_FRACTION: f64 = 0.62;
 /// Bubbling: at least this many voids per sample on average.
 pub const BUBBLE_VOIDS: f64 = 0.3;
 /// Autocorrelation peak that counts as a period of h(t).
@@ -132,8 +138,12 @@ pub struct Evidence {
     pub spanning: f64,
     /// Fraction of samples with a void at least `SLUG_DIAMETER_FRACTION`·L1 across.
     pub wide_void: f64,
-    /// Fraction of samples with a void path distributor → surface (channel).
+    /// Column contrast of the window's time-averaged bed (floor to surface): 1 − (least dense
+    /// `CHANNEL_BAND`-wide band)/(mean). 0 without a distributor.
     pub channel: f64,
+    /// Median over columns of the bed's area fraction from floor to surface over the window, so
+    /// a channel does not lower it (None: no floor).
+    pub bed_fraction: Option<f64>,
     /// Period of h(t) by autocorrelation (None: no peak above `PERIOD_CORRELATION`).
     pub period: Option<f64>,
     /// Spout gas only: mean u_z of spheres in the jet band and in the annulus, and void
@@ -215,7 +225,8 @@ struct Acc {
     spanning: usize,
     wide: usize,
     slug: usize,
-    channel: usize,
+    /// Sums of the column profile (fine columns) and the samples in them.
+    columns: (Vec<f64>, usize),
     jet: [(f64, usize); 2],
     por: [(f64, usize); 2],
     mobile: usize,
@@ -325,7 +336,8 @@ impl RegimeClassifier {
             void_rise_velocity: mean(a.rise),
             spanning: a.spanning as f64 / s,
             wide_void: a.wide as f64 / s,
-            channel: a.channel as f64 / s,
+            channel: column_contrast(&a.columns.0, self.cell[0]),
+            bed_fraction: (a.columns.1 > 0).then(|| median(&a.columns.0) / a.columns.1 as f64),
             period: period(&a.h, SAMPLE_INTERVAL),
             jet_uz: mean(a.jet[0]),
             annulus_uz: mean(a.jet[1]),
@@ -347,7 +359,7 @@ impl RegimeClassifier {
             Regime::Spouting
         } else if slug >= SLUG_PERSISTENCE {
             Regime::Slugging
-        } else if e.channel >= CHANNEL_PERSISTENCE {
+        } else if e.channel >= CHANNEL_CONTRAST && e.bed_fraction.is_some_and(|f| f >= CHANNEL_BED_FRACTION) {
             Regime::Channeling
         } else if e.voids >= BUBBLE_VOIDS {
             Regime::Bubbling
@@ -360,6 +372,24 @@ impl RegimeClassifier {
     fn packed_height(&self, n: f64) -> f64 {
         n * std::f64::consts::PI / (self.cell[0] * PACKED_AREA_FRACTION)
     }
+}
+
+fn median(v: &[f64]) -> f64 {
+    let mut v = v.to_vec();
+    v.sort_by(f64::total_cmp);
+    v.get(v.len() / 2).copied().unwrap_or(0.0)
+}
+
+/// 1 − (least dense `CHANNEL_BAND`-wide band)/(mean) of a column profile (periodic in x).
+fn column_contrast(sums: &[f64], width: f64) -> f64 {
+    let n = sums.len();
+    let mean = sums.iter().sum::<f64>() / n.max(1) as f64;
+    if n == 0 || mean <= 0.0 {
+        return 0.0;
+    }
+    let k = ((CHANNEL_BAND / width * n as f64).round() as usize).clamp(1, n);
+    let least = (0..n).map(|i| (0..k).map(|j| sums[(i + j) % n]).sum::<f64>() / k as f64).fold(f64::INFINITY, f64::min);
+    1.0 - least / mean
 }
 
 /// The spouted bed's circulation (spheres up the jet, down the annulus, by at least
@@ -409,7 +439,13 @@ fn sample_into(
         let spanning = grid.spanning(r0, top, floor.is_none());
         acc.spanning += usize::from(spanning);
         acc.slug += usize::from(spanning || wide);
-        acc.channel += usize::from(floor.is_some() && grid.channel(r0, top));
+        if let Some(f) = floor {
+            let profile = obs.bubbles().column_fractions(f, (top + 1) as f64 * h[1]);
+            let sums = &mut acc.columns.0;
+            sums.resize(profile.len(), 0.0);
+            sums.iter_mut().zip(&profile).for_each(|(s, p)| *s += p);
+            acc.columns.1 += 1;
+        }
         if let Gas::Spout { width, .. } = gas {
             let jet = |x: f64| (x - 0.5 * cell[0]).abs() < 0.5 * width;
             for (p, v) in pos.iter().zip(vel) {
@@ -464,37 +500,6 @@ impl Grid<'_> {
     fn spanning(&self, r0: usize, top: usize, wraps: bool) -> bool {
         let rows = if wraps { 0..self.nz } else { r0..top };
         rows.into_iter().any(|r| (0..self.nx).all(|i| self.at(r, i) < VOID_FRACTION))
-    }
-
-    /// A 4-connected path of void cells (periodic in x) from row `r0` to row `top`.
-    fn channel(&self, r0: usize, top: usize) -> bool {
-        if top <= r0 {
-            return false;
-        }
-        let void = |r: usize, i: usize| self.at(r, i) < VOID_FRACTION;
-        let mut seen = vec![false; self.nx * self.nz];
-        let mut stack: Vec<(usize, usize)> = (0..self.nx).filter(|&i| void(r0, i)).map(|i| (r0, i)).collect();
-        for &(r, i) in &stack {
-            seen[r * self.nx + i] = true;
-        }
-        while let Some((r, i)) = stack.pop() {
-            if r == top {
-                return true;
-            }
-            let left = (i + self.nx - 1) % self.nx;
-            let right = (i + 1) % self.nx;
-            let mut next = vec![(r, left), (r, right), (r + 1, i)];
-            if r > r0 {
-                next.push((r - 1, i));
-            }
-            for (rr, ii) in next {
-                if rr <= top && !seen[rr * self.nx + ii] && void(rr, ii) {
-                    seen[rr * self.nx + ii] = true;
-                    stack.push((rr, ii));
-                }
-            }
-        }
-        false
     }
 }
 

@@ -26,10 +26,15 @@ fn scene(gas: Gas) -> Scene {
 
 /// A staggered bed from z = 3 to `top`, without the spheres whose centre `hole` rejects.
 fn bed(top: f64, hole: impl Fn(f64, f64) -> bool) -> Vec<[f64; 2]> {
+    spaced_bed(top, DZ, hole)
+}
+
+/// The same with row spacing `dz` (area fraction 0.82·DZ/dz).
+fn spaced_bed(top: f64, dz: f64, hole: impl Fn(f64, f64) -> bool) -> Vec<[f64; 2]> {
     let mut pos = Vec::new();
     let mut k = 0;
-    while 3.0 + k as f64 * DZ <= top {
-        let z = 3.0 + k as f64 * DZ;
+    while 3.0 + k as f64 * dz <= top {
+        let z = 3.0 + k as f64 * dz;
         for i in 0..8 {
             let x = (i as f64 + 0.5 + 0.5 * (k % 2) as f64) * DX;
             if !hole(x, z) {
@@ -86,14 +91,16 @@ fn a_packed_bed_at_rest_is_packed_with_expansion_one() {
     let expansion = e.expansion.expect("floor");
     assert!((0.9..1.35).contains(&expansion), "expansion {expansion}");
     assert_eq!(e.surface, 1.0);
-    assert_eq!((e.spanning, e.channel), (0.0, 0.0));
+    assert_eq!(e.spanning, 0.0);
+    assert!(e.channel < regime::CHANNEL_CONTRAST, "uniform columns: contrast {}", e.channel);
 }
 
 #[test]
 fn one_circular_void_of_eight_radii_in_a_moving_bed_is_bubbling() {
     let s = scene(Gas::Uniform { u: 0.2 });
     let (xc, zc, d) = (8.75, 14.0, 8.0);
-    let pos = bed(30.0, |x, z| (x - xc).hypot(z - zc) < 0.5 * d + 1.0);
+    // Expanded to area fraction 0.55, as the bubbling preset's bed (0.49–0.58, docs/REGIMES.md).
+    let pos = spaced_bed(34.0, DZ * 0.82 / 0.55, |x, z| (x - xc).hypot(z - zc) < 0.5 * d + 1.0);
     let w = classify(&s, &pos, &jiggle(pos.len(), 0.2, 3));
     assert_eq!(w.label, Regime::Bubbling, "{w:?}");
     let e = &w.evidence;
@@ -101,7 +108,8 @@ fn one_circular_void_of_eight_radii_in_a_moving_bed_is_bubbling() {
     // The void between the sphere surfaces is 8 radii across; the coarse grid sees 6–11.
     assert!((6.0..11.0).contains(&e.void_diameter_max), "{}", e.void_diameter_max);
     assert!(e.void_diameter_over_width < 0.65);
-    assert_eq!((e.spanning, e.channel), (0.0, 0.0));
+    assert_eq!(e.spanning, 0.0);
+    assert!(e.bed_fraction.expect("floor") < regime::CHANNEL_BED_FRACTION, "{:?}", e.bed_fraction);
 }
 
 #[test]
@@ -111,7 +119,7 @@ fn a_void_spanning_the_width_is_slugging() {
     let w = classify(&s, &pos, &jiggle(pos.len(), 0.2, 4));
     assert_eq!(w.label, Regime::Slugging, "{w:?}");
     assert_eq!(w.evidence.spanning, 1.0);
-    assert_eq!(w.evidence.channel, 0.0);
+    assert!(w.evidence.channel < regime::CHANNEL_CONTRAST, "a gap across the width: {}", w.evidence.channel);
 }
 
 #[test]
