@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Runs the thesis's and the article's cases with the `stokesbed` CLI and writes
 docs/REPRODUCTION.md: each claim, our figure beside it, the command, and whether it holds.
-Usage: python3 scripts/reproduce.py [--jobs 2] [--scale 1.0]   (scale shortens every run)"""
+Usage: python3 scripts/reproduce.py [--jobs 2] [--scale 1.0] [--reuse]
+(scale shortens every run; --reuse keeps runs already finished in target/reproduce/)"""
 import argparse
 import concurrent.futures as cf
 import csv
@@ -15,10 +16,12 @@ BIN = os.path.join(ROOT, "target", "release", "stokesbed")
 OUT = os.path.join(ROOT, "target", "reproduce")
 
 
-def run_case(name, scene, until, sets):
+def run_case(name, scene, until, sets, reuse=False):
     out = os.path.join(OUT, name)
     cmd = [BIN, "run", scene, "--until", str(until), "--out", out] + [a for s in sets for a in ("--set", s)]
-    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    done = os.path.join(out, "summary.json")
+    if not (reuse and os.path.exists(done) and json.load(open(done)).get("t", 0) >= until - 1e-9):
+        subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     with open(os.path.join(out, "summary.json")) as f:
         summary = json.load(f)
     with open(os.path.join(out, "series.csv")) as f:
@@ -39,8 +42,10 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--scale", type=float, default=1.0)
+    ap.add_argument("--reuse", action="store_true", help="keep finished runs in target/reproduce/")
     args = ap.parse_args()
     subprocess.run(["cargo", "build", "--release", "--locked"], cwd=ROOT, check=True)
+    voids = void_table()
     T = lambda t: max(20.0, round(t * args.scale))
     cases = {}
     for st in (1, 10, 100):
@@ -56,19 +61,99 @@ def main():
     cases["mixed-cohesive"] = ("mixed-cohesive", T(1000), [])
     cases["mixed-control"] = ("mixed-cohesive", T(1000), ["cohesion=null"])
     cases["mixed-y-images"] = ("mixed-cohesive", T(1000), ["cohesion.y_images=true"])
+    cases["cohesive-sedimentation"] = ("cohesive-sedimentation", T(1000), [])
     for name in ("fcc-riser", "fcc-distributor-031", "fcc-distributor-021"):
         cases[name] = (name, T(1000), [])
+    # The article integrates eq (1) on the full R (RK4, refused here at h·λ_max/St = 3.1): the
+    # same cases with backward Euler on the full R, against the thesis stepper (R replaced by I).
+    for name in ("fcc-distributor-031", "fcc-distributor-021"):
+        cases[name + "-be"] = (name, T(1000), ["fidelity.stepper=backward-euler"])
     res = {}
     with cf.ThreadPoolExecutor(args.jobs) as pool:
-        futures = [pool.submit(run_case, n, *c) for n, c in cases.items()]
+        futures = [pool.submit(run_case, n, *c, args.reuse) for n, c in cases.items()]
         for fut in cf.as_completed(futures):
             name, r = fut.result()
             res[name] = r
             print("done", name, flush=True)
-    write_doc(res, args.scale)
+    write_doc(res, args.scale, voids)
 
 
-def write_doc(res, scale):
+def densest_slab(path, width):
+    """(z0, 1 − VF) of the `width`-tall slab of the time-averaged profile with the most solid."""
+    with open(path) as f:
+        prof = [(float(r["z"]), float(r["vf_mean"])) for r in csv.DictReader(f)]
+    dz = prof[1][0] - prof[0][0]
+    k = max(1, round(width / dz))
+    best = max(range(len(prof) - k + 1), key=lambda i: sum(v for _, v in prof[i:i + k]))
+    return prof[best][0] - dz / 2, 1 - sum(v for _, v in prof[best:best + k]) / k
+
+
+def void_table():
+    """The void detector's calibration (tests/core/voids.rs, `error_table`): one line per D."""
+    out = subprocess.run(["cargo", "test", "--release", "--locked", "--test", "core", "voids::error_table", "--",
+                          "--ignored", "--nocapture"], cwd=ROOT, check=True, capture_output=True, text=True).stdout
+    rows = {}
+    for line in out.splitlines():
+        if line.startswith("D ") and "| mean" in line:
+            d = float(line.split(":")[0][1:])
+            tail = line.split("| mean")[1].split("worst")
+            rows[d] = (tail[0].strip(), tail[1].strip())
+    return rows
+
+
+REGIMES = [  # (case, preset, the thesis's or the article's regime, the label that agrees)
+    ("sed-st10", "sedimentation", "settles, packed", "packed"),
+    ("bub-u0.2", "bubbling", "bubbling", "bubbling"),
+    ("channeling", "channeling", "channeling", "channeling"),
+    ("slug-u0.3", "slugging", "slugging", "slugging"),
+    ("spout-u1.0", "spouted-bed", "spouted bed", "spouting"),
+    ("mixed-cohesive", "mixed-cohesive", "cohesive clusters", "agglomerated"),
+    ("cohesive-sedimentation", "cohesive-sedimentation", "settles", "packed"),
+    ("fcc-riser", "fcc-riser", "(article) riser: transport", "transport"),
+    ("fcc-distributor-031", "fcc-distributor-031", "(article) bubbling", "bubbling"),
+    ("fcc-distributor-021", "fcc-distributor-021", "(article) bubbling", "bubbling"),
+]
+
+MAPS = [  # (directory under assets/maps, title, what the thesis reports there)
+    ("bubbling", "St × u* over the distributor (bubbling family)",
+     "the thesis: at St 10 the bed is fixed at u* 0.1 and bubbles at 0.15–0.3 (fig. 3.2.7); channeling below St 1 (§3.2)"),
+    ("slugging", "St × u* without fixed spheres (slugging family)",
+     "the thesis: a slug cycles the cell at u* 0.3–0.6, St 15 (§3.3)"),
+    ("spout", "spout u* × spout width (spouted-bed family)",
+     "the thesis: a spout with circulation for u* 0.2–1.3 in a 3.5-wide band (§3.4)"),
+    ("cohesion", "cohesion F_max × u* (all spheres cohesive, St 10)",
+     "the thesis: cohesion suppresses fluidization (§3.5); the model's Geldart C"),
+]
+
+
+def map_paragraph(name, title, thesis):
+    """Where the labels change on a shipped map, from assets/maps/NAME/map.json."""
+    path = os.path.join(ROOT, "assets", "maps", name, "map.json")
+    if not os.path.exists(path):
+        return [f"### {title}\n", f"Not made yet (`scripts/maps.sh {name}`).\n"]
+    with open(path) as f:
+        m = json.load(f)
+    (xa, ya) = m["axes"][0], m["axes"][1]
+    by = {}
+    for p in m["points"]:
+        by[(p["params"][xa["key"]], p["params"][ya["key"]])] = p
+    rows = []
+    for y in ya["values"]:
+        labels = [by.get((x, y), {}).get("label", "—") for x in xa["values"]]
+        runs, prev = [], None
+        for x, lab in zip(xa["values"], labels):
+            if lab != prev:
+                runs.append(f"{lab} from {x:g}")
+                prev = lab
+        rows.append(f"- {ya['key']} {y:g}: " + ", ".join(runs))
+    agree = [p["agreement"] for p in m["points"] if p.get("agreement") is not None]
+    lines = [f"### {title}\n", f"![{name} map](../assets/maps/{name}/map.png)\n",
+             f"Labels along {xa['key']} (the label of each point's second half, majority over its seeds; mean "
+             f"agreement {mean(agree):.2f}); {thesis}.\n"]
+    return lines + rows + [""]
+
+
+def write_doc(res, scale, voids):
     lines = []
     add = lines.append
     half = lambda r: float(r["rows"][-1]["t"]) / 2
@@ -120,10 +205,11 @@ def write_doc(res, scale):
         f"{sz[0]:.3f}, peak {peak:.3f} at t = {float(r[sz.index(peak)]['t']):.0f}, end {sz[-1]:.3f} | {cmds('sed-st10')} | "
         f"{verdict(sz[0] < 0.2 * peak and sz[-1] < 0.5 * peak)} |")
     # 3. channeling
-    c = s("channeling")
-    add(f"| Channeling at St 0.5, u* 0.15 (fig. 3.2.1) | qualitative in the thesis; ours: mean bubble count per "
-        f"record {late('channeling', 'bubbles'):.2f}, porosity "
-        f"{c['porosity']['mean']:.2f} — not measured as channels | {cmds('channeling')} | not tested |")
+    c = s("channeling")["regime"]
+    ev = c["evidence"]
+    add(f"| Channeling at St 0.5, u* 0.15 (fig. 3.2.1) | regime `{c['label']}`, agreement {c['agreement']:.2f} "
+        f"(bed area fraction {ev['bed_fraction']:.2f}, column contrast {ev['channel']:.2f}; docs/REGIMES.md) | "
+        f"{cmds('channeling')} | {verdict(c['label'] == 'channeling' and c['agreement'] >= 2 / 3)} |")
     # 4. bubbles at St 10 u* 0.2
     b = s("bub-u0.2")
     add(f"| Bubbles form at St 10, u* 0.2 (fig. 3.2.2) | voids tracked: {b['bubble_diameter']['count']}, mean "
@@ -160,14 +246,80 @@ def write_doc(res, scale):
     add(f"| FCC near the distributor: porosity 0.55 at u* 0.31 and 0.49 at u* 0.21 (article) | {p31:.2f} and {p21:.2f} "
         f"| {cmds('fcc-distributor-031', 'fcc-distributor-021')} | {verdict(abs(p31 - 0.55) < 0.05 and abs(p21 - 0.49) < 0.05)} |")
     d31, d21 = s("fcc-distributor-031")["bubble_diameter"]["mean"], s("fcc-distributor-021")["bubble_diameter"]["mean"]
-    add(f"| FCC bubble sizes ≈ 18 and 12 radii (article) | mean void diameters {d31:.1f} and {d21:.1f} radii | "
+    l31, l21 = s("fcc-distributor-031")["largest_void"]["mean"], s("fcc-distributor-021")["largest_void"]["mean"]
+    add(f"| FCC bubble sizes ≈ 18 and 12 radii (article) | calibrated detector: mean void diameters {d31:.1f} and "
+        f"{d21:.1f} radii, largest per record {l31:.1f} and {l21:.1f} | "
         f"{cmds('fcc-distributor-031', 'fcc-distributor-021')} | {verdict(abs(d31 - 18) < 4 and abs(d21 - 12) < 4)} |")
     fr = s("fcc-riser")
     add(f"| FCC riser without fixed spheres, u* 1.53 (article) | mean E {fr['kinetic_energy']['mean']:.3f}, "
         f"h {fr['com_height']['mean']:.1f} | {cmds('fcc-riser')} | reported only |")
+    add("\n## Regimes per preset\n")
+    add("The label of each run's second half by majority of its 50-unit windows and the agreement (that "
+        "label's share of them), from `summary.json`'s `regime` (docs/REGIMES.md). Issue 11 asks agreement ≥ 2/3 "
+        "for the thesis's regimes.\n")
+    add("| preset | thesis / article | ours | agreement | windows of the second half | command |")
+    add("|---|---|---|---|---|---|")
+    for case, preset, theirs, want in REGIMES:
+        g = s(case)["regime"]
+        counts = ", ".join(f"{k} {v}" for k, v in sorted(g["evidence"]["counts"].items(), key=lambda kv: -kv[1]))
+        ok = g["label"] == want and g["agreement"] >= 2 / 3
+        add(f"| {preset} | {theirs} | `{g['label']}`{'' if ok else ' **(misses)**'} | {g['agreement']:.2f} | {counts} | {cmds(case)} |")
+    add("\n## The FCC cases: which modelling choices the article's figures need\n")
+    add("Porosity by two definitions over the slab z ∈ [2, 12] above the distributor (volume ε = 1 − VF, in-plane "
+        "ε_A = 1 − area fraction; §Void detector and porosity definitions) and, from the time-averaged profile, the "
+        "densest 10-radius slab (where the bed is); voids by the calibrated detector. The thesis stepper replaces R "
+        "by I in the relaxation; backward Euler integrates eq (1) on the full R, as the article does (its RK4 is "
+        "refused here at h·λ_max/St = 3.1, docs/MODEL.md §Time integration).\n")
+    add("| case | article | stepper | ε [2, 12] | ε_A [2, 12] | densest slab: z, ε | voids: mean, largest per record | regime |")
+    add("|---|---|---|---|---|---|---|---|")
+    for base, art in (("fcc-distributor-031", "ε 0.55, bubbles ≈ 18"), ("fcc-distributor-021", "ε 0.49, bubbles ≈ 12")):
+        for case, stepper in ((base, "thesis"), (base + "-be", "backward Euler")):
+            sm = s(case)
+            z0, eps = densest_slab(os.path.join(OUT, case, "profile.csv"), 10.0)
+            add(f"| {base} | {art} | {stepper} | {sm['porosity']['mean']:.2f} | {sm['porosity']['area_mean']:.2f} | "
+                f"{z0:.0f}–{z0 + 10:.0f}, {eps:.2f} | {sm['bubble_diameter']['mean']:.1f}, {sm['largest_void']['mean']:.1f} | "
+                f"`{sm['regime']['label']}` {sm['regime']['agreement']:.2f} |")
+    add("\nCommands: " + ", ".join(f"`{res[c]['cmd']}`" for c in ("fcc-distributor-031-be", "fcc-distributor-021-be")) + ".\n")
+    big = {c: s(c)["largest_void"]["mean"] for c in ("fcc-distributor-031", "fcc-distributor-031-be",
+                                                    "fcc-distributor-021", "fcc-distributor-021-be")}
+    z31, e31 = densest_slab(os.path.join(OUT, "fcc-distributor-031-be", "profile.csv"), 10.0)
+    add(f"Which choices matter: the stepper. On the full R (backward Euler) the largest void per record grows from "
+        f"{big['fcc-distributor-031']:.1f} to {big['fcc-distributor-031-be']:.1f} radii at u* 0.31 (article ≈ 18) and from "
+        f"{big['fcc-distributor-021']:.1f} to {big['fcc-distributor-021-be']:.1f} at 0.21 (≈ 12): the thesis stepper, which "
+        f"relaxes every sphere to the gas alone, spreads the bed and keeps its voids small. At 0.31 the full-R bed "
+        f"collects against the periodic image of the distributor above (densest slab z {z31:.0f}–{z31 + 10:.0f}, ε {e31:.2f} "
+        f"against the article's 0.55), so the porosity \"near the distributor\" depends on which distributor the bed "
+        f"rests on; over z ∈ [2, 12] it is the freeboard's. At 0.21 neither stepper comes near 0.49 (0.67 and 0.66 "
+        f"over the bed's densest slab): the bed is looser than the article's. The article's own RK4 on the full R "
+        f"cannot be run at dt 0.1 (h·λ_max/St = 3.1 above RK4's 2.79); a smaller dt was not tried, nor were ξ_min, "
+        f"the lubrication cutoff or the frame of the gas velocity. The claims stay \"does not hold\" on the "
+        f"presets' default (thesis) stepper; with the full R the largest voids come within "
+        f"{100 * abs(big['fcc-distributor-031-be'] / 18 - 1):.0f} % (u* 0.31) and "
+        f"{100 * abs(big['fcc-distributor-021-be'] / 12 - 1):.0f} % (0.21) of the article's sizes.\n")
+    add("\n## Regime maps\n")
+    add("Made by `scripts/maps.sh` (commands, fidelity and cost: assets/maps/README.md).\n")
+    for name, title, thesis in MAPS:
+        lines.extend(map_paragraph(name, title, thesis))
+    add("\n## Void detector and porosity definitions\n")
+    add("**Porosity** (src/stats/porosity.rs), over the slab z ∈ [base, base + 10], base = the top of the fixed spheres "
+        "(z ∈ [2, 12] in the presets) or 0 without them, averaged over every record (the summary's `porosity`, not only "
+        "the second half): volume ε = 1 − VF with VF the exact sphere–slab volume of mobile and fixed spheres over "
+        "L1 · L2 · 10 (`mean`), and in-plane ε_A = 1 − A/(L1 · 10) with A the exact area of the unit disks in the band "
+        "(`area_mean`); for whole spheres ε_A = 1 − 1.5 VF at L2 = 2.\n")
+    add("**Voids** (src/stats/bubbles.rs): points of a 0.25-radius grid at least 1 + 1.5 radii from every centre are "
+        "cores; 4-connected cores (periodic in x) opened by a disk of 1.5 radii give a void's area; D = 2√(area/π); "
+        "voids under 4 radii, and those open to the freeboard, are dropped. Calibrated by tests/core/voids.rs "
+        "(`error_table`, run by this script) on hexagonal packings (area fraction 0.5, 0.6, 0.75) and a random one "
+        "(0.5) with a disk of diameter D cut out (the spheres whose centres lie in it removed), at three positions "
+        "(one across the periodic boundary): error of the recovered diameter, mean over the 12 beds (worst single one):\n")
+    ds = [d for d in sorted(voids) if d >= 6]
+    add("| D (radii) | " + " | ".join(f"{d:g}" for d in ds) + " |")
+    add("|---|" + "---|" * len(ds))
+    add("| error | " + " | ".join(f"{voids[d][0]} ({voids[d][1]})" for d in ds) + " |\n")
+    add("A single configuration at small D scatters more than the mean because the cut removes whole spheres (about 7 "
+        "for D = 6 at 0.75). `stokesbed run --out` writes voids.csv (all void diameters and the largest void per "
+        "record, 1-radius bins) and summary.json's `largest_void`.")
     add("\n## Notes\n")
-    add("- The bubble and void detector (src/stats/bubbles.rs) is not calibrated against the article's "
-        "method; equivalent diameters depend on its threshold (area fraction 0.15 on 2.5-radius cells).")
     add("- The thesis's stepper replaces R by I in the relaxation (a modelling choice, "
         "docs/MODEL.md §Modelling choices); the full-R steppers give other transients.")
     ky, hy = late("mixed-y-images", "kinetic_energy"), late("mixed-y-images", "com_height")

@@ -3,27 +3,20 @@
 //! grid, one axis a strip).
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
+use stokesbed::stats::regime::Regime;
 use stokesbed::sweep::{self, MapPoint, SweepFile};
 
 static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
 
-/// A colour per label (Okabe–Ito, then greys); `unclassified` is light grey.
-fn colour(label: &str, labels: &[String]) -> RGBColor {
-    const PALETTE: [RGBColor; 8] = [
-        RGBColor(0, 114, 178),
-        RGBColor(213, 94, 0),
-        RGBColor(0, 158, 115),
-        RGBColor(204, 121, 167),
-        RGBColor(230, 159, 0),
-        RGBColor(86, 180, 233),
-        RGBColor(240, 228, 66),
-        RGBColor(0, 0, 0),
-    ];
-    if label == "unclassified" {
-        return RGBColor(170, 170, 170);
+/// The label's colour ([`Regime::rgb`], the same on every map); anything else light grey.
+fn colour(label: &str) -> RGBColor {
+    match Regime::parse(label) {
+        Some(r) => {
+            let [red, green, blue] = r.rgb();
+            RGBColor(red, green, blue)
+        }
+        None => RGBColor(170, 170, 170),
     }
-    let i = labels.iter().filter(|l| *l != "unclassified").position(|l| l == label).unwrap_or(0);
-    PALETTE.get(i).copied().unwrap_or(RGBColor(100, 100, 100))
 }
 
 /// The colour faded towards white by the agreement (0.25 + 0.75 · agreement of full strength).
@@ -60,7 +53,7 @@ fn png(path: &Path, file: &SweepFile, points: &[MapPoint]) -> Result<(), String>
     let y = file.axes.get(1);
     let (nx, ny) = (x.values.len(), y.map_or(1, |a| a.values.len()));
     let mut labels: Vec<String> = points.iter().filter_map(|p| p.label.clone()).collect();
-    labels.sort();
+    labels.sort_by_key(|l| Regime::parse(l).map_or(usize::MAX, |r| r as usize));
     labels.dedup();
     let root = BitMapBackend::new(path, (1000, if y.is_some() { 700 } else { 320 })).into_drawing_area();
     root.fill(&WHITE).map_err(e)?;
@@ -103,7 +96,7 @@ fn png(path: &Path, file: &SweepFile, points: &[MapPoint]) -> Result<(), String>
             None => 0,
         };
         let fill = match &p.label {
-            Some(l) => faded(colour(l, &labels), p.agreement),
+            Some(l) => faded(colour(l), p.agreement),
             None => WHITE,
         };
         let (x0, y0) = (i as f64, j as f64);
@@ -116,7 +109,7 @@ fn png(path: &Path, file: &SweepFile, points: &[MapPoint]) -> Result<(), String>
     }
     for (k, l) in labels.iter().enumerate() {
         let top = 40 + 30 * k as i32;
-        legend.draw(&Rectangle::new([(10, top), (34, top + 20)], colour(l, &labels).filled())).map_err(e)?;
+        legend.draw(&Rectangle::new([(10, top), (34, top + 20)], colour(l).filled())).map_err(e)?;
         legend.draw(&Text::new(l.clone(), (42, top + 3), ("sans-serif", 16))).map_err(e)?;
     }
     let note = 40 + 30 * labels.len() as i32 + 10;

@@ -109,6 +109,26 @@ impl Regime {
             Regime::Agglomerated => "agglomerated",
         }
     }
+
+    /// The label with this name.
+    pub fn parse(name: &str) -> Option<Regime> {
+        Regime::ALL.into_iter().find(|r| r.name() == name)
+    }
+
+    /// The label's colour on every map and strip (sRGB): one per label, the same in every plot.
+    pub const fn rgb(self) -> [u8; 3] {
+        match self {
+            Regime::Packed => [90, 90, 90],
+            Regime::Settling => [204, 121, 167],
+            Regime::Homogeneous => [0, 158, 115],
+            Regime::Bubbling => [0, 114, 178],
+            Regime::Slugging => [240, 228, 66],
+            Regime::Channeling => [213, 94, 0],
+            Regime::Spouting => [86, 180, 233],
+            Regime::Transport => [140, 86, 75],
+            Regime::Agglomerated => [148, 103, 189],
+        }
+    }
 }
 
 /// The numbers of one window (means over its samples unless said otherwise).

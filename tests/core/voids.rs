@@ -127,7 +127,7 @@ fn positions(l1: f64) -> [[f64; 2]; 3] {
 }
 
 #[test]
-fn voids_of_6_radii_and_more_are_recovered_within_10_percent() {
+fn voids_of_6_radii_and_more_are_recovered_within_10_percent_on_average() {
     for d in [6.0, 8.0, 10.0, 14.0, 20.0] {
         let l1 = if d > 14.0 { 35.0 } else { 17.5 };
         let mut errs = Vec::new();
@@ -136,7 +136,9 @@ fn voids_of_6_radii_and_more_are_recovered_within_10_percent() {
                 let (got, n) = measure(config(), l1, &bed, c, d);
                 assert_eq!(n, 1, "{name}, D {d} at {c:?}: {n} voids");
                 let e = (got - d) / d;
-                // One configuration: the cut removes whole spheres (7 for D = 6 at φ 0.75).
+                // One configuration misses by more than the mean: the cut removes whole spheres (7
+                // for D = 6 at φ 0.75). Measured worst: 19 % at D 6, 14 % at 8, 11 % from 10 on
+                // (docs/REPRODUCTION.md); issue 11's 10 % holds for the mean only.
                 let single = if d < 10.0 { 0.25 } else { 0.12 };
                 assert!(e.abs() < single, "{name}, D {d} at {c:?}: {got:.2}");
                 errs.push(e);

@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# The four shipped regime maps (issue 11): one `stokesbed sweep` each, run through GNU parallel,
+# aggregated by `stokesbed map`, copied to assets/maps/<name>/ (map.json, map.csv, map.png).
+# Fidelity and cost: assets/maps/README.md.
+#
+#   scripts/maps.sh [NAME…]     NAME ∈ bubbling slugging spout cohesion (default: all)
+#   JOBS=2 UNTIL=500 RUNS=runs/maps BIN=target/release/stokesbed scripts/maps.sh
+# TIER=… forces one hydrodynamic tier on every map (default: each map's tier in tier_of, the
+# cheapest that scripts/fidelity_labels.py showed to keep that family's labels).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+JOBS=${JOBS:-$(nproc)}
+UNTIL=${UNTIL:-500}
+TIER=${TIER:-}
+RUNS=${RUNS:-runs/maps}
+BIN=${BIN:-target/release/stokesbed}
+SEEDS=${SEEDS:-2}
+[ -x "$BIN" ] || cargo build --release --features analysis
+# u* 0–0.6, resolved near the onset of fluidization.
+U="0,0.04,0.08,0.12,0.2,0.3,0.45,0.6"
+
+sweep_args() {
+  case "$1" in
+    bubbling) echo "bubbling --grid gas.u=$U --log-grid st=0.1:1000:8" ;;
+    slugging) echo "slugging --grid gas.u=$U --log-grid st=0.1:1000:8" ;;
+    spout) echo "spouted-bed --grid gas.u=0.2,0.35,0.5,0.65,0.8,1,1.15,1.3 --grid gas.width=1.5,2.5,3.5,5,6.5,8,10,12" ;;
+    cohesion) echo "mixed-cohesive --set cohesion.cohesive.fraction=1 --grid gas.u=$U --grid cohesion.f_max=0,1,2,5,10,20,50,100" ;;
+    *) echo "unknown map $1 (bubbling slugging spout cohesion)" >&2; return 1 ;;
+  esac
+}
+
+tier_of() {
+  if [ -n "$TIER" ]; then echo "$TIER"; return; fi
+  case "$1" in
+    spout) echo far-field ;;
+    *) echo full ;;
+  esac
+}
+
+names=("$@")
+[ ${#names[@]} -gt 0 ] || names=(bubbling slugging spout cohesion)
+for name in "${names[@]}"; do
+  args=$(sweep_args "$name")
+  dir="$RUNS/$name"
+  # shellcheck disable=SC2086
+  "$BIN" sweep $args --set "fidelity.hydrodynamics=$(tier_of "$name")" --seeds "$SEEDS" --until "$UNTIL" --out "$dir" --jobs \
+    | parallel -j "$JOBS" --bar
+  "$BIN" map "$dir"
+  mkdir -p "assets/maps/$name"
+  cp "$dir/map.json" "$dir/map.csv" "$dir/map.png" "assets/maps/$name/"
+done
