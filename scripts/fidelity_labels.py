@@ -28,6 +28,8 @@ SAMPLE = [
     ("slugging", ["st=100", "gas.u=0.12"]),
     ("spouted-bed", ["gas.u=1", "gas.width=3.5"]),
     ("spouted-bed", ["gas.u=0.5", "gas.width=8"]),
+    ("spouted-bed", ["gas.u=0.2", "gas.width=3.5"]),
+    ("spouted-bed", ["gas.u=1.3", "gas.width=12"]),
     ("mixed-cohesive", ["cohesion.cohesive.fraction=1", "cohesion.f_max=20", "gas.u=0.3"]),
     ("mixed-cohesive", ["cohesion.cohesive.fraction=1", "cohesion.f_max=2", "gas.u=0.2"]),
     ("mixed-cohesive", ["cohesion.cohesive.fraction=1", "cohesion.f_max=100", "gas.u=0.6"]),

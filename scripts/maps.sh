@@ -5,13 +5,13 @@
 #
 #   scripts/maps.sh [NAME…]     NAME ∈ bubbling slugging spout cohesion (default: all)
 #   JOBS=2 UNTIL=500 RUNS=runs/maps BIN=target/release/stokesbed scripts/maps.sh
-# TIER=… forces one hydrodynamic tier on every map (default: each map's tier in tier_of, the
-# cheapest that scripts/fidelity_labels.py showed to keep that family's labels).
+# TIER=… sets the hydrodynamic tier (default full: scripts/fidelity_labels.py shows the cheaper
+# tiers change the labels, assets/maps/README.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 JOBS=${JOBS:-$(nproc)}
 UNTIL=${UNTIL:-500}
-TIER=${TIER:-}
+TIER=${TIER:-full}
 RUNS=${RUNS:-runs/maps}
 BIN=${BIN:-target/release/stokesbed}
 SEEDS=${SEEDS:-2}
@@ -29,21 +29,13 @@ sweep_args() {
   esac
 }
 
-tier_of() {
-  if [ -n "$TIER" ]; then echo "$TIER"; return; fi
-  case "$1" in
-    spout) echo far-field ;;
-    *) echo full ;;
-  esac
-}
-
 names=("$@")
 [ ${#names[@]} -gt 0 ] || names=(bubbling slugging spout cohesion)
 for name in "${names[@]}"; do
   args=$(sweep_args "$name")
   dir="$RUNS/$name"
   # shellcheck disable=SC2086
-  "$BIN" sweep $args --set "fidelity.hydrodynamics=$(tier_of "$name")" --seeds "$SEEDS" --until "$UNTIL" --out "$dir" --jobs \
+  "$BIN" sweep $args --set "fidelity.hydrodynamics=$TIER" --seeds "$SEEDS" --until "$UNTIL" --out "$dir" --jobs \
     | parallel -j "$JOBS" --bar
   "$BIN" map "$dir"
   mkdir -p "assets/maps/$name"

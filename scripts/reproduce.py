@@ -118,7 +118,11 @@ MAPS = [  # (directory under assets/maps, title, what the thesis reports there)
     ("bubbling", "St × u* over the distributor (bubbling family)",
      "the thesis: at St 10 the bed is fixed at u* 0.1 and bubbles at 0.15–0.3 (fig. 3.2.7); channeling below St 1 (§3.2)"),
     ("slugging", "St × u* without fixed spheres (slugging family)",
-     "the thesis: a slug cycles the cell at u* 0.3–0.6, St 15 (§3.3)"),
+     "the thesis: a slug cycles the cell at u* 0.3–0.6, St 15 (§3.3). Without fixed spheres the cell has no "
+     "floor and a uniform gas only shifts the frame (U0 = u* + R⁻¹F, docs/MODEL.md §Fixed particles), so "
+     "below transport (u* above the suspension's hindered settling velocity: a net upward flux) a row should "
+     "carry one label: where it does not, the runs differ only by rounding, amplified by the chaotic "
+     "dynamics, which shows how robust a label is"),
     ("spout", "spout u* × spout width (spouted-bed family)",
      "the thesis: a spout with circulation for u* 0.2–1.3 in a 3.5-wide band (§3.4)"),
     ("cohesion", "cohesion F_max × u* (all spheres cohesive, St 10)",

@@ -123,8 +123,8 @@ impl Regime {
             Regime::Homogeneous => [0, 158, 115],
             Regime::Bubbling => [0, 114, 178],
             Regime::Slugging => [240, 228, 66],
-            Regime::Channeling => [213, 94, 0],
-            Regime::Spouting => [86, 180, 233],
+            Regime::Channeling => [170, 30, 30],
+            Regime::Spouting => [230, 159, 0],
             Regime::Transport => [140, 86, 75],
             Regime::Agglomerated => [148, 103, 189],
         }
