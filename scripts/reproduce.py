@@ -116,7 +116,9 @@ REGIMES = [  # (case, preset, the thesis's or the article's regime, the label th
 
 MAPS = [  # (directory under assets/maps, title, what the thesis reports there)
     ("bubbling", "St × u* over the distributor (bubbling family)",
-     "the thesis: at St 10 the bed is fixed at u* 0.1 and bubbles at 0.15–0.3 (fig. 3.2.7); channeling below St 1 (§3.2)"),
+     "the thesis: at St 10 the bed is fixed at u* 0.1 and bubbles at 0.15–0.3 (fig. 3.2.7); channeling below St 1 (§3.2). "
+     "A sphere relaxes to its drag over St time units, so in the top rows (St of the order of the runs' 500 "
+     "or more) the bed has not come to rest even without gas, and a label there describes the transient"),
     ("slugging", "St × u* without fixed spheres (slugging family)",
      "the thesis: a slug cycles the cell at u* 0.3–0.6, St 15 (§3.3). Without fixed spheres the cell has no "
      "floor and a uniform gas only shifts the frame (U0 = u* + R⁻¹F, docs/MODEL.md §Fixed particles), so "
@@ -126,7 +128,9 @@ MAPS = [  # (directory under assets/maps, title, what the thesis reports there)
     ("spout", "spout u* × spout width (spouted-bed family)",
      "the thesis: a spout with circulation for u* 0.2–1.3 in a 3.5-wide band (§3.4)"),
     ("cohesion", "cohesion F_max × u* (all spheres cohesive, St 10)",
-     "the thesis: cohesion suppresses fluidization (§3.5); the model's Geldart C"),
+     "the thesis: cohesion suppresses fluidization (§3.5); the model's Geldart C. The `agglomerated` label counts "
+     "contact clusters, which dense beds form without cohesion too (docs/REGIMES.md, row 4), so its cells at small "
+     "F_max may be dense beds rather than agglomerates; F_max = 0 (no force) is never `agglomerated`"),
 ]
 
 
@@ -140,12 +144,13 @@ def map_paragraph(name, title, thesis):
     (xa, ya) = m["axes"][0], m["axes"][1]
     by = {}
     for p in m["points"]:
-        by[(p["params"][xa["key"]], p["params"][ya["key"]])] = p
+        by[(float(p["params"][xa["key"]]), float(p["params"][ya["key"]]))] = p
+    xs, ys = [float(v) for v in xa["values"]], [float(v) for v in ya["values"]]
     rows = []
-    for y in ya["values"]:
-        labels = [by.get((x, y), {}).get("label", "—") for x in xa["values"]]
+    for y in ys:
+        labels = [by.get((x, y), {}).get("label", "—") for x in xs]
         runs, prev = [], None
-        for x, lab in zip(xa["values"], labels):
+        for x, lab in zip(xs, labels):
             if lab != prev:
                 runs.append(f"{lab} from {x:g}")
                 prev = lab

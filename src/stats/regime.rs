@@ -280,7 +280,8 @@ impl RegimeClassifier {
             cell: scene.cell,
             floor: (!scene.fixed.is_empty()).then_some(top),
             gas: scene.gas,
-            cohesive: scene.cohesion.is_some(),
+            // Agglomeration needs a cohesive force: a block with F_max = 0 has none.
+            cohesive: scene.cohesion.as_ref().is_some_and(|c| c.f_max > 0.0),
             window,
             t0: scene.time,
             current: None,

@@ -223,3 +223,19 @@ fn run_writes_the_regime_and_classify_prints_the_same() {
     assert_eq!(&printed, regime);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn without_a_cohesive_force_no_bed_is_agglomerated() {
+    // A dense bed forms large contact clusters with or without cohesion: with F_max = 0 the
+    // cohesion block exerts no force, so clusters are not counted as agglomerates.
+    let mut s = Scene::preset("mixed-cohesive").expect("preset");
+    s.cohesion.as_mut().expect("cohesion").f_max = 0.0;
+    let pos = bed(28.0, |_, _| false);
+    let w = classify(&s, &pos, &jiggle(pos.len(), 0.2, 6));
+    assert_eq!(w.evidence.cluster_size, None, "{w:?}");
+    assert_ne!(w.label, Regime::Agglomerated);
+    // The same bed with the preset's force is one agglomerate.
+    let s = Scene::preset("mixed-cohesive").expect("preset");
+    let w = classify(&s, &pos, &jiggle(pos.len(), 0.2, 6));
+    assert_eq!(w.label, Regime::Agglomerated, "{w:?}");
+}
