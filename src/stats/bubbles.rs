@@ -155,12 +155,9 @@ impl BubbleTracker {
         let top = fixed.iter().map(|p| p[1] + 1.0).fold(f64::NEG_INFINITY, f64::max);
         let base = config.base.or(if fixed.is_empty() { None } else { Some(top) });
         let nv = [super::bin_count(cell[0], config.spacing), super::bin_count(cell[2], config.spacing)];
-        let sizes = HistogramConfig {
-            lo: 0.0,
-            hi: SIZE_BIN * (2.0 * (cell[0] * cell[2] / PI).sqrt() / SIZE_BIN).ceil(),
-            bins: 1,
-        };
-        let sizes = HistogramConfig { bins: (sizes.hi / SIZE_BIN).round().max(1.0) as usize, ..sizes };
+        // Bins of SIZE_BIN up to the diameter of a void as large as the cell.
+        let bins = ((2.0 * (cell[0] * cell[2] / PI).sqrt() / SIZE_BIN).ceil() as usize).max(1);
+        let sizes = HistogramConfig { lo: 0.0, hi: SIZE_BIN * bins as f64, bins };
         BubbleTracker {
             config,
             cell,
@@ -452,14 +449,14 @@ impl BubbleTracker {
             bubbles.push(b);
             tracks.push(track);
         }
-        let largest = bubbles.iter().map(|b| b.diameter).fold(f64::NAN, f64::max);
+        self.bubbles = bubbles;
+        self.tracks = tracks;
+        let largest = self.largest_last();
         if largest.is_finite() {
             self.largest.add(largest);
             self.largest_stats.push(largest);
         }
         self.records += 1;
-        self.bubbles = bubbles;
-        self.tracks = tracks;
         self.t_last = Some(t);
         &self.bubbles
     }

@@ -8,7 +8,7 @@
 //!
 //! H = 10 and base = top of the fixed spheres (max z_fixed + 1: z ∈ [2, 12] in the presets), or 0
 //! without fixed spheres; time averages are over every record.
-use super::profile::slab_fraction;
+use super::profile::{periodic_slab_sum, slab_fraction};
 use super::running::Welford;
 use serde::{Deserialize, Serialize};
 
@@ -49,18 +49,10 @@ fn disk_slab_area(z0: f64, lo: f64, hi: f64) -> f64 {
 
 /// In-plane area fraction of unit disks in the band [lo, hi] of a periodic L1 × L3 plane.
 pub fn band_area_fraction(pos: &[[f64; 2]], cell: [f64; 3], lo: f64, hi: f64) -> f64 {
-    let l3 = cell[2];
     if hi <= lo {
         return 0.0;
     }
-    let mut a = 0.0;
-    for p in pos {
-        let z0 = p[1].rem_euclid(l3);
-        for k in ((lo - 1.0 - z0) / l3).floor() as i64..=((hi + 1.0 - z0) / l3).ceil() as i64 {
-            a += disk_slab_area(z0 + k as f64 * l3, lo, hi);
-        }
-    }
-    a / (cell[0] * (hi - lo))
+    periodic_slab_sum(pos, cell[2], lo, hi, disk_slab_area) / (cell[0] * (hi - lo))
 }
 
 impl Porosity {

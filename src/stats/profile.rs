@@ -38,22 +38,36 @@ pub fn sphere_slab_volume(z0: f64, lo: f64, hi: f64) -> f64 {
     cap(hi - z0) - cap(lo - z0)
 }
 
-/// Volume fraction of the spheres in the slab lo ≤ z ≤ hi of the periodic cell (all images).
-pub fn slab_fraction(pos: &[[f64; 2]], cell: [f64; 3], lo: f64, hi: f64) -> f64 {
-    let l3 = cell[2];
+/// Σ over the spheres and their periodic images in z of `part(z0, lo, hi)`, the share of a unit
+/// sphere centred at z0 that lies in the slab lo ≤ z ≤ hi (0 for an empty slab).
+pub(super) fn periodic_slab_sum(
+    pos: &[[f64; 2]],
+    l3: f64,
+    lo: f64,
+    hi: f64,
+    part: impl Fn(f64, f64, f64) -> f64,
+) -> f64 {
     if hi <= lo {
         return 0.0;
     }
-    let mut v = 0.0;
+    let mut sum = 0.0;
     for p in pos {
         let z0 = p[1].rem_euclid(l3);
         let k0 = ((lo - 1.0 - z0) / l3).floor() as i64;
         let k1 = ((hi + 1.0 - z0) / l3).ceil() as i64;
         for k in k0..=k1 {
-            v += sphere_slab_volume(z0 + k as f64 * l3, lo, hi);
+            sum += part(z0 + k as f64 * l3, lo, hi);
         }
     }
-    v / (cell[0] * cell[1] * (hi - lo))
+    sum
+}
+
+/// Volume fraction of the spheres in the slab lo ≤ z ≤ hi of the periodic cell (all images).
+pub fn slab_fraction(pos: &[[f64; 2]], cell: [f64; 3], lo: f64, hi: f64) -> f64 {
+    if hi <= lo {
+        return 0.0;
+    }
+    periodic_slab_sum(pos, cell[2], lo, hi, sphere_slab_volume) / (cell[0] * cell[1] * (hi - lo))
 }
 
 /// Volume fraction in [lo, hi] (item 2): exact slab volumes, or the thesis's centre count.
