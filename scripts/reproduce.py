@@ -12,7 +12,8 @@ import subprocess
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-BIN = os.path.join(ROOT, "target", "release", "stokesbed")
+# STOKESBED_BIN: a copied binary, so that rebuilding during a long run does not change it.
+BIN = os.environ.get("STOKESBED_BIN", os.path.join(ROOT, "target", "release", "stokesbed"))
 OUT = os.path.join(ROOT, "target", "reproduce")
 
 
@@ -20,14 +21,44 @@ def run_case(name, scene, until, sets, reuse=False):
     out = os.path.join(OUT, name)
     cmd = [BIN, "run", scene, "--until", str(until), "--out", out] + [a for s in sets for a in ("--set", s)]
     done = os.path.join(out, "summary.json")
+    shown = "stokesbed run " + scene + f" --until {until:g}" + "".join(f" --set {s}" for s in sets)
+    failed = os.path.join(out, "failed.txt")
+    if reuse and os.path.exists(failed):
+        return name, {"error": open(failed).read(), "cmd": shown}
     if not (reuse and os.path.exists(done) and json.load(open(done)).get("t", 0) >= until - 1e-9):
-        subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+        run = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        if run.returncode != 0:
+            # A refused or failed run is a result too (e.g. RK4's stability limit): keep its error.
+            error = (run.stderr.strip().splitlines() or ["exit %d" % run.returncode])[-1]
+            os.makedirs(out, exist_ok=True)
+            open(failed, "w").write(error)
+            return name, {"error": error, "cmd": shown}
     with open(os.path.join(out, "summary.json")) as f:
         summary = json.load(f)
     with open(os.path.join(out, "series.csv")) as f:
         rows = list(csv.DictReader(f))
-    shown = "stokesbed run " + scene + f" --until {until:g}" + "".join(f" --set {s}" for s in sets)
     return name, {"summary": summary, "rows": rows, "cmd": shown}
+
+
+def FCC_CHOICES(u, eps):
+    """(case suffix, --set values) of the FCC modelling choices tried on the full R."""
+    return [
+        ("-be", []),
+        ("-rk4", ["fidelity.stepper=rk4", "dt=0.02"]),
+        ("-xi", ["fidelity.xi_min=0.01"]),
+        ("-cut8", ["fidelity.lubrication_cutoff=8"]),
+        ("-interstitial", [f"gas.u={u / eps:.3g}"]),
+    ]
+
+
+FCC_CHOICE_NAMES = {
+    "": "thesis stepper",
+    "-be": "backward Euler, full R",
+    "-rk4": "RK4, full R, dt 0.02",
+    "-xi": "backward Euler, ξ_min 0.01",
+    "-cut8": "backward Euler, lubrication cutoff 8",
+    "-interstitial": "backward Euler, gas at u*/ε (interstitial)",
+}
 
 
 def col(rows, key, t_from=0.0):
@@ -66,8 +97,12 @@ def main():
         cases[name] = (name, T(1000), [])
     # The article integrates eq (1) on the full R (RK4, refused here at h·λ_max/St = 3.1): the
     # same cases with backward Euler on the full R, against the thesis stepper (R replaced by I).
-    for name in ("fcc-distributor-031", "fcc-distributor-021"):
-        cases[name + "-be"] = (name, T(1000), ["fidelity.stepper=backward-euler"])
+    # Then each other modelling choice the article leaves open, one at a time on the full R.
+    for name, eps in (("fcc-distributor-031", 0.55), ("fcc-distributor-021", 0.49)):
+        u = {"fcc-distributor-031": 0.31, "fcc-distributor-021": 0.21}[name]
+        be = "fidelity.stepper=backward-euler"
+        for tag, sets in FCC_CHOICES(u, eps):
+            cases[name + tag] = (name, T(1000), sets if tag == "-rk4" else [be] + sets)
     res = {}
     with cf.ThreadPoolExecutor(args.jobs) as pool:
         futures = [pool.submit(run_case, n, *c, args.reuse) for n, c in cases.items()]
@@ -97,7 +132,7 @@ def void_table():
         if line.startswith("D ") and "| mean" in line:
             d = float(line.split(":")[0][1:])
             tail = line.split("| mean")[1].split("worst")
-            rows[d] = (tail[0].strip(), tail[1].strip())
+            rows[d] = tuple(t.replace("two-phase", "").strip() for t in tail)
     return rows
 
 
@@ -279,16 +314,21 @@ def write_doc(res, scale, voids):
         "densest 10-radius slab (where the bed is); voids by the calibrated detector. The thesis stepper replaces R "
         "by I in the relaxation; backward Euler integrates eq (1) on the full R, as the article does (its RK4 is "
         "refused here at h·λ_max/St = 3.1, docs/MODEL.md §Time integration).\n")
-    add("| case | article | stepper | ε [2, 12] | ε_A [2, 12] | densest slab: z, ε | voids: mean, largest per record | regime |")
+    add("| case | article | choice | ε [2, 12] | ε_A [2, 12] | densest slab: z, ε | voids: mean, largest per record | regime |")
     add("|---|---|---|---|---|---|---|---|")
     for base, art in (("fcc-distributor-031", "ε 0.55, bubbles ≈ 18"), ("fcc-distributor-021", "ε 0.49, bubbles ≈ 12")):
-        for case, stepper in ((base, "thesis"), (base + "-be", "backward Euler")):
+        for tag, choice in FCC_CHOICE_NAMES.items():
+            case = base + tag
+            if "error" in res[case]:
+                add(f"| {base} | {art} | {choice} | refused: {res[case]['error']} | | | | |")
+                continue
             sm = s(case)
             z0, eps = densest_slab(os.path.join(OUT, case, "profile.csv"), 10.0)
-            add(f"| {base} | {art} | {stepper} | {sm['porosity']['mean']:.2f} | {sm['porosity']['area_mean']:.2f} | "
+            add(f"| {base} | {art} | {choice} | {sm['porosity']['mean']:.2f} | {sm['porosity']['area_mean']:.2f} | "
                 f"{z0:.0f}–{z0 + 10:.0f}, {eps:.2f} | {sm['bubble_diameter']['mean']:.1f}, {sm['largest_void']['mean']:.1f} | "
                 f"`{sm['regime']['label']}` {sm['regime']['agreement']:.2f} |")
-    add("\nCommands: " + ", ".join(f"`{res[c]['cmd']}`" for c in ("fcc-distributor-031-be", "fcc-distributor-021-be")) + ".\n")
+    add("\nCommands: " + ", ".join(f"`{res[b + t]['cmd']}`" for b in ("fcc-distributor-031", "fcc-distributor-021")
+                                  for t in FCC_CHOICE_NAMES if t) + ".\n")
     big = {c: s(c)["largest_void"]["mean"] for c in ("fcc-distributor-031", "fcc-distributor-031-be",
                                                     "fcc-distributor-021", "fcc-distributor-021-be")}
     z31, e31 = densest_slab(os.path.join(OUT, "fcc-distributor-031-be", "profile.csv"), 10.0)
@@ -315,18 +355,33 @@ def write_doc(res, scale, voids):
         "the second half): volume ε = 1 − VF with VF the exact sphere–slab volume of mobile and fixed spheres over "
         "L1 · L2 · 10 (`mean`), and in-plane ε_A = 1 − A/(L1 · 10) with A the exact area of the unit disks in the band "
         "(`area_mean`); for whole spheres ε_A = 1 − 1.5 VF at L2 = 2.\n")
-    add("**Voids** (src/stats/bubbles.rs): points of a 0.25-radius grid at least 1 + 1.5 radii from every centre are "
-        "cores; 4-connected cores (periodic in x) opened by a disk of 1.5 radii give a void's area; D = 2√(area/π); "
-        "voids under 4 radii, and those open to the freeboard, are dropped. Calibrated by tests/core/voids.rs "
-        "(`error_table`, run by this script) on hexagonal packings (area fraction 0.5, 0.6, 0.75) and a random one "
-        "(0.5) with a disk of diameter D cut out (the spheres whose centres lie in it removed), at three positions "
-        "(one across the periodic boundary): error of the recovered diameter, mean over the 12 beds (worst single one):\n")
+    add("**Voids** (src/stats/bubbles/): points of a 0.25-radius grid at least 1 + 1.5 radii from every centre are "
+        "cores; 4-connected cores (periodic in x) are one void, which spans the width if its cores opened by 1.5 "
+        "radii cover every column. Its size is two-phase (src/stats/bubbles/two_phase.rs): the region R of the cores "
+        "and every point within 2.5 radii of a rim core (R's edge passes through the rim spheres' centres, so half of "
+        "each rim sphere, its share of the dense phase, lies inside), the sphere area S_R inside it and the area "
+        "fraction φ_d of the dense phase in the rows of R and 2 radii either side outside every void give the area "
+        "|R| − S_R/φ_d, the room the missing spheres would take, and D = 2√(area/π). Voids under 4 radii, and those "
+        "open to the freeboard, are dropped. Calibrated by tests/core/voids.rs (`error_table`, run by this script) on "
+        "hexagonal packings (area fraction 0.5, 0.6, 0.75) and a random one (0.5) with a disk of diameter D cut out "
+        "(the spheres whose centres lie in it removed), at three positions (one across the periodic boundary): error "
+        "of the recovered diameter against D, mean over the 12 beds and worst single one, and the worst against the "
+        "configuration's own two-phase size (the removed spheres over the bed's density: cuts of somewhat different D "
+        "remove the same spheres, so the configuration does not fix D):\n")
     ds = [d for d in sorted(voids) if d >= 6]
     add("| D (radii) | " + " | ".join(f"{d:g}" for d in ds) + " |")
     add("|---|" + "---|" * len(ds))
-    add("| error | " + " | ".join(f"{voids[d][0]} ({voids[d][1]})" for d in ds) + " |\n")
-    add("A single configuration at small D scatters more than the mean because the cut removes whole spheres (about 7 "
-        "for D = 6 at 0.75). `stokesbed run --out` writes voids.csv (all void diameters and the largest void per "
+    add("| mean error against D | " + " | ".join(voids[d][0] for d in ds) + " |")
+    add("| worst against D | " + " | ".join(voids[d][1] for d in ds) + " |")
+    add("| worst against the two-phase size | " + " | ".join(voids[d][2] for d in ds) + " |\n")
+    add("Before, the free area between the spheres (the cores opened by 1.5 radii) was the void's area: it misses "
+        "the cusps between the rim spheres, the more the denser the bed: a D = 6 void read up to 19 % small at area "
+        "fraction 0.75 (mean over the three positions −14 %), and against the two-phase size voids read about 10 % "
+        "large at 0.5 and 12 % small at 0.75. Counting the missing spheres "
+        "removes that bias; what remains at D = 6 is one sphere more or less inside R (about 4 are removed at 0.5). "
+        "The test asserts each configuration within 10 % of its two-phase size from D = 8 on (16 % at D = 6), each "
+        "bed's mean within 10 % and the mean over the beds within 5 % of D. "
+        "`stokesbed run --out` writes voids.csv (all void diameters and the largest void per "
         "record, 1-radius bins) and summary.json's `largest_void`.")
     add("\n## Notes\n")
     add("- The thesis's stepper replaces R by I in the relaxation (a modelling choice, "

@@ -23,7 +23,9 @@ pub mod running;
 pub mod slug;
 pub mod spectrum;
 
-pub use bubbles::{Bubble, BubbleConfig, BubbleTracker, CLEARANCE, FINE_SPACING, MIN_DIAMETER, SIZE_BIN};
+pub use bubbles::{
+    Bubble, BubbleConfig, BubbleTracker, CLEARANCE, FINE_SPACING, MARGIN, MIN_DIAMETER, SHELL, SIZE_BIN,
+};
 pub use histogram::{Histogram, HistogramConfig, VelocityDistributions};
 pub use observer::{Observer, ObserverConfig, Row};
 pub use pair::{PairConfig, PairDistribution};

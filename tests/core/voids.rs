@@ -1,11 +1,12 @@
-//! The void detector (src/stats/bubbles.rs) on synthetic beds with a circular hole of known
+//! The void detector (src/stats/bubbles/) on synthetic beds with a circular hole of known
 //! diameter D cut out: hexagonal and random packings at in-plane area fractions 0.5–0.75, bed
 //! z ∈ [0, 40] over a floor at z = 0 in the presets' 17.5 × 50 cell (and 35 wide for D > 14),
 //! periodic in x. D is the diameter of the disk cut out of the packing (the spheres whose centres
 //! lie in it are removed): the bubble phase's diameter in the two-phase picture, where a void of
-//! diameter D lacks the πD²/4 · φ/π spheres of the dense phase. (The disk free of sphere
-//! material is then about D − 2; the detector measures the free area between the spheres, which
-//! the gaps around the rim bring back to about D.)
+//! diameter D lacks the πD²/4 · φ/π spheres of the dense phase. The configuration fixes only the
+//! spheres removed, so each is also checked against its own two-phase size
+//! ([`two_phase_diameter`]). The detector counts the spheres missing around the void
+//! (src/stats/bubbles/two_phase.rs).
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
@@ -91,29 +92,38 @@ fn measure(cfg: BubbleConfig, l1: f64, bed: &[[f64; 2]], c: [f64; 2], d: f64) ->
     (near, found.len())
 }
 
-/// The measurement table: `cargo test --test core voids::error_table -- --ignored --nocapture`;
-/// `VOID_CLEARANCE` sets the clearance measured.
+/// The measurement table: `cargo test --test core voids::error_table -- --ignored --nocapture`:
+/// per bed and position, the error against D and (in parentheses) against the two-phase size;
+/// `VOID_CLEARANCE`, `VOID_MARGIN` and `VOID_SHELL` set the detector's parameters measured.
 #[test]
 #[ignore]
 fn error_table() {
-    let clearance = std::env::var("VOID_CLEARANCE").ok().and_then(|v| v.parse().ok()).unwrap_or(CLEARANCE);
-    let cfg = BubbleConfig { clearance, ..config() };
+    let env = |k: &str, d: f64| std::env::var(k).ok().and_then(|v| v.parse().ok()).unwrap_or(d);
+    let cfg = BubbleConfig {
+        clearance: env("VOID_CLEARANCE", CLEARANCE),
+        margin: env("VOID_MARGIN", MARGIN),
+        shell: env("VOID_SHELL", SHELL),
+        ..config()
+    };
     let positions = |l1: f64| [[l1 / 2.0, 15.0], [0.3, 20.0], [l1 - 1.0, 24.5]];
     for d in [4.0, 6.0, 8.0, 10.0, 12.0, 14.0, 16.0, 18.0, 20.0] {
         let l1 = if d > 14.0 { 35.0 } else { 17.5 };
-        let (mut line, mut all) = (format!("D {d:4}: "), Vec::new());
+        let (mut line, mut all, mut all_two_phase) = (format!("D {d:4}: "), Vec::new(), Vec::new());
         for (name, bed) in beds(l1) {
             let mut errs = Vec::new();
             for c in positions(l1) {
                 let (got, n) = measure(cfg, l1, &bed, c, d);
                 all.push(100.0 * (got - d) / d);
-                errs.push(format!("{:+.0}%/{n}", 100.0 * (got - d) / d));
+                let two_phase = two_phase_diameter(l1, &bed, c, d);
+                all_two_phase.push(100.0 * (got - two_phase) / two_phase);
+                errs.push(format!("{:+.0}%({:+.0})/{n}", 100.0 * (got - d) / d, 100.0 * (got - two_phase) / two_phase));
             }
             line += &format!("{name}: {}  ", errs.join(" "));
         }
         let mean = all.iter().sum::<f64>() / all.len() as f64;
-        let worst = all.iter().fold(0.0f64, |m, e| if e.is_nan() { f64::INFINITY } else { m.max(e.abs()) });
-        println!("{line}| mean {mean:+.1}% worst {worst:.1}%");
+        let worst = |v: &[f64]| v.iter().fold(0.0f64, |m, e| if e.is_nan() { f64::INFINITY } else { m.max(e.abs()) });
+        let (worst, worst_two_phase) = (worst(&all), worst(&all_two_phase));
+        println!("{line}| mean {mean:+.1}% worst {worst:.1}% two-phase worst {worst_two_phase:.1}%");
     }
     for (name, bed) in beds(17.5) {
         let mut b = BubbleTracker::new(cfg, [17.5, 2.0, L3], &[]);
@@ -126,26 +136,39 @@ fn positions(l1: f64) -> [[f64; 2]; 3] {
     [[l1 / 2.0, 15.0], [0.3, 20.0], [l1 - 1.0, 24.5]]
 }
 
+/// The two-phase diameter of the hole of diameter `d` at `c`: the room the removed spheres take in
+/// the dense phase, 2√(removed · π/φ / π). Unlike `d` it is fixed by the configuration: in a
+/// lattice, cuts of somewhat different `d` remove the same spheres.
+fn two_phase_diameter(l1: f64, bed: &[[f64; 2]], c: [f64; 2], d: f64) -> f64 {
+    let removed = (bed.len() - hole(bed.to_vec(), l1, c, d).len()) as f64;
+    2.0 * (removed * l1 * BED_TOP / bed.len() as f64 / PI).sqrt()
+}
+
 #[test]
-fn voids_of_6_radii_and_more_are_recovered_within_10_percent_on_average() {
+fn voids_of_6_radii_and_more_are_recovered_within_10_percent() {
     for d in [6.0, 8.0, 10.0, 14.0, 20.0] {
         let l1 = if d > 14.0 { 35.0 } else { 17.5 };
-        let mut errs = Vec::new();
+        let mut all = Vec::new();
         for (name, bed) in beds(l1) {
+            let mut errs = Vec::new();
             for c in positions(l1) {
                 let (got, n) = measure(config(), l1, &bed, c, d);
                 assert_eq!(n, 1, "{name}, D {d} at {c:?}: {n} voids");
-                let e = (got - d) / d;
-                // One configuration misses by more than the mean: the cut removes whole spheres (7
-                // for D = 6 at φ 0.75). Measured worst: 19 % at D 6, 14 % at 8, 11 % from 10 on
-                // (docs/REPRODUCTION.md); issue 11's 10 % holds for the mean only.
-                let single = if d < 10.0 { 0.25 } else { 0.12 };
-                assert!(e.abs() < single, "{name}, D {d} at {c:?}: {got:.2}");
-                errs.push(e);
+                // Each configuration against its own two-phase size: within 10 % from D = 8 on;
+                // at D = 6 (about 4 spheres removed at φ 0.5) one sphere more or less in R moves D
+                // by 11 %, measured worst 15 % (docs/REPRODUCTION.md §Void detector).
+                let truth = two_phase_diameter(l1, &bed, c, d);
+                let single = if d < 8.0 { 0.16 } else { 0.1 };
+                assert!((got / truth - 1.0).abs() < single, "{name}, D {d} at {c:?}: {got:.2} vs {truth:.2}");
+                errs.push(got / d - 1.0);
             }
+            // No bias with the bed's packing: the free area alone gave −14 % at φ 0.75, D = 6.
+            let mean = errs.iter().sum::<f64>() / errs.len() as f64;
+            assert!(mean.abs() < 0.1, "{name}, D {d}: mean error {:.1} %", 100.0 * mean);
+            all.extend(errs);
         }
-        let mean = errs.iter().sum::<f64>() / errs.len() as f64;
-        assert!(mean.abs() < 0.1, "D {d}: mean error {:.1} %", 100.0 * mean);
+        let mean = all.iter().sum::<f64>() / all.len() as f64;
+        assert!(mean.abs() < 0.05, "D {d}: mean error {:.1} %", 100.0 * mean);
     }
 }
 

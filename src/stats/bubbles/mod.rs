@@ -4,34 +4,35 @@
 //! Per record: (1) a fine grid of spacing about [`FINE_SPACING`] covers the x–z plane (periodic);
 //! a point is a void core if no disk of radius 1 (mobile or fixed) comes within `clearance` of it,
 //! i.e. no centre lies within 1 + `clearance`. (2) Cores are joined into 4-connected components,
-//! periodic in x. (3) Each component is opened: its void is every point within `clearance` of one
-//! of its cores (the union of the disks of radius `clearance` that fit between the spheres), so a
-//! disk of diameter D free of sphere material comes back with its full area (the erosion eats
-//! exactly `clearance` from its rim and the opening gives it back); area = points × point area,
-//! D = 2√(area/π), centroid = mean of the void's points. With a bed floor (`base`, by default the
-//! top of the fixed spheres) points below it are never void, z does not wrap, the bed surface is
-//! the top of the highest coarse row (cells of about `grid` radii, area fraction rasterised with
+//! periodic in x: one void each. (3) Its extent is the opening of its cores (every point within
+//! `clearance` of one: the free area between the spheres), which gives its centroid, whether it
+//! spans the width (its points cover every column of the cell, [`Bubble::spans_width`]: a slug)
+//! and `cells`. (4) Its area is two-phase (two_phase.rs): the room the spheres missing around it
+//! would take in the dense phase; D = 2√(area/π). With a bed floor (`base`, by default the top of
+//! the fixed spheres) points below it are never void, z does not wrap, the bed surface is the top
+//! of the highest coarse row (cells of about `grid` radii, area fraction rasterised with
 //! `subsamples`² points per cell) whose mean area fraction reaches `surface_fraction`, and a
 //! component whose cores reach above it (or the top of the cell) is open to the freeboard (a burst
 //! bubble) and dropped. Without a floor (no fixed spheres, no `base`) z wraps and every component
-//! is a void. A void whose points cover every column of the cell spans the width
-//! ([`Bubble::spans_width`]: a slug; its diameter is still that of its area). Voids under
-//! `min_diameter` are dropped. Calibration: tests/core/voids.rs, hexagonal and random packings at
-//! area fractions 0.5–0.75 with a hole of known diameter, tabulated in
-//! docs/REPRODUCTION.md §Void detector and porosity definitions, before and after.
+//! is a void. Voids under `min_diameter` are dropped. Calibration: tests/core/voids.rs, hexagonal
+//! and random packings at area fractions 0.5–0.75 with a hole of known diameter, tabulated in
+//! docs/REPRODUCTION.md §Void detector and porosity definitions.
 //! Tracking: bubbles of consecutive records are paired greedily by nearest centroid (minimum
 //! image, ≤ `match_radius`); rise velocity = Δz/Δt per record and, over a track, since its birth.
 //! Distributions: diameters of all voids, and the largest void of each record
 //! ([`BubbleTracker::size_distribution`], [`BubbleTracker::largest_distribution`]).
+mod two_phase;
+
 use super::{csv, running::Welford, Histogram, HistogramConfig};
 use crate::cell::min_image;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
+use two_phase::Candidate;
+pub use two_phase::{MARGIN, SHELL};
 
-/// Target spacing of the void grid in radii (adjusted to tile the cell). The opened area of a
-/// disk of diameter D is quantised to about ±πD·h/4 (half a point along its rim), a relative
-/// diameter error ≤ h/(2D): 2 % at D = 6 with h = 0.25, while a record of the presets' 17.5 × 50
-/// cell costs 14 000 points.
+/// Target spacing of the void grid in radii (adjusted to tile the cell). An area on the grid is
+/// quantised to about ±πD·h/4 (half a point along its rim), a relative diameter error ≤ h/(2D):
+/// 2 % at D = 6 with h = 0.25, while a record of the presets' 17.5 × 50 cell costs 14 000 points.
 pub const FINE_SPACING: f64 = 0.25;
 
 /// Default `clearance` (radii of free gap around a void core). A core must lie ≥ 1 + clearance
@@ -42,8 +43,8 @@ pub const FINE_SPACING: f64 = 0.25;
 /// Larger clearances lose the small voids; smaller ones let interstices merge into voids.
 pub const CLEARANCE: f64 = 1.5;
 
-/// Default `min_diameter`: a lone core opens into a disk of diameter 2 × `clearance` = 3; voids
-/// below 4 radii (room for fewer than 4 spheres) are interstices, not bubbles.
+/// Default `min_diameter`: voids below 4 radii (room for fewer than 4 spheres) are interstices,
+/// not bubbles.
 pub const MIN_DIAMETER: f64 = 4.0;
 
 /// Bin width (radii) of the void-size distributions.
@@ -69,6 +70,10 @@ pub struct BubbleConfig {
     pub match_radius: f64,
     /// Smallest void kept, equivalent diameter in radii ([`MIN_DIAMETER`]).
     pub min_diameter: f64,
+    /// Two-phase size: margin around the void and width of the dense shell beyond ([`MARGIN`],
+    /// [`SHELL`]).
+    pub margin: f64,
+    pub shell: f64,
 }
 
 impl Default for BubbleConfig {
@@ -82,6 +87,8 @@ impl Default for BubbleConfig {
             base: None,
             match_radius: 5.0,
             min_diameter: MIN_DIAMETER,
+            margin: MARGIN,
+            shell: SHELL,
         }
     }
 }
@@ -91,14 +98,14 @@ impl Default for BubbleConfig {
 pub struct Bubble {
     /// Track identity, kept while the bubble is matched from record to record.
     pub id: u64,
-    /// Area in radii².
+    /// Two-phase area in radii² (two_phase.rs).
     pub area: f64,
     /// Equivalent diameter 2√(area/π) in radii.
     pub diameter: f64,
     /// Centroid, wrapped into the cell.
     pub x: f64,
     pub z: f64,
-    /// Void-grid points of the (opened) void.
+    /// Void-grid points of the free area (the opened cores).
     pub cells: usize,
     /// The void covers every column of the cell (connected across the width: a slug).
     pub spans_width: bool,
@@ -129,6 +136,10 @@ pub struct BubbleTracker {
     /// Void grid [columns, rows], its cores, component labels, unwrapped coordinates and owners.
     nv: [usize; 2],
     core: Vec<bool>,
+    /// Void-grid points inside a sphere, and the stamps of the two-phase regions.
+    solid: Vec<bool>,
+    stamp: Vec<u64>,
+    generation: u64,
     label: Vec<usize>,
     unwrapped: Vec<[i64; 2]>,
     owner: Vec<usize>,
@@ -168,6 +179,9 @@ impl BubbleTracker {
             frac: vec![0.0; n[0] * n[1]],
             nv,
             core: vec![false; nv[0] * nv[1]],
+            solid: vec![false; nv[0] * nv[1]],
+            stamp: vec![0; nv[0] * nv[1]],
+            generation: 0,
             label: vec![usize::MAX; nv[0] * nv[1]],
             unwrapped: vec![[0; 2]; nv[0] * nv[1]],
             owner: vec![usize::MAX; nv[0] * nv[1]],
@@ -244,6 +258,16 @@ impl BubbleTracker {
         [self.cell[0] / self.nv[0] as f64, self.cell[2] / self.nv[1] as f64]
     }
 
+    /// Grid offsets within `r` radii of the origin.
+    fn disk(&self, r: f64) -> Vec<[i64; 2]> {
+        let [hx, hz] = self.void_spacing();
+        let (rx, rz) = ((r / hx) as i64, (r / hz) as i64);
+        (-rz..=rz)
+            .flat_map(|k| (-rx..=rx).map(move |i| [i, k]))
+            .filter(|&[i, k]| (i as f64 * hx).powi(2) + (k as f64 * hz).powi(2) <= r * r + 1e-9)
+            .collect()
+    }
+
     /// Marks the void cores: eligible points ≥ 1 + clearance from every centre (periodic).
     fn erode(&mut self, pos: &[[f64; 2]]) {
         let [nx, nz] = self.nv;
@@ -254,6 +278,7 @@ impl BubbleTracker {
         for (i, c) in self.core.iter_mut().enumerate() {
             *c = base.is_none_or(|b| ((i / nx) as f64 + 0.5) * h[1] >= b);
         }
+        self.solid.iter_mut().for_each(|s| *s = false);
         for p in pos.iter().chain(&self.fixed) {
             let c = [p[0].rem_euclid(l[0]), p[1].rem_euclid(l[1])];
             let lo = |d: usize| ((c[d] - r) / h[d] - 0.5).ceil() as i64;
@@ -263,16 +288,21 @@ impl BubbleTracker {
                 let kk = k.rem_euclid(nz as i64) as usize;
                 for i in lo(0)..=hi(0) {
                     let dx = (i as f64 + 0.5) * h[0] - c[0];
-                    if dx * dx + dz * dz < r * r {
-                        self.core[kk * nx + i.rem_euclid(nx as i64) as usize] = false;
+                    let (d2, j) = (dx * dx + dz * dz, kk * nx + i.rem_euclid(nx as i64) as usize);
+                    if d2 < r * r {
+                        self.core[j] = false;
+                    }
+                    if d2 < 1.0 {
+                        self.solid[j] = true;
                     }
                 }
             }
         }
     }
 
-    /// Voids of one configuration: (points, centroid x, centroid z, spans width), unmatched.
-    fn detect(&mut self, pos: &[[f64; 2]]) -> Vec<(usize, f64, f64, bool)> {
+    /// Voids of one configuration: (points, two-phase area, centroid x, centroid z, spans width),
+    /// unmatched.
+    fn detect(&mut self, pos: &[[f64; 2]]) -> Vec<(usize, f64, f64, f64, bool)> {
         self.rasterise(pos);
         let [cx, cz] = self.n;
         let ([_, _], [_, hcz]) = self.grid();
@@ -292,13 +322,7 @@ impl BubbleTracker {
         let [nx, nz] = self.nv;
         let [hx, hz] = self.void_spacing();
         let wrap_z = self.base.is_none();
-        // Opening stencil: offsets within `clearance`.
-        let (rx, rz) = ((self.config.clearance / hx) as i64, (self.config.clearance / hz) as i64);
-        let c2 = self.config.clearance * self.config.clearance + 1e-9;
-        let stencil: Vec<[i64; 2]> = (-rz..=rz)
-            .flat_map(|k| (-rx..=rx).map(move |i| [i, k]))
-            .filter(|&[i, k]| (i as f64 * hx).powi(2) + (k as f64 * hz).powi(2) <= c2)
-            .collect();
+        let stencil = self.disk(self.config.clearance);
         self.label.iter_mut().for_each(|l| *l = usize::MAX);
         self.owner.iter_mut().for_each(|l| *l = usize::MAX);
         let mut found = Vec::new();
@@ -364,28 +388,46 @@ impl BubbleTracker {
                     }
                 }
             }
-            let diameter = 2.0 * (count as f64 * hx * hz / PI).sqrt();
-            if count > 0 && diameter >= self.config.min_diameter {
+            if count > 0 {
                 let (x, z) =
                     ((sx / count as f64).rem_euclid(self.cell[0]), (sz / count as f64).rem_euclid(self.cell[2]));
-                found.push((count, x, z, covered == nx));
+                let unwrapped = |&i: &usize| self.unwrapped[i];
+                let rim = members.iter().filter(|&&i| self.is_rim(i, wrap_z)).map(unwrapped).collect();
+                let cores = members.iter().map(unwrapped).collect();
+                found.push(Candidate { seed, count, x, z, spans_width: covered == nx, cores, rim });
             }
         }
+        let areas = self.two_phase_areas(&found, top);
+        let min_area = PI * self.config.min_diameter * self.config.min_diameter / 4.0;
         found
+            .into_iter()
+            .zip(areas)
+            .filter(|(_, a)| *a >= min_area)
+            .map(|(c, a)| (c.count, a, c.x, c.z, c.spans_width))
+            .collect()
+    }
+
+    /// A core with a 4-neighbour that is not a core (or the floor, or the top): the void's rim.
+    fn is_rim(&self, i: usize, wrap_z: bool) -> bool {
+        let [nx, nz] = self.nv;
+        let (c, r) = (i % nx, i / nx);
+        let below = if r > 0 { Some(i - nx) } else { wrap_z.then(|| (nz - 1) * nx + c) };
+        let above = if r + 1 < nz { Some(i + nx) } else { wrap_z.then_some(c) };
+        let side = [r * nx + (c + nx - 1) % nx, r * nx + (c + 1) % nx];
+        side.into_iter().map(Some).chain([below, above]).any(|j| j.is_none_or(|j| !self.core[j]))
     }
 
     /// Detects and tracks the voids of one record; returns the current bubbles.
     pub fn record(&mut self, t: f64, pos: &[[f64; 2]]) -> &[Bubble] {
         let found = self.detect(pos);
         let ([_, nz], [_, hz]) = self.grid();
-        let [vx, vz] = self.void_spacing();
         let dt = self.t_last.map(|tl| t - tl).filter(|&d| d > 0.0);
         let (l1, l3) = (self.cell[0], self.cell[2]);
         let mut pairs = Vec::new();
         if dt.is_some() {
             for (i, f) in found.iter().enumerate() {
                 for (j, b) in self.bubbles.iter().enumerate() {
-                    let d = min_image(f.1 - b.x, l1).hypot(min_image(f.2 - b.z, l3));
+                    let d = min_image(f.2 - b.x, l1).hypot(min_image(f.3 - b.z, l3));
                     if d <= self.config.match_radius {
                         pairs.push((d, i, j));
                     }
@@ -408,8 +450,7 @@ impl BubbleTracker {
         }
         let mut bubbles = Vec::with_capacity(found.len());
         let mut tracks = Vec::with_capacity(found.len());
-        for (i, &(cells, x, z, spans_width)) in found.iter().enumerate() {
-            let area = cells as f64 * vx * vz;
+        for (i, &(cells, area, x, z, spans_width)) in found.iter().enumerate() {
             let mut b = Bubble {
                 id: self.next_id,
                 area,
