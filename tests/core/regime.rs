@@ -93,6 +93,7 @@ fn a_packed_bed_at_rest_is_packed_with_expansion_one() {
     assert_eq!(e.surface, 1.0);
     assert_eq!(e.spanning, 0.0);
     assert!(e.channel < regime::CHANNEL_CONTRAST, "uniform columns: contrast {}", e.channel);
+    assert!(w.sentence().starts_with("packed: at rest (E 0.0e0), bed height "), "{}", w.sentence());
 }
 
 #[test]
@@ -105,8 +106,13 @@ fn one_circular_void_of_eight_radii_in_a_moving_bed_is_bubbling() {
     assert_eq!(w.label, Regime::Bubbling, "{w:?}");
     let e = &w.evidence;
     assert!((e.voids - 1.0).abs() < 1e-12, "one void per sample: {}", e.voids);
-    // The void between the sphere surfaces is 8 radii across; the coarse grid sees 6–11.
-    assert!((6.0..11.0).contains(&e.void_diameter_max), "{}", e.void_diameter_max);
+    // The spheres within 5 radii of the centre are gone: 8 radii between the sphere surfaces,
+    // 10 in the two-phase picture.
+    assert!((8.0..11.0).contains(&e.void_diameter_max), "{}", e.void_diameter_max);
+    // In words, as the page's badge shows it.
+    let words = w.sentence();
+    assert!(words.starts_with("bubbling: 1.0 voids per sample, up to "), "{words}");
+    assert!(words.contains(&format!("up to {:.0} radii", e.void_diameter_max)), "{words}");
     assert!(e.void_diameter_over_width < 0.65);
     assert_eq!(e.spanning, 0.0);
     assert!(e.bed_fraction.expect("floor") < regime::CHANNEL_BED_FRACTION, "{:?}", e.bed_fraction);
@@ -120,6 +126,7 @@ fn a_void_spanning_the_width_is_slugging() {
     assert_eq!(w.label, Regime::Slugging, "{w:?}");
     assert_eq!(w.evidence.spanning, 1.0);
     assert!(w.evidence.channel < regime::CHANNEL_CONTRAST, "a gap across the width: {}", w.evidence.channel);
+    assert!(w.sentence().starts_with("slugging: voids across the width in 100 % of samples"), "{}", w.sentence());
 }
 
 #[test]

@@ -30,6 +30,9 @@ fn range(lines: &[Line], y: bool) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
+/// A coloured span [t0, t1] along the bottom of a chart (the regime strip under h(t)).
+pub type Band = (f64, f64, [u8; 3]);
+
 /// Line chart on the canvas with the given id; `font` scales the text (large mode).
 pub fn draw_lines(
     canvas_id: &str,
@@ -37,6 +40,19 @@ pub fn draw_lines(
     x_desc: &str,
     y_desc: &str,
     lines: &[Line],
+    font: f64,
+) -> Result<(), String> {
+    draw_lines_over(canvas_id, title, x_desc, y_desc, lines, &[], font)
+}
+
+/// [`draw_lines`] with `bands` as a strip over the bottom tenth of the plot, clipped to its x range.
+pub fn draw_lines_over(
+    canvas_id: &str,
+    title: &str,
+    x_desc: &str,
+    y_desc: &str,
+    lines: &[Line],
+    bands: &[Band],
     font: f64,
 ) -> Result<(), String> {
     let backend = CanvasBackend::new(canvas_id).ok_or_else(|| format!("no canvas #{canvas_id}"))?;
@@ -61,6 +77,13 @@ pub fn draw_lines(
         .y_labels(5)
         .label_style(("sans-serif", size(12.0)))
         .draw()
+        .map_err(|e| e.to_string())?;
+    let strip = (y0, y0 + 0.1 * (y1 - y0));
+    let spans = bands.iter().map(|&(a, b, c)| (a.max(x0), b.min(x1), c)).filter(|(a, b, _)| a < b);
+    chart
+        .draw_series(
+            spans.map(|(a, b, [r, g, bl])| Rectangle::new([(a, strip.0), (b, strip.1)], RGBColor(r, g, bl).filled())),
+        )
         .map_err(|e| e.to_string())?;
     for (i, line) in lines.iter().enumerate() {
         let colour = LINE_COLOURS[i % LINE_COLOURS.len()];

@@ -5,6 +5,7 @@ use serde::{Deserialize, Serialize};
 
 pub const CELL: &str = "cell";
 pub const STATUS: &str = "status";
+pub const REGIME: &str = "regime";
 pub const PARAMS: &str = "params";
 pub const PERF: &str = "perf";
 pub const PLAY: &str = "play";
@@ -168,6 +169,7 @@ mod tests {
         let mut ids = vec![
             CELL,
             STATUS,
+            REGIME,
             PARAMS,
             PERF,
             PLAY,

@@ -56,7 +56,8 @@ fn draw_chart(page: &Page, chart: Chart, font: f64) -> Result<(), String> {
     match chart {
         Chart::Com => {
             let p = series(page, |s| s.com_height);
-            chart::draw_lines(id, "centre-of-mass height h(t)", t, "h (a)", &[Line { name: "h", points: &p }], font)
+            let (title, bands) = ("h(t), regime strip at the foot", page.regimes.bands());
+            chart::draw_lines_over(id, title, t, "h (a)", &[Line { name: "h", points: &p }], &bands, font)
         }
         Chart::Ke => {
             let p = series(page, |s| s.kinetic_energy);

@@ -2,6 +2,7 @@
 //! transferred Float32Arrays beside the header.
 use serde::{Deserialize, Serialize};
 use stokesbed::scene::{CohesionSpec, FarField, Gas, Hydrodynamics, Stepper};
+use stokesbed::stats::regime::{Regime, WindowLabel};
 use stokesbed::{Sample, Scene};
 
 /// Bumped whenever a message changes shape (3: far field and cutoff in `Params`, `Cost`).
@@ -228,6 +229,25 @@ pub struct FrameHeader {
     pub params: Params,
     /// One sample per step since the previous frame.
     pub samples: Vec<Sample>,
+    /// Regime windows closed since the previous frame (usually none, at most a few).
+    #[serde(default)]
+    pub regime: Vec<RegimeWindow>,
+}
+
+/// One classified window of the run: the core's `WindowLabel`, its evidence in words.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RegimeWindow {
+    pub t_start: f64,
+    pub t_end: f64,
+    pub label: Regime,
+    /// `WindowLabel::sentence`: the label and the numbers that decided it.
+    pub words: String,
+}
+
+impl From<&WindowLabel> for RegimeWindow {
+    fn from(w: &WindowLabel) -> Self {
+        RegimeWindow { t_start: w.t_start, t_end: w.t_end, label: w.label, words: w.sentence() }
+    }
 }
 
 /// Max steps per frame a page may ask for.

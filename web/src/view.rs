@@ -15,6 +15,7 @@ pub fn show(page: &Page, effect: &Effect) {
         Effect::DrawCell => plots::draw_cell(page),
         Effect::DrawCharts => plots::draw_charts(page),
         Effect::ShowStatus => set_text(ids::STATUS, &page.status_text()),
+        Effect::ShowRegime => show_regime(page),
         Effect::ShowRun => show_run(page),
         Effect::ShowScene => show_scene(page),
         Effect::ShowValues { except } => ui::show_values(&page.values, *except),
@@ -51,6 +52,18 @@ pub fn show(page: &Page, effect: &Effect) {
         | Effect::FirstFrameDrawn
         | Effect::SetUrl(_)
         | Effect::Download(_) => {}
+    }
+}
+
+/// The badge's words, its edge in the label's colour (the strip's colours under h(t)).
+fn show_regime(page: &Page) {
+    set_text(ids::REGIME, &page.regimes.badge());
+    let colour = page.regimes.latest().map_or("#ccc".to_string(), |w| {
+        let [r, g, b] = w.label.rgb();
+        format!("rgb({r}, {g}, {b})")
+    });
+    if let Some(e) = by_id(ids::REGIME) {
+        let _ = e.set_attribute("style", &format!("border-left-color: {colour}"));
     }
 }
 

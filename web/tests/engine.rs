@@ -373,3 +373,40 @@ fn a_recovered_engine_resumes_paused_from_the_last_good_state() {
     assert_eq!((f[0].step, f[0].t), (last_good.steps(), last_good.time()));
     assert_eq!(e.simulation().unwrap().positions(), last_good.positions());
 }
+
+/// The regime of the run, window by window, in the frames: the core's classifier on the
+/// worker's side, restarted by a change of settings.
+#[test]
+fn frames_carry_the_regime_windows_as_they_close() {
+    let mut e = Engine::default();
+    let bubbling =
+        ToWorker::Init { version: PROTOCOL_VERSION, preset: Some("bubbling".into()), scene: None, seed: Some(1) };
+    // Sends `msgs` (each frame acknowledged); the windows the frames carried.
+    let windows_of = |e: &mut Engine, msgs: Vec<ToWorker>| {
+        let mut windows = Vec::new();
+        for msg in msgs {
+            for out in [e.send(msg), e.send(ToWorker::FrameAck)] {
+                windows.extend(frames(&out).iter().flat_map(|h| h.regime.clone()));
+            }
+        }
+        windows
+    };
+    let step = |n| ToWorker::Step { n };
+    let windows = windows_of(&mut e, vec![bubbling, step(560), step(560)]);
+    // t = 112: the windows [0, 50) and [50, 100) have closed (sampled once per time unit from
+    // the first step on), each with its label in words.
+    assert_eq!(windows.len(), 2, "{windows:?}");
+    for (k, w) in windows.iter().enumerate() {
+        assert!((w.t_start - 50.0 * k as f64 - 0.1).abs() < 1e-6 && (w.t_end - w.t_start - 49.0).abs() < 1e-6, "{w:?}");
+        assert!(w.words.starts_with(&format!("{}: ", w.label.name())), "{w:?}");
+    }
+    // A change of settings starts the windows again from the run's time.
+    let set = ToWorker::Set { key: "gas.u".into(), value: "0.3".into() };
+    let after = windows_of(&mut e, vec![set, step(600)]);
+    assert_eq!(after.len(), 1, "{after:?}");
+    assert!((after[0].t_start - 112.1).abs() < 1e-6, "{:?}", after[0]);
+    // A reset clears them: the next window starts at the run's start.
+    let reset = windows_of(&mut e, vec![ToWorker::Reset { seed: None }, step(520)]);
+    assert_eq!(reset.len(), 1, "{reset:?}");
+    assert!((reset[0].t_start - 0.1).abs() < 1e-6, "{:?}", reset[0]);
+}

@@ -590,3 +590,20 @@ fn resumable_links_stay_short_enough_to_paste() {
         assert_eq!(back.scene, state, "exact round trip");
     }
 }
+
+#[test]
+fn the_regime_badge_shows_the_last_window_in_words_and_a_reset_clears_it() {
+    let mut l = Loop::open("");
+    assert!(l.page.regimes.badge().starts_with("regime: the first label after 50 time units"));
+    while l.t() < 51.0 {
+        l.frame();
+    }
+    let w = l.page.regimes.latest().expect("a window by t = 51").clone();
+    assert!(l.effects.contains(&Effect::ShowRegime));
+    let badge = l.page.regimes.badge();
+    assert!(badge.starts_with(&format!("{}: ", w.label.name())) && badge.ends_with("(t 0–49)"), "{badge}");
+    // The strip under h(t): one band per window in the label's colour.
+    assert_eq!(l.page.regimes.bands(), vec![(w.t_start, w.t_end, w.label.rgb())]);
+    l.send(Event::Reset);
+    assert!(l.page.regimes.latest().is_none(), "a fresh run has no window yet");
+}

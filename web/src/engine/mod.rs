@@ -3,9 +3,13 @@
 //! messages with `Outgoing` frames and errors through the caller's sink, timed by the caller's
 //! clock. Keeps at most one frame in flight.
 pub mod jobs;
+mod regime;
 
-use crate::protocol::{ErrorCode, FrameHeader, FromWorker, Params, ToWorker, MAX_STEPS_PER_FRAME, PROTOCOL_VERSION};
+use crate::protocol::{
+    ErrorCode, FrameHeader, FromWorker, Params, RegimeWindow, ToWorker, MAX_STEPS_PER_FRAME, PROTOCOL_VERSION,
+};
 use crate::rate::RateMeter;
+use regime::LiveRegime;
 use stokesbed::{Sample, Scene, Simulation};
 
 /// A message for the page; frames carry positions and velocities beside the header.
@@ -29,6 +33,10 @@ pub struct Engine {
     steps_per_frame: u32,
     seq: u64,
     samples: Vec<Sample>,
+    /// The regime classifier of the current run and settings, and the windows it closed since
+    /// the last frame.
+    regime: Option<LiveRegime>,
+    closed: Vec<RegimeWindow>,
     panic_next: bool,
     /// Steps per second and ms per step of wall time, measured by the caller's clock.
     rate: RateMeter,
@@ -47,6 +55,8 @@ impl Default for Engine {
             steps_per_frame: 10,
             seq: 0,
             samples: Vec::new(),
+            regime: None,
+            closed: Vec::new(),
             panic_next: false,
             rate: RateMeter::default(),
         }
@@ -87,7 +97,15 @@ impl Engine {
 
     /// Rebuilds an engine from a last good simulation after a crash, paused.
     pub fn recovered(sim: Simulation) -> Engine {
-        Engine { initial: Some(sim.scene().clone()), sim: Some(sim), frame_due: true, fresh: true, ..Engine::default() }
+        let regime = Some(LiveRegime::new(&sim));
+        Engine {
+            initial: Some(sim.scene().clone()),
+            sim: Some(sim),
+            regime,
+            frame_due: true,
+            fresh: true,
+            ..Engine::default()
+        }
     }
 
     /// Handles one raw message from the page; a malformed one is answered by `bad-message`.
@@ -133,8 +151,10 @@ impl Engine {
     fn start(&mut self, scene: Scene) -> Result<(), stokesbed::Error> {
         let sim = Simulation::new(&scene)?;
         self.initial = Some(scene);
+        self.regime = Some(LiveRegime::new(&sim));
         self.sim = Some(sim);
         self.samples.clear();
+        self.closed.clear();
         self.frame_due = true;
         self.fresh = true;
         Ok(())
@@ -206,6 +226,8 @@ impl Engine {
                                     }
                                 }
                                 self.cohesion_changed |= key.starts_with("cohesion");
+                                // New settings, new windows: the classifier starts again here.
+                                self.regime = Some(LiveRegime::new(sim));
                             }
                             Err(e) => out.push(core_error(&e, "; kept the last good value")),
                         }
@@ -276,6 +298,9 @@ impl Engine {
                 return Err(e);
             }
             self.samples.push(sim.sample());
+            if let Some(w) = self.regime.as_mut().and_then(|r| r.after_step(sim)) {
+                self.closed.push(RegimeWindow::from(&w));
+            }
         }
         Ok(())
     }
@@ -309,6 +334,7 @@ impl Engine {
             cohesive,
             params: Params::of(sim.scene(), self.steps_per_frame),
             samples: std::mem::take(&mut self.samples),
+            regime: std::mem::take(&mut self.closed),
         };
         self.cohesion_changed = false;
         Some(Outgoing::Frame(Box::new(header), positions, velocities))

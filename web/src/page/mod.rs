@@ -5,6 +5,7 @@
 //! `wiring` turns DOM events into events, `link` posts to the worker. Tested natively.
 mod controls;
 pub mod history;
+pub mod regime;
 mod share;
 mod text;
 
@@ -13,6 +14,7 @@ use crate::ids::{Chart, Choice, Export};
 use crate::protocol::{ErrorCode, FrameHeader, FromWorker, ToWorker, PROTOCOL_VERSION};
 use crate::share::ShareState;
 use history::History;
+use regime::RegimeLog;
 use share::SnapshotFor;
 use std::collections::{BTreeSet, VecDeque};
 use stokesbed::study::Cost;
@@ -180,6 +182,8 @@ pub enum Effect {
     /// The first frame is on screen (the page records the time for benchmarks).
     FirstFrameDrawn,
     ShowStatus,
+    /// The regime badge (`#regime`): the latest window's label and evidence.
+    ShowRegime,
     /// The play button, the applied parameters and the performance line, from the last frame.
     ShowRun,
     /// Every control from the page's scene and values; clears the controls' messages.
@@ -230,6 +234,8 @@ pub struct Page {
     pub running: bool,
     pub frame: Option<Frame>,
     pub history: History,
+    /// The regime windows the worker closed in this run.
+    pub regimes: RegimeLog,
     pub display: Display,
     /// The last worker error (cleared by the next user action).
     pub error: Option<String>,
@@ -283,6 +289,7 @@ impl Page {
             running: !paused,
             frame: None,
             history: History::default(),
+            regimes: RegimeLog::default(),
             display: Display::default(),
             error: None,
             notice,
@@ -385,6 +392,11 @@ impl Page {
         self.observe_ms = 0.9 * self.observe_ms + 0.1 * (now - started);
         if frame.header.fresh {
             self.resume = None;
+            self.regimes.clear();
+            out.push(Effect::ShowRegime);
+        }
+        if self.regimes.extend(&frame.header.regime) {
+            out.push(Effect::ShowRegime);
         }
         if std::mem::take(&mut self.resync) {
             self.sync_from_echo(&frame.header.params);

@@ -1,0 +1,52 @@
+//! The run's regime as the worker classifies it (the core's labels, docs/REGIMES.md): the
+//! windows so far, for the strip under h(t), and the badge's words.
+use crate::protocol::RegimeWindow;
+use std::collections::VecDeque;
+use stokesbed::stats::regime::WINDOW;
+
+/// Windows kept for the strip: at 50 time units each, 400 cover 20 000 time units.
+pub const REGIME_WINDOWS: usize = 400;
+
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RegimeLog {
+    windows: VecDeque<RegimeWindow>,
+}
+
+impl RegimeLog {
+    pub fn clear(&mut self) {
+        self.windows.clear();
+    }
+
+    /// Appends the windows a frame closed; true if there were any.
+    pub fn extend(&mut self, closed: &[RegimeWindow]) -> bool {
+        for w in closed {
+            if self.windows.len() == REGIME_WINDOWS {
+                self.windows.pop_front();
+            }
+            self.windows.push_back(w.clone());
+        }
+        !closed.is_empty()
+    }
+
+    pub fn windows(&self) -> impl Iterator<Item = &RegimeWindow> {
+        self.windows.iter()
+    }
+
+    pub fn latest(&self) -> Option<&RegimeWindow> {
+        self.windows.back()
+    }
+
+    /// The badge: the latest window's label and evidence, and when it was; before the first
+    /// window closes, when it will.
+    pub fn badge(&self) -> String {
+        match self.latest() {
+            Some(w) => format!("{} (t {:.0}–{:.0})", w.words, w.t_start, w.t_end),
+            None => format!("regime: the first label after {WINDOW:.0} time units"),
+        }
+    }
+
+    /// The strip: (t_start, t_end, colour) per window.
+    pub fn bands(&self) -> Vec<(f64, f64, [u8; 3])> {
+        self.windows.iter().map(|w| (w.t_start, w.t_end, w.label.rgb())).collect()
+    }
+}
