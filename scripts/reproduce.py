@@ -294,6 +294,13 @@ def write_doc(res, scale, voids):
     add(f"| FCC bubble sizes ≈ 18 and 12 radii (article) | calibrated detector: mean void diameters {d31:.1f} and "
         f"{d21:.1f} radii, largest per record {l31:.1f} and {l21:.1f} | "
         f"{cmds('fcc-distributor-031', 'fcc-distributor-021')} | {verdict(abs(d31 - 18) < 4 and abs(d21 - 12) < 4)} |")
+    # The same with the article's integrator, RK4 on the full R at a dt it is stable at.
+    r31, r21 = s("fcc-distributor-031-rk4")["largest_void"]["mean"], s("fcc-distributor-021-rk4")["largest_void"]["mean"]
+    m31, m21 = s("fcc-distributor-031-rk4")["bubble_diameter"]["mean"], s("fcc-distributor-021-rk4")["bubble_diameter"]["mean"]
+    add(f"| FCC bubble sizes ≈ 18 and 12 radii (article), with the article's integrator (RK4 on the full R, dt 0.02; "
+        f"§The FCC cases) | largest void per record {r31:.1f} and {r21:.1f} radii (mean over all voids of 4 radii "
+        f"and more {m31:.1f} and {m21:.1f}) | {cmds('fcc-distributor-031-rk4', 'fcc-distributor-021-rk4')} | "
+        f"{verdict(abs(r31 / 18 - 1) < 0.1 and abs(r21 / 12 - 1) < 0.1)} (largest void, within 10 %) |")
     fr = s("fcc-riser")
     add(f"| FCC riser without fixed spheres, u* 1.53 (article) | mean E {fr['kinetic_energy']['mean']:.3f}, "
         f"h {fr['com_height']['mean']:.1f} | {cmds('fcc-riser')} | reported only |")
@@ -312,8 +319,9 @@ def write_doc(res, scale, voids):
     add("Porosity by two definitions over the slab z ∈ [2, 12] above the distributor (volume ε = 1 − VF, in-plane "
         "ε_A = 1 − area fraction; §Void detector and porosity definitions) and, from the time-averaged profile, the "
         "densest 10-radius slab (where the bed is); voids by the calibrated detector. The thesis stepper replaces R "
-        "by I in the relaxation; backward Euler integrates eq (1) on the full R, as the article does (its RK4 is "
-        "refused here at h·λ_max/St = 3.1, docs/MODEL.md §Time integration).\n")
+        "by I in the relaxation; backward Euler and RK4 integrate eq (1) on the full R, as the article does (its "
+        "RK4 is refused at the presets' dt 0.1, h·λ_max/St = 3.1, docs/MODEL.md §Time integration, and runs at dt "
+        "0.02). Below the thesis and backward-Euler rows, one choice at a time is changed from backward Euler.\n")
     add("| case | article | choice | ε [2, 12] | ε_A [2, 12] | densest slab: z, ε | voids: mean, largest per record | regime |")
     add("|---|---|---|---|---|---|---|---|")
     for base, art in (("fcc-distributor-031", "ε 0.55, bubbles ≈ 18"), ("fcc-distributor-021", "ε 0.49, bubbles ≈ 12")):
@@ -329,22 +337,35 @@ def write_doc(res, scale, voids):
                 f"`{sm['regime']['label']}` {sm['regime']['agreement']:.2f} |")
     add("\nCommands: " + ", ".join(f"`{res[b + t]['cmd']}`" for b in ("fcc-distributor-031", "fcc-distributor-021")
                                   for t in FCC_CHOICE_NAMES if t) + ".\n")
-    big = {c: s(c)["largest_void"]["mean"] for c in ("fcc-distributor-031", "fcc-distributor-031-be",
-                                                    "fcc-distributor-021", "fcc-distributor-021-be")}
-    z31, e31 = densest_slab(os.path.join(OUT, "fcc-distributor-031-be", "profile.csv"), 10.0)
-    add(f"Which choices matter: the stepper. On the full R (backward Euler) the largest void per record grows from "
-        f"{big['fcc-distributor-031']:.1f} to {big['fcc-distributor-031-be']:.1f} radii at u* 0.31 (article ≈ 18) and from "
-        f"{big['fcc-distributor-021']:.1f} to {big['fcc-distributor-021-be']:.1f} at 0.21 (≈ 12): the thesis stepper, which "
-        f"relaxes every sphere to the gas alone, spreads the bed and keeps its voids small. At 0.31 the full-R bed "
-        f"collects against the periodic image of the distributor above (densest slab z {z31:.0f}–{z31 + 10:.0f}, ε {e31:.2f} "
-        f"against the article's 0.55), so the porosity \"near the distributor\" depends on which distributor the bed "
-        f"rests on; over z ∈ [2, 12] it is the freeboard's. At 0.21 neither stepper comes near 0.49 (0.67 and 0.66 "
-        f"over the bed's densest slab): the bed is looser than the article's. The article's own RK4 on the full R "
-        f"cannot be run at dt 0.1 (h·λ_max/St = 3.1 above RK4's 2.79); a smaller dt was not tried, nor were ξ_min, "
-        f"the lubrication cutoff or the frame of the gas velocity. The claims stay \"does not hold\" on the "
-        f"presets' default (thesis) stepper; with the full R the largest voids come within "
-        f"{100 * abs(big['fcc-distributor-031-be'] / 18 - 1):.0f} % (u* 0.31) and "
-        f"{100 * abs(big['fcc-distributor-021-be'] / 12 - 1):.0f} % (0.21) of the article's sizes.\n")
+    big = {b + t: s(b + t)["largest_void"]["mean"] for b in ("fcc-distributor-031", "fcc-distributor-021")
+           for t in FCC_CHOICE_NAMES}
+    slab = {c: densest_slab(os.path.join(OUT, c, "profile.csv"), 10.0) for c in big}
+    pct = lambda c, want: f"{100 * abs(big[c] / want - 1):.0f} %"
+    add(f"Which choices matter, the largest void per record against the article's bubbles (18 and 12 radii): "
+        f"**the stepper** first. The thesis stepper, which relaxes every sphere to the gas alone, spreads the bed and "
+        f"keeps its voids small ({big['fcc-distributor-031']:.1f} and {big['fcc-distributor-021']:.1f}); on the "
+        f"full R backward Euler gives {big['fcc-distributor-031-be']:.1f} and {big['fcc-distributor-021-be']:.1f}, "
+        f"and the article's own integrator, RK4 on the full R at dt 0.02 (where h·λ_max/St stays under RK4's "
+        f"2.79; at the presets' dt 0.1 it is refused at 3.1), {big['fcc-distributor-031-rk4']:.1f} and "
+        f"{big['fcc-distributor-021-rk4']:.1f}: within {pct('fcc-distributor-031-rk4', 18)} and "
+        f"{pct('fcc-distributor-021-rk4', 12)} of the article (backward Euler, first order and damping, gives "
+        f"smaller voids than RK4 at both velocities). **ξ_min** matters at u* 0.21: 0.01 instead of 1e-4 lets the spheres part more easily and "
+        f"gives {big['fcc-distributor-021-xi']:.1f} (at 0.31: {big['fcc-distributor-031-xi']:.1f}). **The "
+        f"lubrication cutoff** 8 instead of 4 moves them by less ({big['fcc-distributor-031-cut8']:.1f}, "
+        f"{big['fcc-distributor-021-cut8']:.1f}). **The frame of the gas velocity**: the presets impose u* as the "
+        f"gas velocity far from the spheres, in the frame of the fixed ones (docs/MODEL.md §Fixed particles); "
+        f"reading the article's velocity as superficial and imposing the interstitial u*/ε instead overshoots "
+        f"({big['fcc-distributor-031-interstitial']:.1f} and {big['fcc-distributor-021-interstitial']:.1f}, the beds "
+        f"blown against the distributor's periodic image above), so the article's u* is the one the presets use. "
+        f"The porosities hold under none of these choices. At u* 0.31 every full-R bed collects against the periodic "
+        f"image of the distributor above (densest slab z {slab['fcc-distributor-031-rk4'][0]:.0f}–"
+        f"{slab['fcc-distributor-031-rk4'][0] + 10:.0f}, ε {slab['fcc-distributor-031-rk4'][1]:.2f} with RK4 against the "
+        f"article's 0.55), so over z ∈ [2, 12] the porosity is the freeboard's; the article, which reports the same "
+        f"collecting for its 0.44 m/s case, shows its bed near the distributor. At u* 0.21 the densest slab stays at "
+        f"ε {slab['fcc-distributor-021-rk4'][1]:.2f} (RK4) against 0.49: the article's bed is denser than any run "
+        f"here, and the article does not say over which heights or times it averaged. So the porosity claims stay "
+        f"\"does not hold\"; the bubble sizes hold with the article's integrator and not with the thesis stepper "
+        f"the presets use (claims table above).\n")
     add("\n## Regime maps\n")
     add("Made by `scripts/maps.sh` (commands, fidelity and cost: assets/maps/README.md).\n")
     for name, title, thesis in MAPS:
