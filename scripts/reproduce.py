@@ -298,7 +298,7 @@ def write_doc(res, scale, voids):
     r31, r21 = s("fcc-distributor-031-rk4")["largest_void"]["mean"], s("fcc-distributor-021-rk4")["largest_void"]["mean"]
     m31, m21 = s("fcc-distributor-031-rk4")["bubble_diameter"]["mean"], s("fcc-distributor-021-rk4")["bubble_diameter"]["mean"]
     add(f"| FCC bubble sizes ≈ 18 and 12 radii (article), with the article's integrator (RK4 on the full R, dt 0.02; "
-        f"§The FCC cases) | largest void per record {r31:.1f} and {r21:.1f} radii (mean over all voids of 4 radii "
+        f"§The FCC cases: which modelling choices the article's figures need) | largest void per record {r31:.1f} and {r21:.1f} radii (mean over all voids of 4 radii "
         f"and more {m31:.1f} and {m21:.1f}) | {cmds('fcc-distributor-031-rk4', 'fcc-distributor-021-rk4')} | "
         f"{verdict(abs(r31 / 18 - 1) < 0.1 and abs(r21 / 12 - 1) < 0.1)} (largest void, within 10 %) |")
     fr = s("fcc-riser")

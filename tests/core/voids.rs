@@ -156,7 +156,8 @@ fn voids_of_6_radii_and_more_are_recovered_within_10_percent() {
                 assert_eq!(n, 1, "{name}, D {d} at {c:?}: {n} voids");
                 // Each configuration against its own two-phase size: within 10 % from D = 8 on;
                 // at D = 6 (about 4 spheres removed at φ 0.5) one sphere more or less in R moves D
-                // by 11 %, measured worst 15 % (docs/REPRODUCTION.md §Void detector).
+                // by 11 %, measured worst 15 %: the table in docs/REPRODUCTION.md
+                // §Void detector and porosity definitions.
                 let truth = two_phase_diameter(l1, &bed, c, d);
                 let single = if d < 8.0 { 0.16 } else { 0.1 };
                 assert!((got / truth - 1.0).abs() < single, "{name}, D {d} at {c:?}: {got:.2} vs {truth:.2}");
