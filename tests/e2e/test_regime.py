@@ -7,6 +7,9 @@ LABELS = ("packed", "settling", "homogeneous", "bubbling", "slugging", "channeli
 
 def test_regime_badge_labels_the_bubbling_preset(page):
     d = page
+    if "paused" in d.status():  # an earlier test may have left the shared page paused
+        d.click("play")
+        d.wait_for(lambda: "running" in d.status(), 10, "running")
     d.set_value("preset", "bubbling", ["change"])
     d.confirm_restart()
     d.wait_for(lambda: d.params().startswith("bubbling ") and (d.t() or 0) > 0, 20, "bubbling to run")
@@ -20,7 +23,8 @@ def test_regime_badge_labels_the_bubbling_preset(page):
             return True
         return False
 
-    d.wait_for(labelled, 90, lambda: f"a label in #regime (it says {d.text('regime')!r} at t = {d.t()})")
+    # 500 steps of the full tier: seconds here, a minute or two on a loaded machine.
+    d.wait_for(labelled, 180, lambda: f"a label in #regime (it says {d.text('regime')!r} at t = {d.t()})")
     d.note(f"badge at t = {seen['t']:.1f}: {seen['text']!r}")
     assert seen["t"] <= 100, f"the first label came at t = {seen['t']}"
     words = seen["text"].split(": ", 1)[1]

@@ -379,8 +379,10 @@ fn a_recovered_engine_resumes_paused_from_the_last_good_state() {
 #[test]
 fn frames_carry_the_regime_windows_as_they_close() {
     let mut e = Engine::default();
+    // Free-draining, so that the browser runs it quickly (the labels are the core's tests).
+    let scene = Scene::preset("bubbling").unwrap().with_set("fidelity.hydrodynamics", "\"free-draining\"").unwrap();
     let bubbling =
-        ToWorker::Init { version: PROTOCOL_VERSION, preset: Some("bubbling".into()), scene: None, seed: Some(1) };
+        ToWorker::Init { version: PROTOCOL_VERSION, preset: None, scene: Some(Box::new(scene)), seed: Some(1) };
     // Sends `msgs` (each frame acknowledged); the windows the frames carried.
     let windows_of = |e: &mut Engine, msgs: Vec<ToWorker>| {
         let mut windows = Vec::new();
