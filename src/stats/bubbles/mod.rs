@@ -70,8 +70,8 @@ pub struct BubbleConfig {
     pub match_radius: f64,
     /// Smallest void kept, equivalent diameter in radii ([`MIN_DIAMETER`]).
     pub min_diameter: f64,
-    /// Two-phase size: margin around the void and width of the dense shell beyond ([`MARGIN`],
-    /// [`SHELL`]).
+    /// Two-phase size: margin around the void's free area, and the rows either side of it where
+    /// the dense phase is measured ([`MARGIN`], [`SHELL`]).
     pub margin: f64,
     pub shell: f64,
 }

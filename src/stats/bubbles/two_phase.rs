@@ -3,9 +3,9 @@
 //! cores and every point within `clearance` + [`MARGIN`] of a rim core, S_R the sphere area inside
 //! R and φ_d the dense phase's area fraction (the rows of R and [`SHELL`] radii either side, all
 //! columns, outside R and every void), the void's area is A = |R| − S_R / φ_d: the spheres
-//! missing from R over the dense phase's density. The free area between the spheres (the opened cores) misses the cusps between the rim spheres,
-//! the more the denser the bed (a D = 6 void 19 % small at area fraction 0.75); counting the
-//! spheres does not (tests/core/voids.rs).
+//! missing from R over the dense phase's density. The free area between the spheres (the opened
+//! cores) misses the cusps between the rim spheres, the more the denser the bed (a D = 6 void 19 %
+//! small at area fraction 0.75); counting the spheres does not (tests/core/voids.rs).
 use super::BubbleTracker;
 
 /// Margin around the void's free area, radii: one sphere radius. The rim spheres' centres lie
