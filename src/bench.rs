@@ -189,7 +189,7 @@ pub fn row(n: usize, repeats: usize, seed: u64, now_ms: &dyn Fn() -> f64) -> Res
             stages[s as usize].push(t - last);
             last = t;
         };
-        full.solve_timed(&mobile, &fixed, &forces, &Gas::None, &mut mark)?;
+        full.solve_timed(&mobile, &fixed, &forces, &Gas::None, &mut Default::default(), &mut mark)?;
         totals.push(now_ms() - start);
     }
     let direct_ms = repeat(now_ms, 1, || direct.mobility_matrix(&mobile, &fixed).map(|_| ()))?;

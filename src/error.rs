@@ -10,6 +10,8 @@ pub enum Error {
     BlowUp { step: u64, message: String },
     /// A resistance matrix is not positive definite; names the closest pair.
     NotPositiveDefinite { closest: (usize, usize), distance: f64 },
+    /// The iterative solve stopped short of its tolerance (docs/MODEL.md §Iterative solve).
+    NotConverged { iterations: usize, residual: f64, tolerance: f64 },
 }
 
 impl Error {
@@ -23,6 +25,7 @@ impl Error {
             Error::Invalid { .. } => "invalid",
             Error::BlowUp { .. } => "blow-up",
             Error::NotPositiveDefinite { .. } => "not-positive-definite",
+            Error::NotConverged { .. } => "not-converged",
         }
     }
 }
@@ -36,6 +39,10 @@ impl fmt::Display for Error {
                 f,
                 "resistance matrix is not positive definite (closest pair {} and {} at distance {distance:.6})",
                 closest.0, closest.1
+            ),
+            Error::NotConverged { iterations, residual, tolerance } => write!(
+                f,
+                "the iterative solve did not converge: relative residual {residual:.3e} after {iterations} iterations (tolerance {tolerance:.1e}); use the direct solver or a looser fidelity.solver_tolerance"
             ),
         }
     }

@@ -30,7 +30,7 @@ pub enum Mobile {
 }
 
 /// The hydrodynamics' own configuration types, part of the scene schema (src/hydro/config.rs).
-pub use crate::hydro::config::{FarField, Gas, Hydrodynamics};
+pub use crate::hydro::config::{FarField, Gas, Hydrodynamics, Solver};
 
 impl Hydrodynamics {
     pub const ALL: [Hydrodynamics; 3] = [Hydrodynamics::FreeDraining, Hydrodynamics::FarField, Hydrodynamics::Full];
@@ -47,6 +47,24 @@ impl Hydrodynamics {
     /// The tier named `name`; the error lists the names.
     pub fn parse(name: &str) -> Result<Hydrodynamics> {
         parse_name("fidelity.hydrodynamics", name, &Self::ALL, |x| x.name())
+    }
+}
+
+impl Solver {
+    pub const ALL: [Solver; 3] = [Solver::Auto, Solver::Direct, Solver::Iterative];
+
+    /// The scene JSON's spelling (`auto`, `direct`, `iterative`).
+    pub const fn name(self) -> &'static str {
+        match self {
+            Solver::Auto => "auto",
+            Solver::Direct => "direct",
+            Solver::Iterative => "iterative",
+        }
+    }
+
+    /// The solver named `name`; the error lists the names.
+    pub fn parse(name: &str) -> Result<Solver> {
+        parse_name("fidelity.solver", name, &Self::ALL, |x| x.name())
     }
 }
 
@@ -139,7 +157,7 @@ macro_rules! named {
         }
     )*};
 }
-named!(Stepper, Hydrodynamics);
+named!(Stepper, Hydrodynamics, Solver);
 
 impl fmt::Display for FarField {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -167,6 +185,10 @@ pub struct Fidelity {
     /// Lubrication of a sphere with its own y-images (docs/MODEL.md §Near field: +0.058018 on the diagonal at L2 = 2).
     pub self_image_lubrication: bool,
     pub stepper: Stepper,
+    /// Direct or iterative solve of the resistance problem (`auto`: by the sphere count).
+    pub solver: Solver,
+    /// Relative residual at which the iterative solve stops.
+    pub solver_tolerance: f64,
 }
 
 impl Default for Fidelity {
@@ -178,6 +200,8 @@ impl Default for Fidelity {
             xi_min: par::XI_MIN.default,
             self_image_lubrication: false,
             stepper: Stepper::ThesisExponential,
+            solver: Solver::Auto,
+            solver_tolerance: par::SOLVER_TOLERANCE.default,
         }
     }
 }
@@ -351,6 +375,7 @@ impl Scene {
         let f = &self.fidelity;
         par::LUBRICATION_CUTOFF.check(f.lubrication_cutoff)?;
         par::XI_MIN.check(f.xi_min)?;
+        par::SOLVER_TOLERANCE.check(f.solver_tolerance)?;
         match f.far_field {
             FarField::Table { spacing } => par::SPACING.check(spacing)?,
             FarField::Direct { tolerance } => par::TOLERANCE.check(tolerance)?,

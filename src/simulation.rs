@@ -5,7 +5,7 @@ use crate::cell::Cell;
 use crate::cohesion::{self, Cohesion, CohesionParams};
 use crate::collisions;
 use crate::error::{Error, Result};
-use crate::hydro::resistance::{Hydro, HydroConfig};
+use crate::hydro::resistance::{Hydro, HydroConfig, SolveInfo, SolverState};
 use crate::integrate;
 use crate::neighbors;
 use crate::parameters;
@@ -32,6 +32,8 @@ impl From<&Fidelity> for HydroConfig {
             cutoff: f.lubrication_cutoff,
             xi_min: f.xi_min,
             self_image_lubrication: f.self_image_lubrication,
+            solver: f.solver,
+            solver_tolerance: f.solver_tolerance,
         }
     }
 }
@@ -60,6 +62,8 @@ pub struct Simulation {
     u0: Vec<[f64; 2]>,
     /// Per-cell hydrodynamic precomputation, shared by clones (the worker keeps a last good copy).
     hydro: Option<Arc<Hydro>>,
+    /// The iterative solver's warm start and its last report.
+    solver: SolverState,
     cohesion: Option<CohesionState>,
 }
 
@@ -78,6 +82,7 @@ impl Simulation {
             pos,
             vel,
             u0: vec![[0.0; 2]; n],
+            solver: SolverState::default(),
             hydro: None,
             cohesion: None,
         };
@@ -211,9 +216,9 @@ impl Simulation {
     }
 
     /// Terminal velocities U0 (thesis eq 52) for the scene's tier under the direct forces `forces`.
-    fn terminal(&self, forces: &[[f64; 2]]) -> Result<Vec<[f64; 2]>> {
+    fn terminal(&self, forces: &[[f64; 2]], state: &mut SolverState) -> Result<Vec<[f64; 2]>> {
         Ok(match &self.hydro {
-            Some(h) => h.solve(&self.pos, &self.scene.fixed, forces, &self.scene.gas)?,
+            Some(h) => h.solve_with_state(&self.pos, &self.scene.fixed, forces, &self.scene.gas, state)?,
             None => {
                 let gas = self.scene.gas;
                 let cell = self.cell;
@@ -230,8 +235,17 @@ impl Simulation {
     }
 
     fn update_terminal_velocities(&mut self) -> Result<()> {
-        self.u0 = self.terminal(&self.forces()?)?;
+        let mut state = std::mem::take(&mut self.solver);
+        let u0 = self.terminal(&self.forces()?, &mut state);
+        self.solver = state;
+        self.u0 = u0?;
         Ok(())
+    }
+
+    /// Which solver gave the last terminal velocities and, when iterative, its iterations
+    /// and residual (`None` before the first step and without hydrodynamics).
+    pub fn solve_info(&self) -> Option<SolveInfo> {
+        self.solver.last
     }
 
     /// The gas drag on the bed as it stands over the bed's weight
@@ -241,7 +255,7 @@ impl Simulation {
     /// callers sample it, not every step.
     pub fn gas_drag(&self) -> Result<f64> {
         let forces = self.forces()?;
-        let u0 = self.terminal(&forces)?;
+        let u0 = self.terminal(&forces, &mut self.solver.clone())?;
         let r = self.mobile_resistance()?;
         let nm = 2 * self.pos.len();
         let u0: Vec<f64> = u0.iter().flat_map(|a| *a).collect();
@@ -269,10 +283,10 @@ impl Simulation {
 
     /// Advances one time step; on any error the state is left as it was before the step.
     pub fn step(&mut self) -> Result<()> {
-        let (pos0, vel0, u00) = (self.pos.clone(), self.vel.clone(), self.u0.clone());
+        let (pos0, vel0, u00, solver0) = (self.pos.clone(), self.vel.clone(), self.u0.clone(), self.solver.clone());
         let result = self.try_step(&pos0);
         if let Err(e) = result {
-            (self.pos, self.vel, self.u0) = (pos0, vel0, u00);
+            (self.pos, self.vel, self.u0, self.solver) = (pos0, vel0, u00, solver0);
             return Err(match e {
                 Error::BlowUp { message, .. } => Error::BlowUp { step: self.step, message },
                 other => other,

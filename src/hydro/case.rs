@@ -127,6 +127,9 @@ impl Case {
             cutoff: self.cutoff,
             xi_min: self.xi_min,
             self_image_lubrication: self.self_image_lubrication,
+            // The reference path: exact to round-off at any size.
+            solver: crate::hydro::Solver::Direct,
+            ..HydroConfig::default()
         }
     }
 

@@ -32,6 +32,19 @@ impl Default for FarField {
     }
 }
 
+/// How the resistance problem (thesis eq 52) is solved (docs/MODEL.md §Iterative solve).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Solver {
+    /// Direct below [`par::ITERATIVE_FROM`] spheres, iterative from there (the measured crossover).
+    #[default]
+    Auto,
+    /// Dense factorisations of M∞ and the congruent resistance (`resistance/fixed.rs`).
+    Direct,
+    /// GMRES on the mobility form with the near-field preconditioner (`hydro/iterative/`).
+    Iterative,
+}
+
 /// Gas velocity field u∞ (docs/MODEL.md §Fixed particles; thesis eq 52).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
@@ -73,6 +86,9 @@ pub struct HydroConfig {
     pub xi_min: f64,
     /// Lubrication of each sphere with its own periodic images (default off).
     pub self_image_lubrication: bool,
+    pub solver: Solver,
+    /// Relative residual at which the iterative solve stops.
+    pub solver_tolerance: f64,
 }
 
 impl Default for HydroConfig {
@@ -83,6 +99,8 @@ impl Default for HydroConfig {
             cutoff: par::LUBRICATION_CUTOFF.default,
             xi_min: par::XI_MIN.default,
             self_image_lubrication: false,
+            solver: Solver::default(),
+            solver_tolerance: par::SOLVER_TOLERANCE.default,
         }
     }
 }

@@ -7,6 +7,7 @@
 //! `resistance/fixed.rs`; [`Hydro::solve_explicit`] is the naive path it is checked against.
 use crate::cell::Cell;
 use crate::error::{Error, Result};
+use crate::hydro::block_csr::Block;
 use crate::hydro::config::{FarField, Gas, Hydrodynamics};
 use crate::hydro::dense;
 use crate::hydro::ewald::Ewald;
@@ -19,6 +20,9 @@ use crate::parameters::MAX_SPHERES;
 pub use crate::hydro::config::HydroConfig;
 
 mod fixed;
+mod krylov;
+
+pub use krylov::{SolveInfo, SolverState, MAX_ITERATIONS, RESTART};
 
 /// Absolute tolerance of the Ewald sums the pair table is built from (its interpolation error,
 /// ~3e-7 at the default spacing, dominates).
@@ -40,9 +44,6 @@ pub enum Stage {
     /// Right-hand side and triangular solves.
     Solve,
 }
-
-/// One 2×2 in-plane block of a block-sparse matrix: (row sphere, column sphere, block).
-type Block = (usize, usize, [[f64; 2]; 2]);
 
 /// Per-cell precomputation (Ewald sum or pair table, Jeffrey–Onishi tables, own-image term),
 /// built once and reused while the particles move.
@@ -67,6 +68,7 @@ impl Hydro {
         }
         par::LUBRICATION_CUTOFF.check_as("cutoff", config.cutoff)?;
         par::XI_MIN.check_as("xi_min", config.xi_min)?;
+        par::SOLVER_TOLERANCE.check_as("solver_tolerance", config.solver_tolerance)?;
         let mut hydro = Hydro { cell, config, ewald: None, table: None, lub: None, own_image: [[0.0; 2]; 2] };
         if config.tier == Hydrodynamics::FreeDraining {
             return Ok(hydro);
@@ -122,16 +124,29 @@ impl Hydro {
         forces: &[[f64; 2]],
         gas: &Gas,
     ) -> Result<Vec<[f64; 2]>> {
-        self.solve_timed(mobile, fixed, forces, gas, &mut |_| {})
+        self.solve_timed(mobile, fixed, forces, gas, &mut SolverState::default(), &mut |_| {})
     }
 
-    /// [`Hydro::solve`], calling `mark` at the end of each [`Stage`] (for the benchmark).
+    /// [`Hydro::solve`] warm-started from `state` (the previous solve's), which it updates.
+    pub fn solve_with_state(
+        &self,
+        mobile: &[[f64; 2]],
+        fixed: &[[f64; 2]],
+        forces: &[[f64; 2]],
+        gas: &Gas,
+        state: &mut SolverState,
+    ) -> Result<Vec<[f64; 2]>> {
+        self.solve_timed(mobile, fixed, forces, gas, state, &mut |_| {})
+    }
+
+    /// [`Hydro::solve_with_state`], calling `mark` at the end of each [`Stage`] (for the benchmark).
     pub fn solve_timed(
         &self,
         mobile: &[[f64; 2]],
         fixed: &[[f64; 2]],
         forces: &[[f64; 2]],
         gas: &Gas,
+        state: &mut SolverState,
         mark: &mut dyn FnMut(Stage),
     ) -> Result<Vec<[f64; 2]>> {
         self.check(mobile, fixed, gas)?;
@@ -143,16 +158,23 @@ impl Hydro {
         }
         let f: Vec<f64> = forces.iter().flatten().copied().collect();
         let u_f = self.gas_field(fixed, gas);
+        let u_m = self.gas_field(mobile, gas);
         if mobile.is_empty() {
             return Ok(Vec::new());
         }
         let mut u = match (self.config.tier, &self.lub) {
             (Hydrodynamics::FreeDraining, _) => f,
-            (Hydrodynamics::Full, Some(lub)) => self.full_velocity(lub, mobile, fixed, f, u_f.as_deref(), mark)?,
+            (Hydrodynamics::Full, Some(lub)) if self.is_iterative(mobile.len() + fixed.len()) => {
+                self.full_velocity_iterative(lub, mobile, fixed, f, (u_m.as_deref(), u_f.as_deref()), state, mark)?
+            }
+            (Hydrodynamics::Full, Some(lub)) => {
+                state.last = Some(SolveInfo::Direct);
+                self.full_velocity(lub, mobile, fixed, f, u_f.as_deref(), mark)?
+            }
             _ => self.far_field_velocity(mobile, fixed, f, u_f.as_deref(), mark)?,
         };
-        if let Some(u_m) = self.gas_field(mobile, gas) {
-            u.iter_mut().zip(&u_m).for_each(|(a, b)| *a += b);
+        if let Some(u_m) = &u_m {
+            u.iter_mut().zip(u_m).for_each(|(a, b)| *a += b);
         }
         if u.iter().any(|v| !v.is_finite()) {
             return Err(self.not_pd(mobile, fixed));

@@ -7,6 +7,7 @@ mod cohesion;
 mod dynamics;
 mod ewald;
 mod fluidization;
+mod iterative;
 mod lubrication;
 mod neighbors;
 mod parameters;

@@ -126,6 +126,8 @@ pub enum ErrorCode {
     BlowUp,
     /// A resistance matrix is not positive definite (the core's `Error::NotPositiveDefinite`).
     NotPositiveDefinite,
+    /// The iterative solve did not converge (the core's `Error::NotConverged`).
+    NotConverged,
     /// The key changes the configuration: the page asks and restarts.
     RestartNeeded,
     /// A message that needs a run before `Init`.
@@ -140,11 +142,12 @@ pub enum ErrorCode {
 
 impl ErrorCode {
     /// Every code, for tests and tables.
-    pub const ALL: [ErrorCode; 9] = [
+    pub const ALL: [ErrorCode; 10] = [
         ErrorCode::BadMessage,
         ErrorCode::Invalid,
         ErrorCode::BlowUp,
         ErrorCode::NotPositiveDefinite,
+        ErrorCode::NotConverged,
         ErrorCode::RestartNeeded,
         ErrorCode::NotInitialised,
         ErrorCode::Version,
@@ -159,6 +162,7 @@ impl ErrorCode {
             ErrorCode::Invalid => "invalid",
             ErrorCode::BlowUp => "blow-up",
             ErrorCode::NotPositiveDefinite => "not-positive-definite",
+            ErrorCode::NotConverged => "not-converged",
             ErrorCode::RestartNeeded => "restart-needed",
             ErrorCode::NotInitialised => "not-initialised",
             ErrorCode::Version => "version",
@@ -179,6 +183,7 @@ impl From<&stokesbed::Error> for ErrorCode {
             stokesbed::Error::Invalid { .. } => ErrorCode::Invalid,
             stokesbed::Error::BlowUp { .. } => ErrorCode::BlowUp,
             stokesbed::Error::NotPositiveDefinite { .. } => ErrorCode::NotPositiveDefinite,
+            stokesbed::Error::NotConverged { .. } => ErrorCode::NotConverged,
         }
     }
 }

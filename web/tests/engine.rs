@@ -209,6 +209,7 @@ fn error_codes_keep_their_wire_strings() {
         (ErrorCode::Invalid, "invalid"),
         (ErrorCode::BlowUp, "blow-up"),
         (ErrorCode::NotPositiveDefinite, "not-positive-definite"),
+        (ErrorCode::NotConverged, "not-converged"),
         (ErrorCode::RestartNeeded, "restart-needed"),
         (ErrorCode::NotInitialised, "not-initialised"),
         (ErrorCode::Version, "version"),

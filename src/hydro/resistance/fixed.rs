@@ -16,8 +16,9 @@
 //! to R_mm, so K ≻ 0 iff R_mm ≻ 0. (The LU of I + S L costs 2m³/3 but certifies nothing.)
 //! The far-field tier needs no mobile factorisation: U0_m = u∞_m + M_mm F − M_mf M_ff⁻¹
 //! (M_fm F + u∞_f), O(n²) plus the N_f-sized Cholesky.
-use super::{Block, Hydro, Stage};
+use super::{Hydro, Stage};
 use crate::error::{Error, Result};
+use crate::hydro::block_csr::{Block, BlockCsr};
 use crate::hydro::dense;
 use crate::hydro::lubrication::Lubrication;
 
@@ -147,84 +148,4 @@ fn give(v: Vec<f64>) {
             p.push(v);
         }
     });
-}
-
-/// Block-sparse symmetric matrix (2×2 blocks) in compressed rows.
-struct BlockCsr {
-    start: Vec<usize>,
-    col: Vec<usize>,
-    val: Vec<[[f64; 2]; 2]>,
-}
-
-impl BlockCsr {
-    /// From (row, column, block) entries over `n` spheres: bucketed by row, sorted by column
-    /// within each row, duplicates (y-images, diagonal sums) added up.
-    fn new(n: usize, entries: Vec<Block>) -> BlockCsr {
-        let mut count = vec![0usize; n + 1];
-        entries.iter().for_each(|e| count[e.0 + 1] += 1);
-        (0..n).for_each(|i| count[i + 1] += count[i]);
-        let mut fill = count.clone();
-        let mut rows: Vec<(usize, [[f64; 2]; 2])> = vec![(0, [[0.0; 2]; 2]); entries.len()];
-        for (i, j, b) in entries {
-            rows[fill[i]] = (j, b);
-            fill[i] += 1;
-        }
-        let (mut start, mut col, mut val): (Vec<usize>, Vec<usize>, Vec<[[f64; 2]; 2]>) =
-            (vec![0; n + 1], Vec::new(), Vec::new());
-        for i in 0..n {
-            let row = &mut rows[count[i]..count[i + 1]];
-            row.sort_unstable_by_key(|e| e.0);
-            for &(j, b) in row.iter() {
-                match val.last_mut() {
-                    Some(v) if col.len() > start[i] && col.last() == Some(&j) => {
-                        (0..2).for_each(|a| (0..2).for_each(|c| v[a][c] += b[a][c]))
-                    }
-                    _ => {
-                        col.push(j);
-                        val.push(b);
-                    }
-                }
-            }
-            start[i + 1] = col.len();
-        }
-        BlockCsr { start, col, val }
-    }
-
-    /// G = L C into `g` (m × m column-major, m = 2n) for C lower triangular (zero above the
-    /// diagonal). Block columns j with 2j + 1 < k meet zeros of column k; a per-row cursor over
-    /// the column-sorted entries skips them. Four columns at a time share each block load.
-    fn mul_lower(&self, c: dense::Lower<'_>, mut g: Vec<f64>) -> Vec<f64> {
-        let m = c.n;
-        let mut first = self.start[..self.start.len() - 1].to_vec();
-        let mut k = 0;
-        while k < m {
-            let w = (m - k).min(4);
-            // Columns from row k down (rows above k are zero in all four).
-            let x: [&[f64]; 4] = std::array::from_fn(|q| {
-                let col = k + q.min(w - 1);
-                &c.data[col * c.ld + k..col * c.ld + m]
-            });
-            for (i, f) in first.iter_mut().enumerate() {
-                let end = self.start[i + 1];
-                while *f < end && 2 * self.col[*f] + 1 < k {
-                    *f += 1;
-                }
-                let mut y = [[0.0; 2]; 4];
-                for (&j, b) in self.col[*f..end].iter().zip(&self.val[*f..end]) {
-                    // k is a multiple of 4, so the cursor left 2j ≥ k: rows 2j − k, 2j + 1 − k.
-                    let r = 2 * j - k;
-                    for (yq, xq) in y.iter_mut().zip(&x) {
-                        let (x0, x1) = (xq[r], xq[r + 1]);
-                        yq[0] += b[0][0] * x0 + b[0][1] * x1;
-                        yq[1] += b[1][0] * x0 + b[1][1] * x1;
-                    }
-                }
-                for (q, yq) in y.iter().enumerate().take(w) {
-                    g[(k + q) * m + 2 * i..(k + q) * m + 2 * i + 2].copy_from_slice(yq);
-                }
-            }
-            k += w;
-        }
-        g
-    }
 }

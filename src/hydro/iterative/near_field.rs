@@ -1,0 +1,48 @@
+//! The near-field preconditioner of the iterative solve (docs/MODEL.md §Iterative solve):
+//! P = I + μ L̃, with L̃ the lubrication blocks of the mobile spheres (thesis eqs 32–50, the
+//! pairs closer than a pruning distance) and μ the in-plane self-mobility, factored by sparse
+//! Cholesky (faer, fill-reducing ordering). On a squeezed pair P acts as the far field times the
+//! lubrication does, so the preconditioned operator stays well conditioned as gaps close.
+use crate::hydro::block_csr::BlockCsr;
+use faer::linalg::solvers::Solve;
+use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
+use faer::sparse::{SparseColMat, Triplet};
+use faer::{MatMut, Side};
+
+/// Sparse Cholesky factor of I + μ L̃.
+pub struct NearField {
+    llt: Llt<usize, f64>,
+}
+
+impl NearField {
+    /// Factors I + μ L (lower triangle of `l`, 2n × 2n for n block rows). `None` when the matrix
+    /// is not numerically positive definite (NaN input, or lubrication blocks that make it
+    /// indefinite) or too large to index.
+    pub fn new(l: &BlockCsr, mu: f64) -> Option<NearField> {
+        let n = 2 * l.rows();
+        let mut entries: Vec<Triplet<usize, usize, f64>> = (0..n).map(|k| Triplet::new(k, k, 1.0)).collect();
+        for (i, j, b) in l.blocks() {
+            if j > i {
+                continue;
+            }
+            for (a, row) in b.iter().enumerate() {
+                for (c, v) in row.iter().enumerate() {
+                    let (r, col) = (2 * i + a, 2 * j + c);
+                    if r >= col && *v != 0.0 {
+                        entries.push(Triplet::new(r, col, mu * v));
+                    }
+                }
+            }
+        }
+        let mat = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &entries).ok()?;
+        let symbolic = SymbolicLlt::try_new(mat.symbolic(), Side::Lower).ok()?;
+        let llt = Llt::try_new_with_symbolic(symbolic, mat.as_ref(), Side::Lower).ok()?;
+        Some(NearField { llt })
+    }
+
+    /// x ← P⁻¹ x.
+    pub fn solve_in_place(&self, x: &mut [f64]) {
+        let n = x.len();
+        self.llt.solve_in_place(MatMut::from_column_major_slice_mut(x, n, 1));
+    }
+}

@@ -1,0 +1,135 @@
+//! The iterative path of [`Hydro::solve`] for the full tier (docs/MODEL.md §Iterative solve):
+//! the mobility form of thesis eq 52 solved by GMRES (`hydro::iterative`), warm-started from the
+//! previous solve's answer kept in a [`SolverState`]. Sphere order here: mobile, then fixed.
+use super::{Hydro, Stage};
+use crate::error::{Error, Result};
+use crate::hydro::block_csr::{Block, BlockCsr};
+use crate::hydro::config::Solver;
+use crate::hydro::dense;
+use crate::hydro::iterative::{self, gmres, Failure, Problem};
+use crate::hydro::lubrication::Lubrication;
+use crate::parameters as par;
+
+/// Krylov vectors kept before GMRES restarts.
+pub const RESTART: usize = 100;
+/// Operator applications allowed per solve before it is reported as not converged.
+pub const MAX_ITERATIONS: usize = 1000;
+
+/// Which solver answered a solve and, when iterative, how it went.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SolveInfo {
+    Direct,
+    Iterative { iterations: usize, residual: f64 },
+}
+
+/// What one solve hands the next: its unknowns (U_m, λ_f) as the next warm start, and how it went.
+#[derive(Clone, Debug, Default)]
+pub struct SolverState {
+    guess: Vec<f64>,
+    pub last: Option<SolveInfo>,
+}
+
+impl Hydro {
+    /// Whether a solve over `spheres` spheres (mobile + fixed) takes the iterative path.
+    pub fn is_iterative(&self, spheres: usize) -> bool {
+        match self.config.solver {
+            Solver::Direct => false,
+            Solver::Iterative => true,
+            Solver::Auto => spheres >= par::ITERATIVE_FROM,
+        }
+    }
+
+    /// In-plane self-mobility μ (the mean of the self block's diagonal; 1 without a far field).
+    pub fn self_mobility(&self) -> f64 {
+        let b = match (&self.table, &self.ewald) {
+            (Some(t), _) => t.self_block(),
+            (None, Some(e)) => e.self_block(),
+            (None, None) => [[1.0, 0.0], [0.0, 1.0]],
+        };
+        0.5 * (b[0][0] + b[1][1])
+    }
+
+    /// Full tier by GMRES: V_m = U0_m − u∞_m from `f` (F_m) and the gas at the mobile
+    /// (`u_m`) and fixed (`u_f`) spheres.
+    #[allow(clippy::too_many_arguments)] // the direct path's arguments plus the warm start
+    pub(super) fn full_velocity_iterative(
+        &self,
+        lub: &Lubrication,
+        mobile: &[[f64; 2]],
+        fixed: &[[f64; 2]],
+        f: Vec<f64>,
+        (u_m, u_f): (Option<&[f64]>, Option<&[f64]>),
+        state: &mut SolverState,
+        mark: &mut dyn FnMut(Stage),
+    ) -> Result<Vec<f64>> {
+        let (nm, nm2, nf2) = (mobile.len(), 2 * mobile.len(), 2 * fixed.len());
+        let n = nm2 + nf2;
+        let pos: Vec<[f64; 2]> = mobile.iter().chain(fixed).copied().collect();
+        let m = self.far_field(&pos);
+        mark(Stage::FarField);
+        let (l, force) = split_lubrication(self.lubrication(lub, &pos, |k| k < nm)?, nm, f, u_f);
+        mark(Stage::Lubrication);
+        let mut fixed_factor: Vec<f64> = (nm2..n).flat_map(|r| m[r * n + nm2..(r + 1) * n].to_vec()).collect();
+        if nf2 > 0 && !dense::cholesky(&mut fixed_factor, nf2) {
+            return Err(self.not_pd(mobile, fixed));
+        }
+        mark(Stage::Factorisation);
+        let zeros = vec![0.0; n];
+        let mut mobility = |x: &[f64], y: &mut [f64]| {
+            for (r, y) in y.iter_mut().enumerate() {
+                *y = m[r * n..(r + 1) * n].iter().zip(x).map(|(a, b)| a * b).sum();
+            }
+        };
+        let problem = Problem {
+            mobility: &mut mobility,
+            fixed_factor: &fixed_factor,
+            lubrication: &l,
+            force: &force,
+            gas_mobile: u_m.unwrap_or(&zeros[..nm2]),
+            gas_fixed: u_f.unwrap_or(&zeros[..nf2]),
+        };
+        let settings = gmres::Settings {
+            tolerance: self.config.solver_tolerance,
+            restart: RESTART,
+            max_iterations: MAX_ITERATIONS,
+        };
+        let mut x = if state.guess.len() == n { std::mem::take(&mut state.guess) } else { vec![0.0; n] };
+        let result = iterative::solve(problem, self.self_mobility(), settings, &mut x);
+        mark(Stage::Solve);
+        match result {
+            Ok(report) => {
+                state.last = Some(SolveInfo::Iterative { iterations: report.iterations, residual: report.residual });
+                let mut v = x[..nm2].to_vec();
+                if let Some(u) = u_m {
+                    v.iter_mut().zip(u).for_each(|(v, u)| *v -= u);
+                }
+                state.guess = x;
+                Ok(v)
+            }
+            Err(Failure::Preconditioner) => Err(self.not_pd(mobile, fixed)),
+            Err(Failure::NotConverged(r)) => Err(Error::NotConverged {
+                iterations: r.iterations,
+                residual: r.residual,
+                tolerance: settings.tolerance,
+            }),
+        }
+    }
+}
+
+/// L_mm as block CSR over the mobile spheres, and g0 = F_m + L_mf u∞_f (`blocks` over pairs
+/// with a mobile sphere, indices mobile first).
+fn split_lubrication(blocks: Vec<Block>, nm: usize, mut force: Vec<f64>, u_f: Option<&[f64]>) -> (BlockCsr, Vec<f64>) {
+    let mut mm: Vec<Block> = Vec::with_capacity(blocks.len());
+    for (i, j, b) in blocks {
+        if i >= nm {
+            continue;
+        } else if j < nm {
+            mm.push((i, j, b));
+        } else if let Some(uf) = u_f {
+            let (r, u) = (&mut force[2 * i..2 * i + 2], &uf[2 * (j - nm)..2 * (j - nm) + 2]);
+            r[0] += b[0][0] * u[0] + b[0][1] * u[1];
+            r[1] += b[1][0] * u[0] + b[1][1] * u[1];
+        }
+    }
+    (BlockCsr::new(nm, mm), force)
+}
