@@ -139,8 +139,8 @@ pub const SPACING: Parameter =
 /// Absolute tolerance per entry of the direct Ewald sum.
 pub const TOLERANCE: Parameter =
     p("fidelity.far_field.tolerance", [1e-15, 1e-2], 1e-10, "", Live, false, true, "direct Ewald sum tolerance");
-/// Relative residual ‖b − A x‖/‖b‖ at which the iterative solve stops (docs/MODEL.md §Iterative
-/// solve; docs/BENCHMARKS.md measures the U0 error it leaves).
+/// Relative residual ‖b − A x‖/‖b‖ at which the iterative solve stops (see
+/// docs/MODEL.md §Iterative solve; docs/BENCHMARKS.md measures the U0 error it leaves).
 pub const SOLVER_TOLERANCE: Parameter = p(
     "fidelity.solver_tolerance",
     [1e-14, 1e-2],
@@ -151,9 +151,9 @@ pub const SOLVER_TOLERANCE: Parameter = p(
     true,
     "relative residual at which the iterative solve stops",
 );
-/// From this many spheres (mobile + fixed) the `auto` solver is iterative (the measured
-/// crossover, docs/BENCHMARKS.md).
-pub const ITERATIVE_FROM: usize = 400;
+/// From this many spheres (mobile + fixed) the `auto` solver is iterative: with the dense far
+/// field the direct solve is faster below ≈ 1500 (docs/BENCHMARKS.md).
+pub const ITERATIVE_FROM: usize = 1500;
 
 /// Every parameter, in the order `stokesbed params` lists them.
 pub const PARAMETERS: &[Parameter] = &[

@@ -270,7 +270,10 @@ impl Report {
     /// The studied row with this fidelity and time step (the reference included); dt is compared
     /// to 1e-9 relative, since the page's log slider rounds.
     pub fn row_for(&self, fidelity: &Fidelity, dt: f64) -> Option<&Row> {
-        self.all_rows().find(|r| r.setting.fidelity == *fidelity && (r.setting.dt - dt).abs() <= 1e-9 * dt)
+        // The solver is not a studied knob: both solve the same equations (to its tolerance).
+        let same =
+            |f: &Fidelity| Fidelity { solver: fidelity.solver, solver_tolerance: fidelity.solver_tolerance, ..*f };
+        self.all_rows().find(|r| same(&r.setting.fidelity) == *fidelity && (r.setting.dt - dt).abs() <= 1e-9 * dt)
     }
 }
 

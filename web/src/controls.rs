@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 use serde_json::json;
 use std::collections::BTreeMap;
 use stokesbed::parameters::{self, Parameter};
-use stokesbed::scene::{CohesionSpec, Cohesive, Gas, Hydrodynamics, Mobile, Stepper};
+use stokesbed::scene::{CohesionSpec, Cohesive, Gas, Hydrodynamics, Mobile, Solver, Stepper};
 use stokesbed::Scene;
 
 /// How a control acts on the run.
@@ -127,6 +127,7 @@ pub fn options(choice: Choice) -> &'static [&'static str] {
     match choice {
         Choice::Tier => &TIERS,
         Choice::Stepper => &STEPPERS,
+        Choice::Solver => &SOLVERS,
         Choice::FarField => fidelity::FAR_FIELDS,
         Choice::Cutoff => fidelity::CUTOFFS,
     }
@@ -140,6 +141,10 @@ pub const TIERS: [&str; 3] = {
 pub const STEPPERS: [&str; 4] = {
     let [a, b, c, d] = Stepper::ALL;
     [a.name(), b.name(), c.name(), d.name()]
+};
+pub const SOLVERS: [&str; 3] = {
+    let [a, b, c] = Solver::ALL;
+    [a.name(), b.name(), c.name()]
 };
 
 /// Cohesion used when a scene has none and F_max is turned up (thesis §3.5's gray spheres).
@@ -366,12 +371,13 @@ pub fn apply_y_images(on: bool, scene: &Scene) -> Result<Change, String> {
     Ok(Change::Live { key, value, scene: next })
 }
 
-/// A select's new value: hydrodynamics tier, stepper, far-field evaluation or lubrication cutoff
+/// A select's new value: hydrodynamics tier, stepper, solver, far-field evaluation or lubrication cutoff
 /// (all mid-run; a new far field or cutoff rebuilds the pair table or neighbour range in the worker).
 pub fn apply_choice(choice: Choice, value: &str, scene: &Scene) -> Result<Change, String> {
     let key = match choice {
         Choice::Tier => "fidelity.hydrodynamics",
         Choice::Stepper => "fidelity.stepper",
+        Choice::Solver => "fidelity.solver",
         Choice::FarField => "fidelity.far_field",
         Choice::Cutoff => "fidelity.lubrication_cutoff",
     };
@@ -382,7 +388,7 @@ pub fn apply_choice(choice: Choice, value: &str, scene: &Scene) -> Result<Change
     let json = match choice {
         Choice::FarField => serde_json::to_string(&fidelity::parse_far_field(value)?).map_err(|e| e.to_string())?,
         Choice::Cutoff => value.to_string(),
-        Choice::Tier | Choice::Stepper => json!(value).to_string(),
+        Choice::Tier | Choice::Stepper | Choice::Solver => json!(value).to_string(),
     };
     let next = scene.with_set(key, &json).map_err(|e| e.to_string())?;
     Ok(Change::Live { key: key.to_string(), value: json, scene: next })

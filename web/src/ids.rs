@@ -148,10 +148,11 @@ pub enum Choice {
     FarField,
     Cutoff,
     Stepper,
+    Solver,
 }
 
 impl Choice {
-    pub const ALL: [Choice; 4] = [Choice::Tier, Choice::FarField, Choice::Cutoff, Choice::Stepper];
+    pub const ALL: [Choice; 5] = [Choice::Tier, Choice::FarField, Choice::Cutoff, Choice::Stepper, Choice::Solver];
 
     pub fn id(self) -> &'static str {
         match self {
@@ -159,6 +160,7 @@ impl Choice {
             Choice::FarField => "far-field",
             Choice::Cutoff => "cutoff",
             Choice::Stepper => "stepper",
+            Choice::Solver => "solver",
         }
     }
 }

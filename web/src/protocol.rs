@@ -1,13 +1,14 @@
 //! Worker protocol (docs/ARCHITECTURE.md §Data flow per frame): small JSON headers; positions and velocities travel as
 //! transferred Float32Arrays beside the header.
 use serde::{Deserialize, Serialize};
-use stokesbed::scene::{CohesionSpec, FarField, Gas, Hydrodynamics, Stepper};
+use stokesbed::hydro::resistance::SolveInfo;
+use stokesbed::scene::{CohesionSpec, FarField, Gas, Hydrodynamics, Solver, Stepper};
 use stokesbed::stats::regime::{Regime, WindowLabel};
 use stokesbed::{Sample, Scene};
 
 /// Bumped whenever a message changes shape (3: far field and cutoff in `Params`, `Cost`; 4: the
-/// regime windows in frames, `Sweep`).
-pub const PROTOCOL_VERSION: u32 = 4;
+/// regime windows in frames, `Sweep`; 5: the solver in `Params` and its report in frames).
+pub const PROTOCOL_VERSION: u32 = 5;
 
 /// Page → worker.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -214,6 +215,7 @@ pub struct Params {
     pub stepper: Stepper,
     pub far_field: FarField,
     pub lubrication_cutoff: f64,
+    pub solver: Solver,
     pub seed: u64,
     pub steps_per_frame: u32,
 }
@@ -230,6 +232,7 @@ impl Params {
             stepper: scene.fidelity.stepper,
             far_field: scene.fidelity.far_field,
             lubrication_cutoff: scene.fidelity.lubrication_cutoff,
+            solver: scene.fidelity.solver,
             seed: scene.seed,
             steps_per_frame,
         }
@@ -261,6 +264,9 @@ pub struct FrameHeader {
     /// Regime windows closed since the previous frame (usually none, at most a few).
     #[serde(default)]
     pub regime: Vec<RegimeWindow>,
+    /// Which solver gave the last step's terminal velocities, and its iterations.
+    #[serde(default)]
+    pub solver: Option<SolveInfo>,
 }
 
 /// One classified window of the run: the core's `WindowLabel`, its evidence in words.

@@ -87,6 +87,7 @@ fn show_scene(page: &Page) {
     ui::show_values(&page.values, None);
     ui::set_select(Choice::Tier.id(), s.fidelity.hydrodynamics.name());
     ui::set_select(Choice::Stepper.id(), s.fidelity.stepper.name());
+    ui::set_select(Choice::Solver.id(), s.fidelity.solver.name());
     ui::set_select(Choice::FarField.id(), &s.fidelity.far_field.label());
     ui::set_select(Choice::Cutoff.id(), &fmt(s.fidelity.lubrication_cutoff));
     ui::set_select(ids::PRESET, &s.name);

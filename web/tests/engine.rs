@@ -7,6 +7,8 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 use std::cell::Cell;
+use stokesbed::hydro::resistance::SolveInfo;
+use stokesbed::scene::Solver;
 use stokesbed::Scene;
 use stokesbed_web::engine::{Engine, Outgoing};
 use stokesbed_web::protocol::{ErrorCode, FromWorker, ToWorker, PROTOCOL_VERSION};
@@ -412,4 +414,26 @@ fn frames_carry_the_regime_windows_as_they_close() {
     let reset = windows_of(&mut e, vec![ToWorker::Reset { seed: None }, step(520)]);
     assert_eq!(reset.len(), 1, "{reset:?}");
     assert!((reset[0].t_start - 0.1).abs() < 1e-6, "{:?}", reset[0]);
+}
+
+#[test]
+fn frames_report_the_solver_and_its_iterations() {
+    let mut e = Engine::default();
+    e.send(init());
+    e.send(ToWorker::FrameAck);
+    let out = e.send(ToWorker::Step { n: 1 });
+    e.send(ToWorker::FrameAck);
+    assert_eq!(frames(&out).last().unwrap().solver, Some(SolveInfo::Direct), "100 spheres: direct under auto");
+    let out = e.send(ToWorker::Set { key: "fidelity.solver".into(), value: "\"iterative\"".into() });
+    assert!(errors(&out).is_empty());
+    e.send(ToWorker::FrameAck);
+    let out = e.send(ToWorker::Step { n: 2 });
+    let h = frames(&out).last().copied().unwrap();
+    assert_eq!(h.params.solver, Solver::Iterative);
+    match h.solver {
+        Some(SolveInfo::Iterative { iterations, residual }) => {
+            assert!(iterations > 1 && residual <= stokesbed::parameters::SOLVER_TOLERANCE.default, "{:?}", h.solver)
+        }
+        other => panic!("{other:?}"),
+    }
 }

@@ -97,6 +97,14 @@ fn controls_check_ranges_and_classify_changes() {
         other => panic!("{other:?}"),
     }
     assert!(controls::apply_choice(Choice::Cutoff, "100", &scene).is_err());
+    match controls::apply_choice(Choice::Solver, "iterative", &scene).unwrap() {
+        Change::Live { key, value, scene } => {
+            assert_eq!((key.as_str(), value.as_str()), ("fidelity.solver", "\"iterative\""));
+            assert_eq!(scene.fidelity.solver, stokesbed::scene::Solver::Iterative);
+        }
+        other => panic!("{other:?}"),
+    }
+    assert!(controls::apply_choice(Choice::Solver, "magic", &scene).is_err());
     assert!(controls::apply_y_images(true, &scene).unwrap_err().contains("cohesion is off"));
     let cohesive = Scene::preset("mixed-cohesive").unwrap();
     match controls::apply_y_images(true, &cohesive).unwrap() {

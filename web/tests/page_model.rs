@@ -607,3 +607,17 @@ fn the_regime_badge_shows_the_last_window_in_words_and_a_reset_clears_it() {
     l.send(Event::Reset);
     assert!(l.page.regimes.latest().is_none(), "a fresh run has no window yet");
 }
+
+#[test]
+fn the_solver_select_applies_mid_run_and_the_perf_line_reports_it() {
+    let full = ShareState::new(Scene::preset("sedimentation").unwrap(), false, 1).to_fragment();
+    let mut l = Loop::open(&full);
+    l.frame();
+    assert!(l.page.perf_text().contains(", direct solve"), "{}", l.page.perf_text());
+    let effects = l.send(Event::Choose { choice: Choice::Solver, value: "iterative".into() });
+    assert!(posts(&effects).iter().any(|m| matches!(m, ToWorker::Set { key, .. } if key == "fidelity.solver")));
+    l.frame();
+    l.frame();
+    let text = l.page.perf_text();
+    assert!(text.contains(", iterative solve (") && text.contains(" iterations, residual "), "{text}");
+}

@@ -9,6 +9,7 @@ use crate::hydro::dense;
 use crate::hydro::iterative::{self, gmres, Failure, Problem};
 use crate::hydro::lubrication::Lubrication;
 use crate::parameters as par;
+use serde::{Deserialize, Serialize};
 
 /// Krylov vectors kept before GMRES restarts.
 pub const RESTART: usize = 100;
@@ -16,7 +17,8 @@ pub const RESTART: usize = 100;
 pub const MAX_ITERATIONS: usize = 1000;
 
 /// Which solver answered a solve and, when iterative, how it went.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "method", rename_all = "kebab-case")]
 pub enum SolveInfo {
     Direct,
     Iterative { iterations: usize, residual: f64 },

@@ -338,6 +338,7 @@ impl Engine {
             params: Params::of(sim.scene(), self.steps_per_frame),
             samples: std::mem::take(&mut self.samples),
             regime: std::mem::take(&mut self.closed),
+            solver: sim.solve_info(),
         };
         self.cohesion_changed = false;
         Some(Outgoing::Frame(Box::new(header), positions, velocities))

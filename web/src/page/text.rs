@@ -4,6 +4,7 @@ use super::Page;
 use crate::controls::fmt;
 use crate::fidelity;
 use crate::protocol::Params;
+use stokesbed::hydro::resistance::SolveInfo;
 use stokesbed::scene::{FarField, Gas};
 use stokesbed::study::{Cost, COST_SCENE, COST_STEPS, COST_WARMUP};
 
@@ -50,8 +51,15 @@ impl Page {
             FarField::Table { spacing } => format!("tabulated far field (spacing {spacing})"),
             FarField::Direct { tolerance } => format!("direct Ewald (tolerance {tolerance:e})"),
         };
+        let solver = match h.solver {
+            Some(SolveInfo::Direct) => ", direct solve".to_string(),
+            Some(SolveInfo::Iterative { iterations, residual }) => {
+                format!(", iterative solve ({iterations} iterations, residual {residual:.1e})")
+            }
+            None => String::new(),
+        };
         format!(
-            "{:.0} steps/s · {:.3} ms/step (worker) · page stats {:.1} ms/frame · fidelity: {}, {far}, {}, dt {}",
+            "{:.0} steps/s · {:.3} ms/step (worker) · page stats {:.1} ms/frame · fidelity: {}, {far}, {}, dt {}{solver}",
             h.steps_per_second,
             h.ms_per_step,
             self.observe_ms,
