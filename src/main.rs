@@ -150,6 +150,23 @@ enum Command {
         /// Seed of the random placements.
         #[arg(long, default_value_t = 1)]
         seed: u64,
+        /// Whole steps of wide bubbling beds instead (issue 13): these mobile counts
+        /// (comma-separated, e.g. 1000,4000,10000), each with its distributor. Peak memory is the
+        /// process's: run one size per process to read it per size.
+        #[arg(long, value_delimiter = ',')]
+        large: Vec<usize>,
+        /// With --large: solvers to time (auto, direct, iterative; comma-separated).
+        #[arg(long, value_delimiter = ',', default_value = "direct,iterative")]
+        solver: Vec<String>,
+        /// With --large: how the bed starts, random (the preset's start) or packed (at contact).
+        #[arg(long, default_value = "random")]
+        bed: String,
+        /// With --large: far field, as the study labels it ("table 0.25", "direct 1e-8").
+        #[arg(long, default_value = "table 0.25")]
+        far_field: String,
+        /// With --large: timed steps per size (after one warm-up step).
+        #[arg(long, default_value_t = 10)]
+        steps: usize,
     },
     /// Measure error against cost for every fidelity knob (docs/ACCURACY.md): DIR/study.md, .json,
     /// .csv and pareto.png.
@@ -272,7 +289,10 @@ fn main() -> ExitCode {
         Command::Map { dir } => cli::map::map(&dir).map(|d| eprintln!("wrote {}", d.join("map.json").display())),
         Command::Classify { dir, windows } => cli::classify::classify(&dir, windows),
         Command::Solve { case, mobility, resistance } => solve(&case, mobility, resistance),
-        Command::Bench { json, repeats, seed } => bench(json, repeats, seed),
+        Command::Bench { json, large, solver, bed, far_field, steps, .. } if !large.is_empty() => {
+            cli::bench::large(cli::bench::LargeOptions { sizes: large, solvers: solver, bed, far_field, steps, json })
+        }
+        Command::Bench { json, repeats, seed, .. } => bench(json, repeats, seed),
         Command::Study { cost: true, steps, .. } => cli::study::cost(steps),
         Command::Study { quick, out, scenes, .. } => cli::study::study(cli::study::StudyOptions { quick, out, scenes })
             .map(|dir| eprintln!("wrote {}", dir.display())),

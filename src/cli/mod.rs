@@ -1,4 +1,5 @@
 //! CLI subcommands that need more than a few lines.
+pub mod bench;
 pub mod classify;
 pub mod map;
 pub mod plots;

@@ -1,6 +1,8 @@
 //! Stage timings of one terminal-velocity evaluation (issue 3 benchmark), shared by
 //! `stokesbed bench` and the page: the clock is a callback (`now_ms`), since
 //! `std::time::Instant` panics on wasm32-unknown-unknown.
+pub mod large;
+
 use crate::cell::Cell;
 use crate::error::{Error, Result};
 use crate::hydro::dense;
@@ -109,7 +111,7 @@ impl Report {
 /// Matrix size of the peak measurement.
 pub const PEAK_N: usize = 512;
 
-fn median(mut v: Vec<f64>) -> f64 {
+pub(crate) fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
     match v.len() {
         0 => f64::NAN,

@@ -1,0 +1,159 @@
+//! Large beds (issue 13): whole time steps of a wide bubbling bed from N = 100 to 10 000 mobile
+//! spheres, by either solver (docs/MODEL.md §Iterative solve), shared by `stokesbed bench --large`
+//! and the page's benchmark box. The clock is a callback, as in the stage benchmark.
+use crate::error::{Error, Result};
+use crate::hydro::resistance::SolveInfo;
+use crate::scene::{FarField, Gas, Mobile, Scene, Solver};
+use crate::Simulation;
+use serde::Serialize;
+
+/// Mobile counts of the large-bed benchmark.
+pub const LARGE_SIZES: [usize; 5] = [100, 400, 1000, 4000, 10_000];
+/// Width over height of the wide cells (the wide bubbling preset's 70 × 100).
+pub const WIDE_ASPECT: f64 = 0.7;
+/// Distributor pitch along x (the thesis's 3.5 radii).
+pub const DISTRIBUTOR_PITCH: f64 = 3.5;
+/// Gap between neighbours in the packed bed: just above ξ_min, so lubrication is at its stiffest.
+pub const PACKED_GAP: f64 = 2e-4;
+
+/// How the mobile spheres start.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Bed {
+    /// Random placement over the whole cell, as the bubbling preset starts.
+    Random,
+    /// A triangular lattice at gap [`PACKED_GAP`] resting on the distributor: every sphere at
+    /// contact, the hardest case for the iterative solve.
+    Packed,
+}
+
+/// One size, one solver: steps timed after a warm-up step, milliseconds.
+#[derive(Clone, Debug, Serialize)]
+pub struct LargeRow {
+    pub mobile: usize,
+    pub fixed: usize,
+    pub cell: [f64; 3],
+    pub bed: Bed,
+    pub solver: Solver,
+    pub far_field: String,
+    /// Building the simulation (far-field table or sums, placement).
+    pub setup_ms: f64,
+    pub steps: usize,
+    /// Median wall time of one whole step (forces, solve, update, collisions).
+    pub ms_per_step: f64,
+    /// Iterations of the iterative solve per step: mean and largest (0 for the direct solve).
+    pub iterations_mean: f64,
+    pub iterations_max: usize,
+}
+
+impl LargeRow {
+    pub const HEADER: &'static str =
+        "      N+Nf  bed     solver     far field        setup_ms   ms/step  steps/s  iters(mean/max)";
+
+    pub fn line(&self) -> String {
+        format!(
+            "{:>10} {:<7} {:<10} {:<15} {:>9.0} {:>9.2} {:>8.2}  {:>6.1} / {}",
+            format!("{}+{}", self.mobile, self.fixed),
+            match self.bed {
+                Bed::Random => "random",
+                Bed::Packed => "packed",
+            },
+            self.solver.name(),
+            self.far_field,
+            self.setup_ms,
+            self.ms_per_step,
+            1e3 / self.ms_per_step,
+            self.iterations_mean,
+            self.iterations_max
+        )
+    }
+}
+
+/// The wide cell for `n` spheres at the bubbling preset's area fraction (0.36) and aspect 0.7.
+pub fn wide_cell(n: usize) -> [f64; 3] {
+    let area = n as f64 * std::f64::consts::PI / super::MAX_AREA_FRACTION;
+    let l3 = (area / WIDE_ASPECT).sqrt();
+    let l1 = (l3 * WIDE_ASPECT / DISTRIBUTOR_PITCH).round().max(2.0) * DISTRIBUTOR_PITCH;
+    [l1, 2.0, (area / l1).ceil()]
+}
+
+/// The benchmark scene: the bubbling preset (St 10, u* 0.2, full tier) in the wide cell for `n`,
+/// a distributor every [`DISTRIBUTOR_PITCH`] at z = 1, with `solver` and `far_field`.
+pub fn wide_scene(n: usize, bed: Bed, solver: Solver, far_field: FarField) -> Result<Scene> {
+    let mut scene = Scene::preset("bubbling")?;
+    let mut cell = wide_cell(n);
+    if bed == Bed::Packed {
+        // A whole number of lattice pitches across, so the rows close at the gap.
+        cell[0] = (cell[0] / (2.0 + PACKED_GAP)).round() * (2.0 + PACKED_GAP);
+    }
+    scene.name = format!("bench-{n}");
+    scene.cell = cell;
+    let count = (cell[0] / DISTRIBUTOR_PITCH).round();
+    scene.fixed = (0..count as usize).map(|i| [(i as f64 + 0.5) * cell[0] / count, 1.0]).collect();
+    scene.mobile = match bed {
+        Bed::Random => Mobile::Random { count: n, z_range: Some([3.0, cell[2]]) },
+        Bed::Packed => Mobile::Positions { positions: packed(cell, n)?, velocities: None },
+    };
+    scene.gas = Gas::Uniform { u: 0.2 };
+    scene.fidelity.solver = solver;
+    scene.fidelity.far_field = far_field;
+    scene.validate()?;
+    Ok(scene)
+}
+
+/// `n` centres on a triangular lattice at gap [`PACKED_GAP`], rows from z = 3 up (the cell's
+/// width is a whole number of pitches).
+fn packed(cell: [f64; 3], n: usize) -> Result<Vec<[f64; 2]>> {
+    let pitch = 2.0 + PACKED_GAP;
+    let per_row = (cell[0] / pitch).round() as usize;
+    let rise = pitch * 3f64.sqrt() / 2.0;
+    let out: Vec<[f64; 2]> = (0..n)
+        .map(|k| {
+            let (row, col) = (k / per_row, k % per_row);
+            [(col as f64 + 0.5 * (row % 2) as f64 + 0.25) * pitch, 3.0 + PACKED_GAP + row as f64 * rise]
+        })
+        .collect();
+    match out.last() {
+        Some(p) if p[1] > cell[2] - 1.0 => Err(Error::invalid("mobile", "the packed bed does not fit the cell")),
+        _ => Ok(out),
+    }
+}
+
+/// Times `steps` steps (after one untimed warm-up step) of [`wide_scene`].
+pub fn large_row(
+    n: usize,
+    bed: Bed,
+    solver: Solver,
+    far_field: FarField,
+    steps: usize,
+    now_ms: &dyn Fn() -> f64,
+) -> Result<LargeRow> {
+    let scene = wide_scene(n, bed, solver, far_field)?;
+    let t0 = now_ms();
+    let mut sim = Simulation::new(&scene)?;
+    let setup_ms = now_ms() - t0;
+    sim.step()?;
+    let (mut times, mut iterations) = (Vec::new(), Vec::new());
+    for _ in 0..steps.max(1) {
+        let t = now_ms();
+        sim.step()?;
+        times.push(now_ms() - t);
+        iterations.push(match sim.solve_info() {
+            Some(SolveInfo::Iterative { iterations, .. }) => iterations,
+            _ => 0,
+        });
+    }
+    Ok(LargeRow {
+        mobile: n,
+        fixed: scene.fixed.len(),
+        cell: scene.cell,
+        bed,
+        solver,
+        far_field: far_field.label(),
+        setup_ms,
+        steps: times.len(),
+        ms_per_step: super::median(times),
+        iterations_mean: iterations.iter().sum::<usize>() as f64 / iterations.len() as f64,
+        iterations_max: iterations.iter().copied().max().unwrap_or(0),
+    })
+}
