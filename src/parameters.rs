@@ -81,8 +81,14 @@ pub const CELL: [Parameter; 3] = [
     p("cell[1]", [2.0, 1e3], 2.0, "a", Restart, false, false, "cell thickness L2 (periodic images along y)"),
     p("cell[2]", [4.0, 1e3], 50.0, "a", Restart, false, false, "cell height L3"),
 ];
-/// Largest number of spheres a scene may hold (mobile + fixed).
-pub const MAX_SPHERES: usize = 2000;
+/// Largest number of spheres a scene may hold (mobile + fixed): the 10 000-sphere beds of
+/// docs/BENCHMARKS.md with their distributor.
+pub const MAX_SPHERES: usize = 12_000;
+/// Largest number of spheres (mobile + fixed) for the dense paths: the direct solve, a far field
+/// held as a matrix (the pair table, the direct Ewald sum) and the full-R steppers keep 2N × 2N
+/// matrices, 128 MB at this size. Larger beds need the spectral far field and the iterative
+/// solve (docs/MODEL.md §Iterative solve).
+pub const MAX_DENSE_SPHERES: usize = 2000;
 /// Number of mobile spheres placed at random.
 pub const COUNT: Parameter = p(
     "mobile.random.count",

@@ -288,6 +288,8 @@ pub const PRESETS: &[(&str, &str)] = &[
     ("bubbling", include_str!("../assets/scenes/bubbling.json")),
     ("slugging", include_str!("../assets/scenes/slugging.json")),
     ("spouted-bed", include_str!("../assets/scenes/spouted-bed.json")),
+    ("bubbling-wide", include_str!("../assets/scenes/bubbling-wide.json")),
+    ("spouted-wide", include_str!("../assets/scenes/spouted-wide.json")),
     ("mixed-cohesive", include_str!("../assets/scenes/mixed-cohesive.json")),
     ("fcc-riser", include_str!("../assets/scenes/fcc-riser.json")),
     ("fcc-distributor-031", include_str!("../assets/scenes/fcc-distributor-031.json")),

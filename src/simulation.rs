@@ -270,6 +270,7 @@ impl Simulation {
 
     /// R_mm for the full-R steppers (identity when free-draining).
     fn mobile_resistance(&self) -> Result<Vec<f64>> {
+        crate::hydro::resistance::dense_fits(self.pos.len() + self.scene.fixed.len())?;
         let nm = 2 * self.pos.len();
         match &self.hydro {
             None => Ok((0..nm * nm).map(|k| if k / nm == k % nm { 1.0 } else { 0.0 }).collect()),

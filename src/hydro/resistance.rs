@@ -15,7 +15,7 @@ use crate::hydro::lubrication::{far_field_two_body, in_plane_block, Lubrication}
 use crate::hydro::table::PairTable;
 use crate::neighbors;
 use crate::parameters as par;
-use crate::parameters::MAX_SPHERES;
+use crate::parameters::{MAX_DENSE_SPHERES, MAX_SPHERES};
 
 pub use crate::hydro::config::HydroConfig;
 
@@ -211,13 +211,15 @@ impl Hydro {
         Error::NotPositiveDefinite { closest: (i, j), distance }
     }
 
-    /// M∞ (2N × 2N, symmetric, x1, z1, x2, …) for `pos` in the given order.
-    fn far_field(&self, pos: &[[f64; 2]]) -> Vec<f64> {
-        match (&self.table, &self.ewald) {
+    /// M∞ (2N × 2N, symmetric, x1, z1, x2, …) for `pos` in the given order; refused beyond
+    /// [`MAX_DENSE_SPHERES`].
+    fn far_field(&self, pos: &[[f64; 2]]) -> Result<Vec<f64>> {
+        dense_fits(pos.len())?;
+        Ok(match (&self.table, &self.ewald) {
             (Some(t), _) => t.mobility(pos),
             (None, Some(e)) => e.mobility(pos),
             (None, None) => identity(2 * pos.len()),
-        }
+        })
     }
 
     /// Lubrication blocks (DBB: R2B − R2B∞ per pair image, s < cutoff, gap clamped at ξ_min)
@@ -251,7 +253,7 @@ impl Hydro {
     pub fn mobility_matrix(&self, mobile: &[[f64; 2]], fixed: &[[f64; 2]]) -> Result<Vec<f64>> {
         self.check(mobile, fixed, &Gas::None)?;
         let pos: Vec<[f64; 2]> = mobile.iter().chain(fixed).copied().collect();
-        Ok(self.far_field(&pos))
+        self.far_field(&pos)
     }
 
     /// The tier's resistance of all spheres (mobile first, then fixed), explicitly: I,
@@ -263,7 +265,7 @@ impl Hydro {
         if self.config.tier == Hydrodynamics::FreeDraining {
             return Ok(identity(n));
         }
-        let mut r = dense::spd_inverse(&self.far_field(&pos), n).ok_or_else(|| self.not_pd(mobile, fixed))?;
+        let mut r = dense::spd_inverse(&self.far_field(&pos)?, n).ok_or_else(|| self.not_pd(mobile, fixed))?;
         if let Some(lub) = &self.lub {
             for (i, j, b) in self.lubrication(lub, &pos, |_| true)? {
                 for (a, row) in b.iter().enumerate() {
@@ -331,6 +333,17 @@ pub(crate) fn check_gas(gas: &Gas) -> Result<()> {
         Gas::Uniform { u } => par::GAS_U.check(u).map(drop),
         Gas::Spout { u, width } => par::GAS_U.check(u).and(par::GAS_WIDTH.check(width)).map(drop),
     }
+}
+
+/// The dense paths hold 2N × 2N matrices: refused beyond [`MAX_DENSE_SPHERES`] spheres.
+pub(crate) fn dense_fits(spheres: usize) -> Result<()> {
+    if spheres > MAX_DENSE_SPHERES {
+        return Err(Error::invalid(
+            "particles",
+            format!("{spheres} spheres need the spectral far field and the iterative solver (dense matrices at most {MAX_DENSE_SPHERES})"),
+        ));
+    }
+    Ok(())
 }
 
 fn identity(n: usize) -> Vec<f64> {

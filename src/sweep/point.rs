@@ -54,9 +54,11 @@ impl LateDrag {
         LateDrag { next: t, samples: Welford::new() }
     }
 
-    /// After a step: samples `sim`'s gas drag when one is due.
+    /// After a step: samples `sim`'s gas drag when one is due. Beds beyond the dense limit
+    /// (`parameters::MAX_DENSE_SPHERES`) are not sampled: the drag needs their resistance matrix.
     pub fn after_step(&mut self, sim: &Simulation) -> Result<()> {
-        if sim.time() + 1e-9 >= self.next {
+        let spheres = sim.positions().len() + sim.fixed().len();
+        if spheres <= crate::parameters::MAX_DENSE_SPHERES && sim.time() + 1e-9 >= self.next {
             self.next = sim.time() + DRAG_INTERVAL;
             self.samples.push(sim.gas_drag()?);
         }

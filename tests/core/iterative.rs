@@ -212,3 +212,14 @@ fn auto_picks_the_solver_by_sphere_count_and_failures_name_the_reason() {
     assert_eq!(e.code(), "not-converged");
     assert!(e.to_string().contains("1000 iterations") && e.to_string().contains("3.000e-3"), "{e}");
 }
+
+#[test]
+fn the_dense_paths_refuse_beds_beyond_their_limit_before_allocating() {
+    let limit = stokesbed::parameters::MAX_DENSE_SPHERES;
+    let cell = Cell::new([400.0, 2.0, 400.0]).unwrap();
+    let mobile: Vec<[f64; 2]> = (0..=limit).map(|k| [(k % 150) as f64 * 2.6, (k / 150) as f64 * 2.6 + 3.0]).collect();
+    let forces = vec![[0.0, -1.0]; mobile.len()];
+    let h = Hydro::new(cell, HydroConfig { far_field: FarField::Direct { tolerance: 1e-3 }, ..HydroConfig::default() });
+    let e = h.unwrap().solve(&mobile, &[], &forces, &Gas::None).unwrap_err();
+    assert!(e.to_string().contains("need the spectral far field and the iterative solver"), "{e}");
+}

@@ -35,7 +35,7 @@ impl Hydro {
         let (nf2, nm2) = (2 * fixed.len(), 2 * mobile.len());
         let n = nf2 + nm2;
         let pos: Vec<[f64; 2]> = fixed.iter().chain(mobile).copied().collect();
-        let m = self.far_field(&pos);
+        let m = self.far_field(&pos)?;
         mark(Stage::FarField);
         // Row-major = column-major (symmetric): entry (r, c) at r * n + c.
         let mul = |rows: std::ops::Range<usize>, cols: std::ops::Range<usize>, x: &[f64]| -> Vec<f64> {
@@ -72,7 +72,7 @@ impl Hydro {
         let (nf, nm) = (fixed.len(), mobile.len());
         let (nf2, nm2, n) = (2 * nf, 2 * nm, 2 * (nf + nm));
         let pos: Vec<[f64; 2]> = fixed.iter().chain(mobile).copied().collect();
-        let mut c = self.far_field(&pos);
+        let mut c = self.far_field(&pos)?;
         mark(Stage::FarField);
         let to_public = |k: usize| if k < nf { nm + k } else { k - nf };
         let blocks = self.lubrication(lub, &pos, |k| k >= nf).map_err(|e| match e {

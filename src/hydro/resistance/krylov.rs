@@ -67,7 +67,7 @@ impl Hydro {
         let (nm, nm2, nf2) = (mobile.len(), 2 * mobile.len(), 2 * fixed.len());
         let n = nm2 + nf2;
         let pos: Vec<[f64; 2]> = mobile.iter().chain(fixed).copied().collect();
-        let m = self.far_field(&pos);
+        let m = self.far_field(&pos)?;
         mark(Stage::FarField);
         let (l, force) = split_lubrication(self.lubrication(lub, &pos, |k| k < nm)?, nm, f, u_f);
         mark(Stage::Lubrication);
