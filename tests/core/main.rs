@@ -15,6 +15,7 @@ mod regime;
 mod resistance;
 mod rng;
 mod scenes;
+mod spectral;
 mod stability;
 mod stats;
 mod steppers;

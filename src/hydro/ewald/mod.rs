@@ -18,15 +18,18 @@
 //!
 //! Files: `erfc` (eq 31), `real_space` (eq 29 and the real-space cutoff), `reciprocal`
 //! (eq 30 and the reciprocal cutoff), `rpy` (the free-space RPY tensor the sum is of); this
-//! file assembles them into the self block (eq 26a), pair blocks (eq 26c) and M∞.
+//! file assembles them into the self block (eq 26a), pair blocks (eq 26c) and M∞. `spectral/`
+//! applies the same M∞ matrix-free in O(N log N) (2-D spectral Ewald, [`Spectral`]).
 
 mod erfc;
 mod real_space;
 mod reciprocal;
 mod rpy;
+mod spectral;
 
 pub use erfc::{erf, erfc};
 pub use rpy::rpy_block;
+pub use spectral::{Spectral, SpectralMobility};
 
 use crate::cell::{min_image, Cell};
 use real_space::{real_ab, real_cutoff};

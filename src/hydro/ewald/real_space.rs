@@ -80,52 +80,66 @@ fn real_envelope(xi: f64, r: f64) -> f64 {
 
 impl Ewald {
     /// Real-space sum (eq 29 + overlap correction) over images of the in-plane separation
-    /// (dx, 0, dz), grouped in y-columns (n2 and −n2 give the same in-plane block).
-    /// Returns [xx, xz, zz].
+    /// (dx, 0, dz) within the cutoff. Returns [xx, xz, zz].
     pub(super) fn real_inplane(&self, dx: f64, dz: f64, skip_origin: bool) -> [f64; 3] {
-        let [l1, l2, l3] = self.cell.l;
-        let rc2 = self.rc * self.rc;
-        let (mut xx, mut xz, mut zz) = (0.0, 0.0, 0.0);
-        let n1lo = ((-self.rc - dx) / l1).ceil() as i64;
-        let n1hi = ((self.rc - dx) / l1).floor() as i64;
-        for n1 in n1lo..=n1hi {
-            let x = dx + n1 as f64 * l1;
-            let rem = rc2 - x * x;
-            if rem < 0.0 {
+        real_inplane_sum(&self.cell, self.xi, self.rc, dx, dz, skip_origin)
+    }
+}
+
+/// Real-space sum (eq 29 + overlap correction) over the images within `rc` of the in-plane
+/// separation (dx, 0, dz), grouped in y-columns (n2 and −n2 give the same in-plane block).
+/// `skip_origin` drops the γ = 0 term at zero separation (the self block). Returns [xx, xz, zz].
+pub(super) fn real_inplane_sum(cell: &Cell, xi: f64, rc: f64, dx: f64, dz: f64, skip_origin: bool) -> [f64; 3] {
+    let [l1, _, l3] = cell.l;
+    let rc2 = rc * rc;
+    let (mut xx, mut xz, mut zz) = (0.0, 0.0, 0.0);
+    let n1lo = ((-rc - dx) / l1).ceil() as i64;
+    let n1hi = ((rc - dx) / l1).floor() as i64;
+    for n1 in n1lo..=n1hi {
+        let x = dx + n1 as f64 * l1;
+        let rem = rc2 - x * x;
+        if rem < 0.0 {
+            continue;
+        }
+        let w = rem.sqrt();
+        let n3lo = ((-w - dz) / l3).ceil() as i64;
+        let n3hi = ((w - dz) / l3).floor() as i64;
+        for n3 in n3lo..=n3hi {
+            let z = dz + n3 as f64 * l3;
+            let rho2 = x * x + z * z;
+            if rho2 > rc2 {
                 continue;
             }
-            let w = rem.sqrt();
-            let n3lo = ((-w - dz) / l3).ceil() as i64;
-            let n3hi = ((w - dz) / l3).floor() as i64;
-            for n3 in n3lo..=n3hi {
-                let z = dz + n3 as f64 * l3;
-                let rho2 = x * x + z * z;
-                if rho2 > rc2 {
-                    continue;
-                }
-                let nmax = ((rc2 - rho2).sqrt() / l2).floor() as i64;
-                let (mut sa, mut sb) = (0.0, 0.0);
-                for n2 in 0..=nmax {
-                    let y = n2 as f64 * l2;
-                    let r2 = rho2 + y * y;
-                    let wgt = if n2 == 0 { 1.0 } else { 2.0 };
-                    if r2 == 0.0 {
-                        if !skip_origin {
-                            sa += real_ab(self.xi, 0.0).0;
-                        }
-                        continue;
-                    }
-                    let (a, b) = real_ab(self.xi, r2.sqrt());
-                    sa += wgt * a;
-                    sb += wgt * b / r2;
-                }
-                xx += sa + sb * x * x;
-                zz += sa + sb * z * z;
-                xz += sb * x * z;
-            }
+            let (sa, sb) = y_column(xi, cell.l[1], rc, rho2, skip_origin);
+            xx += sa + sb * x * x;
+            zz += sa + sb * z * z;
+            xz += sb * x * z;
         }
-        [xx, xz, zz]
     }
+    [xx, xz, zz]
+}
+
+/// The y-images n2 L2 (|r| ≤ rc) of one in-plane image at squared distance ρ²: the in-plane
+/// block is sa δ + sb (dx, dz)(dx, dz)ᵀ. The γ = 0 term at ρ = 0 counts only without `skip_origin`.
+#[inline]
+pub(super) fn y_column(xi: f64, l2: f64, rc: f64, rho2: f64, skip_origin: bool) -> (f64, f64) {
+    let nmax = ((rc * rc - rho2).max(0.0).sqrt() / l2).floor() as i64;
+    let (mut sa, mut sb) = (0.0, 0.0);
+    for n2 in 0..=nmax {
+        let y = n2 as f64 * l2;
+        let r2 = rho2 + y * y;
+        let wgt = if n2 == 0 { 1.0 } else { 2.0 };
+        if r2 == 0.0 {
+            if !skip_origin {
+                sa += real_ab(xi, 0.0).0;
+            }
+            continue;
+        }
+        let (a, b) = real_ab(xi, r2.sqrt());
+        sa += wgt * a;
+        sb += wgt * b / r2;
+    }
+    (sa, sb)
 }
 
 /// Real-space cutoff from a bound on the tail Σ_{|p|>rc} g(|p|), g the envelope of eq 29,

@@ -22,14 +22,14 @@ pub(super) struct Reciprocal {
 }
 
 /// Reciprocal envelope: |M⁽²⁾ᵢⱼ(k)|/V ≤ (6π/Vk²)(1 + k²/3)(1 + k²/4ξ² + k⁴/8ξ⁴) e^{−k²/4ξ²}.
-fn recip_envelope(xi: f64, vol: f64, k: f64) -> f64 {
+pub(super) fn recip_envelope(xi: f64, vol: f64, k: f64) -> f64 {
     let k2 = k * k;
     let y = k2 / (4.0 * xi * xi);
     6.0 * PI / (vol * k2) * (1.0 + k2 / 3.0) * (1.0 + y + 2.0 * y * y) * (-y).exp()
 }
 
 /// M⁽²⁾ scalar of eq 30 divided by V: (6π/Vk²)(1 − k²/3)(1 + k²/4ξ² + k⁴/8ξ⁴) e^{−k²/4ξ²}.
-fn recip_scalar(xi: f64, vol: f64, k2: f64) -> f64 {
+pub(super) fn recip_scalar(xi: f64, vol: f64, k2: f64) -> f64 {
     let y = k2 / (4.0 * xi * xi);
     6.0 * PI / (vol * k2) * (1.0 - k2 / 3.0) * (1.0 + y + 2.0 * y * y) * (-y).exp()
 }
