@@ -75,48 +75,13 @@ fn matches_dense_ewald_at_each_tolerance_and_cell() {
     }
 }
 
-#[test]
-#[ignore]
-fn diagnostics() {
-    for cell in [THESIS, SQUARE, WIDE] {
-        for tol in [1e-3, 1e-6, 1e-9] {
-            let s = Spectral::new(cell, tol).unwrap();
-            let mut line = format!(
-                "cell {:?} tol {tol:e} xi {} grid {:?} sup {:?} rc {:.2}:",
-                cell.l,
-                s.xi(),
-                s.grid(),
-                s.support(),
-                s.real_cutoff()
-            );
-            for n in [1, 2, 40] {
-                let pos = random_pos(&mut Rng(n as u64 + 7), cell, n, 2.0);
-                let e = error_vs_dense(cell, tol, &pos, 3);
-                line += &format!(" N{n} {e:.2e}");
-            }
-            println!("{line}");
-        }
-    }
-}
-
-#[test]
-#[ignore]
-fn diagnostics3() {
-    let cell = THESIS;
-    let tol = 1e-6;
-    let pos = random_pos(&mut Rng(47), cell, 40, 2.0);
-    let dense = Ewald::new_fast(cell, tol * 1e-3).unwrap().mobility(&pos);
-    let f = random_forces(&mut Rng(3), pos.len());
-    let want = dense_apply(&dense, &f);
-    for xi in [0.3, 0.5, 0.8] {
-        for e3 in
-            [[1e-7, 1e-7, 1e-7], [1e-10, 1e-7, 1e-7], [1e-7, 1e-10, 1e-7], [1e-7, 1e-7, 1e-10], [1e-10, 1e-10, 1e-10]]
-        {
-            let s = Spectral::with_eps3(cell, e3, xi).unwrap();
-            let e = rel_err(&spectral_apply(&s, &pos, &f), &want);
-            println!("xi {xi} eps {e3:?} grid {:?} sup {:?} rc {:.2}: {e:.2e}", s.grid(), s.support(), s.real_cutoff());
-        }
-    }
+/// A jittered square lattice of `n` centres filling the cell (spacing ≥ 2.4 assumed).
+#[cfg(not(target_arch = "wasm32"))]
+fn lattice_pos(rng: &mut Rng, cell: Cell, n: usize) -> Vec<[f64; 2]> {
+    let [l1, _, l3] = cell.l;
+    let s = (l1 * l3 / n as f64).sqrt();
+    let cols = (l1 / s).floor() as usize;
+    (0..n).map(|k| [((k % cols) as f64 + 0.5) * s + 0.15 * (rng.next() - 0.5), ((k / cols) as f64 + 0.5) * s + 0.15 * (rng.next() - 0.5)]).collect()
 }
 
 /// Timings for the report (not a test of anything): run with --ignored --nocapture.
@@ -126,27 +91,29 @@ fn diagnostics3() {
 fn timings() {
     use std::time::Instant;
     for (cell, n) in [(Cell { l: [60.0, 2.0, 100.0] }, 1000), (Cell { l: [200.0, 2.0, 300.0] }, 10_000)] {
+        let pos = lattice_pos(&mut Rng(1), cell, n);
         for tol in [1e-3, 1e-6, 1e-9] {
-            let t = Instant::now();
-            let s = Spectral::new(cell, tol).unwrap();
-            let t_new = t.elapsed().as_secs_f64();
-            let pos = random_pos(&mut Rng(1), cell, n, 2.0);
-            let t = Instant::now();
-            let mut op = s.prepare(&pos).unwrap();
-            let t_prep = t.elapsed().as_secs_f64();
-            let x = random_forces(&mut Rng(2), n);
-            let mut y = vec![0.0; 2 * n];
-            op.apply(&x, &mut y);
-            let reps = 20;
-            let t = Instant::now();
-            for _ in 0..reps {
+            for xi in [0.0, 0.3, 0.5, 0.7, 1.0] {
+                let t = Instant::now();
+                let s = if xi == 0.0 { Spectral::new(cell, tol) } else { Spectral::with_xi(cell, tol, xi) }.unwrap();
+                let t_new = t.elapsed().as_secs_f64();
+                let t = Instant::now();
+                let mut op = s.prepare(&pos).unwrap();
+                let t_prep = t.elapsed().as_secs_f64();
+                let x = random_forces(&mut Rng(2), n);
+                let mut y = vec![0.0; 2 * n];
                 op.apply(&x, &mut y);
+                let reps = 10;
+                let t = Instant::now();
+                for _ in 0..reps {
+                    op.apply(&x, &mut y);
+                }
+                let t_apply = t.elapsed().as_secs_f64() / reps as f64;
+                println!(
+                    "N {n} tol {tol:e}: xi {} grid {:?} support {:?} rc {:.2} | new {:.1} ms prepare {:.2} ms apply {:.2} ms",
+                    s.xi(), s.grid(), s.support().0, s.real_cutoff(), t_new * 1e3, t_prep * 1e3, t_apply * 1e3
+                );
             }
-            let t_apply = t.elapsed().as_secs_f64() / reps as f64;
-            println!(
-                "N {n} cell {:?} tol {tol:e}: xi {} grid {:?} support {:?} rc {:.2} | new {:.1} ms prepare {:.2} ms apply {:.2} ms",
-                cell.l, s.xi(), s.grid(), s.support(), s.real_cutoff(), t_new * 1e3, t_prep * 1e3, t_apply * 1e3
-            );
         }
     }
 }

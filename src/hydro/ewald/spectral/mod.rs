@@ -10,10 +10,12 @@
 //! wave-space part comes out of spread–FFT–gather.
 //!
 //! Files: `params` (cutoffs, grid, Gaussian, the cost model for ξ), `wave` (wave multiplier,
-//! spreading, FFTs), `real` (real-space blocks); this file the operator.
+//! spreading, FFTs), `table` (the y-folded real-space kernel vs ρ), `real` (real-space blocks);
+//! this file the operator.
 
 mod params;
 mod real;
+mod table;
 mod wave;
 
 use super::real_space::real_inplane_sum;
@@ -21,11 +23,9 @@ use super::{check_cell, SQRT_PI};
 use crate::cell::Cell;
 use params::Params;
 use real::RealBlocks;
+use table::RadialTable;
 use wave::{Scratch, Stencil, Wave};
 
-/// Accuracy budget of each truncation (real-space and wave tails, Gaussian support) relative
-/// to the requested tolerance: the measured relative error of M∞F stays below the tolerance.
-const EPS_PER_TOL: f64 = 1.0;
 /// Candidate ξ of the cost model.
 const XI_CANDIDATES: [f64; 9] = [0.3, 0.36, 0.43, 0.5, 0.6, 0.7, 0.85, 1.0, 1.2];
 
@@ -35,18 +35,19 @@ pub struct Spectral {
     cell: Cell,
     par: Params,
     wave: Wave,
+    radial: RadialTable,
     self_const: [f64; 3],
 }
 
 impl Spectral {
     /// Spectral sum for `cell` at relative accuracy `tol` of M∞F, with ξ chosen by a cost
-    /// model of one apply (real-space blocks against grid work, for a packed bed).
+    /// model of one apply (real-space blocks against grid work, for a packed bed; `Params::apply_cost`).
     pub fn new(cell: Cell, tol: f64) -> Result<Spectral, String> {
         check_cell(cell)?;
         check_tol(tol)?;
         let mut best: Option<(f64, Params)> = None;
         for xi in XI_CANDIDATES {
-            let Ok(p) = Params::new(&cell, tol * EPS_PER_TOL, xi) else { continue };
+            let Ok(p) = Params::new(&cell, tol, xi) else { continue };
             let c = p.apply_cost(&cell);
             if best.as_ref().is_none_or(|(bc, _)| c < *bc) {
                 best = Some((c, p));
@@ -65,12 +66,7 @@ impl Spectral {
         if !(xi.is_finite() && xi > 0.0) {
             return Err(format!("xi must be finite and > 0, got {xi}"));
         }
-        Ok(Spectral::from_params(cell, Params::new(&cell, tol * EPS_PER_TOL, xi)?))
-    }
-
-    #[doc(hidden)]
-    pub fn with_eps3(cell: Cell, e3: [f64; 3], xi: f64) -> Result<Spectral, String> {
-        Ok(Spectral::from_params(cell, Params::new3(&cell, e3, xi)?))
+        Ok(Spectral::from_params(cell, Params::new(&cell, tol, xi)?))
     }
 
     fn from_params(cell: Cell, par: Params) -> Spectral {
@@ -78,7 +74,8 @@ impl Spectral {
         let s = 1.0 - (6.0 * xi - 40.0 * xi * xi * xi / 3.0) / SQRT_PI;
         let own = real_inplane_sum(&cell, xi, par.rc, 0.0, 0.0, true);
         let wave = Wave::new(&cell, &par);
-        Spectral { cell, par, wave, self_const: [s + own[0], own[1], s + own[2]] }
+        let radial = RadialTable::new(xi, cell.l[1], par.rc);
+        Spectral { cell, par, wave, radial, self_const: [s + own[0], own[1], s + own[2]] }
     }
 
     /// Splitting parameter ξ.
@@ -105,7 +102,7 @@ impl Spectral {
             return Err(format!("position {i} is not finite: {:?}", pos[i]));
         }
         let wrapped: Vec<[f64; 2]> = pos.iter().map(|&p| self.cell.wrap(p)).collect();
-        let real = RealBlocks::new(&self.cell, self.par.xi, self.par.rc, &wrapped)?;
+        let real = RealBlocks::new(&self.cell, &self.radial, self.par.rc, &wrapped)?;
         let stencil = self.wave.stencil(&wrapped);
         Ok(SpectralMobility { spectral: self, n: pos.len(), real, stencil, scratch: self.wave.scratch() })
     }

@@ -11,6 +11,14 @@ use std::f64::consts::PI;
 /// Largest grid (nodes) and 1-D Gaussian support accepted: bounds memory and per-apply work.
 const MAX_GRID: usize = 1 << 24;
 const MAX_SUPPORT: usize = 64;
+/// Budgets of the three truncations (real-space tail, wave tail, Gaussian truncation and
+/// aliasing) per unit of the requested relative tolerance. The bounds they enter are per
+/// matrix entry and conservative: measured, each budget ε gives a relative error of M∞F of
+/// ≲ 0.01 ε (real), ≪ ε (wave: the aliasing bound on the grid is the stricter) and ≲ 0.3 ε
+/// (Gaussian), tests/core/spectral.rs.
+const REAL_PER_TOL: f64 = 5.0;
+const WAVE_PER_TOL: f64 = 5.0;
+const GAUSS_PER_TOL: f64 = 1.0;
 /// Upper bound on η: the deconvolved wave kernel decays like e^{−(1−η)k²/4ξ²}.
 const MAX_ETA: f64 = 0.6;
 
@@ -34,22 +42,19 @@ pub(super) struct Params {
 }
 
 impl Params {
-    /// Parameters for accuracy `eps` (truncation tails and Gaussian truncation ≈ eps).
-    pub(super) fn new(cell: &Cell, eps: f64, xi: f64) -> Result<Params, String> {
-        Params::new3(cell, [eps; 3], xi)
-    }
-    pub(super) fn new3(cell: &Cell, e3: [f64; 3], xi: f64) -> Result<Params, String> {
-        let eps = e3[0];
+    /// Parameters for relative accuracy `tol` of M∞F.
+    pub(super) fn new(cell: &Cell, tol: f64, xi: f64) -> Result<Params, String> {
         let [l1, l2, l3] = cell.l;
         let vol = l1 * l2 * l3;
-        let rc = real_cutoff(cell, xi, e3[0]);
+        let (eps_real, eps_wave, eps_gauss) = (REAL_PER_TOL * tol, WAVE_PER_TOL * tol, GAUSS_PER_TOL * tol);
+        let rc = real_cutoff(cell, xi, eps_real);
         // Gaussian exp(−α x²), α = 2ξ²/η, truncated where it has fallen to e^{−L}.
         // Aliasing: grid mode k picks up ĝ(k − 2π/h)/ĝ(k) · C(k), largest near k* = ηπ/h where
         // it is exp(−η(2 − η)π²/(4ξ²h²)) times the eq 30 polynomial (1 + k²/3)(1 + y + 2y²),
         // y = k²/4ξ²; L = ln(polynomial(k*)/eps) and η(2 − η) = 4u²L with u = ξh/π (fixed point).
         // η ≤ MAX_ETA bounds h.
-        let kn_wave = wave_cutoff(cell, xi, e3[1]);
-        let mut big_l = (1.0 / e3[2]).ln();
+        let kn_wave = wave_cutoff(cell, xi, eps_wave);
+        let mut big_l = (1.0 / eps_gauss).ln();
         let mut grid = (0, 0, 0.0, 0.0);
         for _ in 0..4 {
             let kn = kn_wave.max(xi * (4.0 * big_l / (1.0 - (1.0 - MAX_ETA).powi(2))).sqrt());
@@ -67,7 +72,7 @@ impl Params {
             grid = (mx, mz, eta, big_l);
             let k = eta * PI / hmax;
             let y = k * k / (4.0 * xi * xi);
-            big_l = ((1.0 + k * k / 3.0) * (1.0 + y + 2.0 * y * y) / e3[2]).ln();
+            big_l = ((1.0 + k * k / 3.0) * (1.0 + y + 2.0 * y * y) / eps_gauss).ln();
         }
         let (mx, mz, eta, big_l) = grid;
         let (hx, hz) = (l1 / mx as f64, l3 / mz as f64);
@@ -78,23 +83,24 @@ impl Params {
             return Err(format!("spectral Ewald support {px} × {pz} exceeds {MAX_SUPPORT} (tolerance too fine)"));
         }
         let mut ky = 2.0 * xi;
-        while recip_envelope(xi, vol, ky) > eps * 1e-12 {
+        while recip_envelope(xi, vol, ky) > eps_wave * 1e-12 {
             ky *= 1.1;
         }
         let m2max = (ky * l2 / (2.0 * PI)).floor() as usize;
         Ok(Params { xi, rc, mx, mz, eta, w, px, pz, m2max })
     }
 
-    /// Estimated cost of one apply (ns) at an in-plane area fraction of 1/2 (a packed bed:
-    /// N = A/(2π) spheres): two complex FFTs, the transposes and the wave multiply, spreading and
-    /// gathering, and the real-space blocks.
+    /// Estimated cost (ns) of one apply plus 1/20 of a prepare, at an in-plane area fraction of
+    /// 1/2 (a packed bed: N = A/(2π) spheres): two complex FFTs with the transposes and the wave
+    /// multiply, spreading and gathering, and the real-space blocks (one half pair ≈ 2 ns per
+    /// apply, ≈ 100 ns to find and tabulate). Constants measured on one x86-64 core.
     pub(super) fn apply_cost(&self, cell: &Cell) -> f64 {
         let area = cell.l[0] * cell.l[2];
         let n = area / (2.0 * PI);
         let g = (self.mx * self.mz) as f64;
-        let fft = 2.0 * g * g.log2() * 1.0 + 6.0 * g;
-        let grid = 2.0 * n * (self.px * self.pz) as f64 * 1.2;
-        let real = n * (0.25 * self.rc * self.rc).min(n / 2.0) * 3.0;
+        let fft = 1.2 * 2.0 * g * g.log2() + 6.0 * g;
+        let grid = 1.2 * 2.0 * n * (self.px * self.pz) as f64;
+        let real = 7.0 * n * (0.25 * self.rc * self.rc).min(n / 2.0);
         fft + grid + real
     }
 }

@@ -1,8 +1,9 @@
 //! Real-space part of the spectral Ewald sum: the screened eq 29 kernel (with the RPY overlap
 //! form below r = 2, `real_ab`) of every in-plane pair image within the cutoff, its y-images
-//! folded in (`y_column`), stored as a symmetric list of 2×2 blocks for one set of positions.
+//! folded in (the radial table), stored as a symmetric list of 2×2 blocks for one set of
+//! positions.
 
-use super::super::real_space::y_column;
+use super::table::RadialTable;
 use crate::cell::Cell;
 use crate::neighbors::pairs_in_plane;
 
@@ -15,7 +16,7 @@ pub(super) struct RealBlocks {
 
 impl RealBlocks {
     /// Blocks for `pos` (finite; wrapped or not) by cell lists with cutoff `rc`.
-    pub(super) fn new(cell: &Cell, xi: f64, rc: f64, pos: &[[f64; 2]]) -> Result<RealBlocks, String> {
+    pub(super) fn new(cell: &Cell, table: &RadialTable, rc: f64, pos: &[[f64; 2]]) -> Result<RealBlocks, String> {
         if u32::try_from(pos.len()).is_err() {
             return Err(format!("{} spheres exceed the spectral Ewald index range", pos.len()));
         }
@@ -24,9 +25,12 @@ impl RealBlocks {
         let mut blocks = Vec::with_capacity(found.len());
         for p in &found {
             let [dx, _, dz] = p.d;
-            let (sa, sb) = y_column(xi, cell.l[1], rc, dx * dx + dz * dz, false);
+            let rho2 = dx * dx + dz * dz;
+            let (a, b) = table.eval(rho2.sqrt());
+            // b(ρ) ρ̂ρ̂ vanishes at ρ = 0 (coincident centres), where ρ̂ is undefined.
+            let c = if rho2 > 0.0 { b / rho2 } else { 0.0 };
             pairs.push([p.i as u32, p.j as u32]);
-            blocks.push([sa + sb * dx * dx, sb * dx * dz, sa + sb * dz * dz]);
+            blocks.push([a + c * dx * dx, c * dx * dz, a + c * dz * dz]);
         }
         Ok(RealBlocks { pairs, blocks })
     }
