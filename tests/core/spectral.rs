@@ -212,6 +212,8 @@ fn refuses_bad_input_without_panicking() {
     assert!(Spectral::new(THESIS, f64::NAN).is_err());
     assert!(Spectral::new(Cell { l: [17.5, -2.0, 35.0] }, 1e-6).is_err());
     assert!(Spectral::with_xi(THESIS, 1e-6, 0.0).is_err());
+    assert!(Spectral::with_xi(THESIS, 1e-6, f64::NAN).is_err());
+    assert!(Spectral::new(WIDE, 1e-300).is_err(), "a grid too fine is refused");
     let s = Spectral::new(THESIS, 1e-6).unwrap();
     assert!(s.prepare(&[[1.0, f64::NAN]]).is_err());
     assert!(s.prepare(&[[f64::INFINITY, 1.0]]).is_err());

@@ -59,12 +59,13 @@ impl Spectral {
         }
     }
 
-    /// Spectral sum with a given splitting parameter ξ > 0 (any ξ gives the same M∞ to `tol`).
+    /// Spectral sum with a given splitting parameter ξ in [0.1, 3] (any ξ gives the same M∞
+    /// to `tol`; outside that range the real-space or the wave-space work explodes).
     pub fn with_xi(cell: Cell, tol: f64, xi: f64) -> Result<Spectral, String> {
         check_cell(cell)?;
         check_tol(tol)?;
-        if !(xi.is_finite() && xi > 0.0) {
-            return Err(format!("xi must be finite and > 0, got {xi}"));
+        if !(0.1..=3.0).contains(&xi) {
+            return Err(format!("xi must be in [0.1, 3], got {xi}"));
         }
         Ok(Spectral::from_params(cell, Params::new(&cell, tol, xi)?))
     }

@@ -59,8 +59,13 @@ impl Params {
         for _ in 0..4 {
             let kn = kn_wave.max(xi * (4.0 * big_l / (1.0 - (1.0 - MAX_ETA).powi(2))).sqrt());
             let h = PI / kn;
-            let mx = smooth_at_least((l1 / h).ceil() as usize + 1);
-            let mz = smooth_at_least((l3 / h).ceil() as usize + 1);
+            let (nx, nz) = ((l1 / h).ceil() + 1.0, (l3 / h).ceil() + 1.0);
+            if nx * nz > MAX_GRID as f64 {
+                return Err(format!(
+                    "spectral Ewald grid {nx} × {nz} exceeds {MAX_GRID} nodes (tolerance too fine for this cell)"
+                ));
+            }
+            let (mx, mz) = (smooth_at_least(nx as usize), smooth_at_least(nz as usize));
             if mx.saturating_mul(mz) > MAX_GRID {
                 return Err(format!(
                     "spectral Ewald grid {mx} × {mz} exceeds {MAX_GRID} nodes (tolerance too fine for this cell)"
@@ -92,15 +97,16 @@ impl Params {
 
     /// Estimated cost (ns) of one apply plus 1/20 of a prepare, at an in-plane area fraction of
     /// 1/2 (a packed bed: N = A/(2π) spheres): two complex FFTs with the transposes and the wave
-    /// multiply, spreading and gathering, and the real-space blocks (one half pair ≈ 2 ns per
-    /// apply, ≈ 100 ns to find and tabulate). Constants measured on one x86-64 core.
+    /// multiply, spreading and gathering, and the real-space blocks (one half pair ≈ 3.7 ns per
+    /// apply, ≈ 130 ns to find and tabulate). Constants fitted to release timings on one x86-64
+    /// core at N = 10 000.
     pub(super) fn apply_cost(&self, cell: &Cell) -> f64 {
         let area = cell.l[0] * cell.l[2];
         let n = area / (2.0 * PI);
         let g = (self.mx * self.mz) as f64;
-        let fft = 1.2 * 2.0 * g * g.log2() + 6.0 * g;
-        let grid = 1.2 * 2.0 * n * (self.px * self.pz) as f64;
-        let real = 7.0 * n * (0.25 * self.rc * self.rc).min(n / 2.0);
+        let fft = 0.55 * 2.0 * g * g.log2() + 3.0 * g;
+        let grid = 0.77 * 2.0 * n * (self.px * self.pz) as f64;
+        let real = 10.0 * n * (0.25 * self.rc * self.rc).min(n / 2.0);
         fft + grid + real
     }
 }
@@ -111,7 +117,7 @@ fn smooth_at_least(n: usize) -> usize {
     loop {
         let mut r = m;
         for p in [2, 3, 5] {
-            while r % p == 0 {
+            while r.is_multiple_of(p) {
                 r /= p;
             }
         }
