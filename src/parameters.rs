@@ -145,21 +145,25 @@ pub const SPACING: Parameter =
 /// Absolute tolerance per entry of the direct Ewald sum.
 pub const TOLERANCE: Parameter =
     p("fidelity.far_field.tolerance", [1e-15, 1e-2], 1e-10, "", Live, false, true, "direct Ewald sum tolerance");
+/// The spectral far field's tolerance: the absolute one's range from 1e-10, where its grid
+/// would grow past what the tolerance buys (the helper's measurements, docs/BENCHMARKS.md).
+pub const SPECTRAL_TOLERANCE: Parameter = TOLERANCE.with_min(1e-10);
 /// Relative residual ‖b − A x‖/‖b‖ at which the iterative solve stops (see
 /// docs/MODEL.md §Iterative solve; docs/BENCHMARKS.md measures the U0 error it leaves).
 pub const SOLVER_TOLERANCE: Parameter = p(
     "fidelity.solver_tolerance",
     [1e-14, 1e-2],
-    1e-5,
+    1e-6,
     "",
     Live,
     false,
     true,
     "relative residual at which the iterative solve stops",
 );
-/// From this many spheres (mobile + fixed) the `auto` solver is iterative: with the dense far
-/// field the direct solve is faster below ≈ 1500 (docs/BENCHMARKS.md).
-pub const ITERATIVE_FROM: usize = 1500;
+/// From this many spheres (mobile + fixed) the `auto` solver is iterative with the spectral far
+/// field: the measured crossover against the direct solve with the pair table, for beds at
+/// contact (random beds cross over sooner; docs/BENCHMARKS.md).
+pub const ITERATIVE_FROM: usize = 400;
 
 /// Every parameter, in the order `stokesbed params` lists them.
 pub const PARAMETERS: &[Parameter] = &[
@@ -198,6 +202,11 @@ impl Parameter {
     /// The same parameter with a tighter upper end (a spout no wider than the cell).
     pub const fn with_max(self, max: f64) -> Parameter {
         Parameter { max, ..self }
+    }
+
+    /// The same parameter with a higher lower end.
+    pub const fn with_min(self, min: f64) -> Parameter {
+        Parameter { min, ..self }
     }
 
     /// `v` if it is in range (and whole, for integer parameters); else the error, named by

@@ -70,13 +70,14 @@ impl Solver {
 
 impl FarField {
     /// The methods as the labels spell them.
-    pub const METHODS: [&'static str; 2] = ["table", "direct"];
+    pub const METHODS: [&'static str; 3] = ["table", "direct", "spectral"];
 
     /// Short name, as the study and the page spell it: `table 0.25`, `direct 1e-12`.
     pub fn label(&self) -> String {
         match self {
             FarField::Table { spacing } => format!("table {spacing}"),
             FarField::Direct { tolerance } => format!("direct {tolerance:e}"),
+            FarField::Spectral { tolerance } => format!("spectral {tolerance:e}"),
         }
     }
 
@@ -86,7 +87,9 @@ impl FarField {
         let bad = || {
             Error::invalid(
                 "fidelity.far_field",
-                format!("expected \"table <spacing>\" or \"direct <tolerance>\"; got {label:?}"),
+                format!(
+                    "expected \"table <spacing>\", \"direct <tolerance>\" or \"spectral <tolerance>\"; got {label:?}"
+                ),
             )
         };
         let (method, v) = label.trim().split_once(' ').ok_or_else(bad)?;
@@ -94,6 +97,7 @@ impl FarField {
         match method {
             "table" => Ok(FarField::Table { spacing: par::SPACING.check(v)? }),
             "direct" => Ok(FarField::Direct { tolerance: par::TOLERANCE.check(v)? }),
+            "spectral" => Ok(FarField::Spectral { tolerance: par::SPECTRAL_TOLERANCE.check(v)? }),
             _ => Err(bad()),
         }
     }
@@ -381,6 +385,7 @@ impl Scene {
         match f.far_field {
             FarField::Table { spacing } => par::SPACING.check(spacing)?,
             FarField::Direct { tolerance } => par::TOLERANCE.check(tolerance)?,
+            FarField::Spectral { tolerance } => par::SPECTRAL_TOLERANCE.check(tolerance)?,
         };
         if let Some(c) = &self.cohesion {
             par::COHESION_M.check(c.m)?;

@@ -24,6 +24,9 @@ pub enum FarField {
     Table { spacing: f64 },
     /// Ewald sum at this absolute tolerance per entry.
     Direct { tolerance: f64 },
+    /// Matrix-free spectral Ewald sum, O(N log N) per application, at this relative tolerance
+    /// (docs/MODEL.md §Far field); the direct solve then uses the Ewald sum at the same tolerance.
+    Spectral { tolerance: f64 },
 }
 
 impl Default for FarField {
@@ -36,7 +39,8 @@ impl Default for FarField {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Solver {
-    /// Direct below [`par::ITERATIVE_FROM`] spheres, iterative from there (the measured crossover).
+    /// Iterative with the spectral far field from [`par::ITERATIVE_FROM`] spheres (the measured
+    /// crossover), direct otherwise.
     #[default]
     Auto,
     /// Dense factorisations of M∞ and the congruent resistance (`resistance/fixed.rs`).

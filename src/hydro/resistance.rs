@@ -10,7 +10,7 @@ use crate::error::{Error, Result};
 use crate::hydro::block_csr::Block;
 use crate::hydro::config::{FarField, Gas, Hydrodynamics};
 use crate::hydro::dense;
-use crate::hydro::ewald::Ewald;
+use crate::hydro::ewald::{Ewald, Spectral};
 use crate::hydro::lubrication::{far_field_two_body, in_plane_block, Lubrication};
 use crate::hydro::table::PairTable;
 use crate::neighbors;
@@ -53,6 +53,9 @@ pub struct Hydro {
     config: HydroConfig,
     ewald: Option<Ewald>,
     table: Option<PairTable>,
+    /// The matrix-free far field (with `ewald` at the same tolerance for the dense paths and the
+    /// fixed spheres' block).
+    spectral: Option<std::sync::Arc<Spectral>>,
     lub: Option<Lubrication>,
     own_image: [[f64; 2]; 2],
 }
@@ -69,7 +72,8 @@ impl Hydro {
         par::LUBRICATION_CUTOFF.check_as("cutoff", config.cutoff)?;
         par::XI_MIN.check_as("xi_min", config.xi_min)?;
         par::SOLVER_TOLERANCE.check_as("solver_tolerance", config.solver_tolerance)?;
-        let mut hydro = Hydro { cell, config, ewald: None, table: None, lub: None, own_image: [[0.0; 2]; 2] };
+        let mut hydro =
+            Hydro { cell, config, ewald: None, table: None, spectral: None, lub: None, own_image: [[0.0; 2]; 2] };
         if config.tier == Hydrodynamics::FreeDraining {
             return Ok(hydro);
         }
@@ -89,6 +93,11 @@ impl Hydro {
             }
             FarField::Direct { tolerance } => {
                 par::TOLERANCE.check_as("tolerance", tolerance)?;
+                hydro.ewald = Some(Ewald::new_fast(cell, tolerance).map_err(bad_cell)?);
+            }
+            FarField::Spectral { tolerance } => {
+                par::SPECTRAL_TOLERANCE.check_as("tolerance", tolerance)?;
+                hydro.spectral = Some(std::sync::Arc::new(Spectral::new(cell, tolerance).map_err(bad_cell)?));
                 hydro.ewald = Some(Ewald::new_fast(cell, tolerance).map_err(bad_cell)?);
             }
         }
@@ -170,6 +179,10 @@ impl Hydro {
             (Hydrodynamics::Full, Some(lub)) => {
                 state.last = Some(SolveInfo::Direct);
                 self.full_velocity(lub, mobile, fixed, f, u_f.as_deref(), mark)?
+            }
+            _ if self.is_iterative(mobile.len() + fixed.len()) => {
+                state.last = None;
+                self.far_field_velocity_applied(mobile, fixed, f, u_f.as_deref(), mark)?
             }
             _ => self.far_field_velocity(mobile, fixed, f, u_f.as_deref(), mark)?,
         };

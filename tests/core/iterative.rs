@@ -110,7 +110,10 @@ fn packed(rows: usize, gap: f64) -> (Cell, Vec<[f64; 2]>, Vec<[f64; 2]>) {
 }
 
 fn hydro(cell: Cell, solver: Solver, tolerance: f64, self_image: bool) -> Hydro {
-    let far_field = FarField::Direct { tolerance: 1e-10 };
+    hydro_with(cell, FarField::Direct { tolerance: 1e-10 }, solver, tolerance, self_image)
+}
+
+fn hydro_with(cell: Cell, far_field: FarField, solver: Solver, tolerance: f64, self_image: bool) -> Hydro {
     let config = HydroConfig {
         far_field,
         solver,
@@ -199,9 +202,10 @@ fn a_warm_start_from_the_answer_needs_no_arnoldi_step() {
 #[test]
 fn auto_picks_the_solver_by_sphere_count_and_failures_name_the_reason() {
     let cell = Cell::new([17.5, 2.0, 40.0]).unwrap();
-    let auto = hydro(cell, Solver::Auto, 1e-5, false);
+    let auto = hydro_with(cell, FarField::Spectral { tolerance: 1e-6 }, Solver::Auto, 1e-5, false);
     let from = stokesbed::parameters::ITERATIVE_FROM;
     assert!(!auto.is_iterative(from - 1) && auto.is_iterative(from));
+    assert!(!hydro(cell, Solver::Auto, 1e-5, false).is_iterative(2000), "a matrix far field stays direct");
     assert!(!hydro(cell, Solver::Direct, 1e-5, false).is_iterative(100_000));
     assert!(hydro(cell, Solver::Iterative, 1e-5, false).is_iterative(1));
     // Coincident spheres: the iterative path refuses them like the direct one.
@@ -222,4 +226,33 @@ fn the_dense_paths_refuse_beds_beyond_their_limit_before_allocating() {
     let h = Hydro::new(cell, HydroConfig { far_field: FarField::Direct { tolerance: 1e-3 }, ..HydroConfig::default() });
     let e = h.unwrap().solve(&mobile, &[], &forces, &Gas::None).unwrap_err();
     assert!(e.to_string().contains("need the spectral far field and the iterative solver"), "{e}");
+}
+
+#[test]
+fn the_spectral_far_field_meets_the_u0_target_on_a_packed_bed_with_gas() {
+    // The whole fast path (spectral M∞ at 1e-6, GMRES at the default tolerance) against the direct
+    // solve with the dense Ewald sum at 1e-10: U0 within the 1e-4, relative 2-norm.
+    let (cell, mobile, fixed) = packed(5, 1e-4);
+    let forces = vec![[0.0, -1.0]; mobile.len()];
+    let tol = stokesbed::parameters::SOLVER_TOLERANCE.default;
+    let fast = hydro_with(cell, FarField::Spectral { tolerance: 1e-6 }, Solver::Iterative, tol, false);
+    let reference = hydro(cell, Solver::Direct, tol, false);
+    for gas in [Gas::None, Gas::Spout { u: 1.0, width: 5.0 }] {
+        let u = fast.solve(&mobile, &fixed, &forces, &gas).unwrap();
+        let r = reference.solve(&mobile, &fixed, &forces, &gas).unwrap();
+        assert!(rel_2norm(&u, &r) <= 1e-4, "{gas:?}: {:e}", rel_2norm(&u, &r));
+    }
+    // The far-field tier's matrix-free path (two applications, the fixed block by Ewald).
+    let tier = |far_field, solver| HydroConfig {
+        tier: stokesbed::hydro::Hydrodynamics::FarField,
+        far_field,
+        solver,
+        ..HydroConfig::default()
+    };
+    let applied = Hydro::new(cell, tier(FarField::Spectral { tolerance: 1e-8 }, Solver::Iterative)).unwrap();
+    let dense = Hydro::new(cell, tier(FarField::Direct { tolerance: 1e-12 }, Solver::Direct)).unwrap();
+    let gas = Gas::Uniform { u: 0.4 };
+    let (u, r) =
+        (applied.solve(&mobile, &fixed, &forces, &gas).unwrap(), dense.solve(&mobile, &fixed, &forces, &gas).unwrap());
+    assert!(rel_2norm(&u, &r) <= 1e-6, "far-field tier: {:e}", rel_2norm(&u, &r));
 }

@@ -6,6 +6,7 @@ use crate::error::{Error, Result};
 use crate::hydro::block_csr::{Block, BlockCsr};
 use crate::hydro::config::Solver;
 use crate::hydro::dense;
+use crate::hydro::ewald::SpectralMobility;
 use crate::hydro::iterative::{self, gmres, Failure, Problem};
 use crate::hydro::lubrication::Lubrication;
 use crate::parameters as par;
@@ -32,12 +33,14 @@ pub struct SolverState {
 }
 
 impl Hydro {
-    /// Whether a solve over `spheres` spheres (mobile + fixed) takes the iterative path.
+    /// Whether a solve over `spheres` spheres (mobile + fixed) takes the iterative path: under
+    /// `auto`, with the spectral far field from [`par::ITERATIVE_FROM`] spheres (with a far field
+    /// held as a matrix the direct solve is as fast or faster at every size it allows).
     pub fn is_iterative(&self, spheres: usize) -> bool {
         match self.config.solver {
             Solver::Direct => false,
             Solver::Iterative => true,
-            Solver::Auto => spheres >= par::ITERATIVE_FROM,
+            Solver::Auto => self.spectral.is_some() && spheres >= par::ITERATIVE_FROM,
         }
     }
 
@@ -67,21 +70,14 @@ impl Hydro {
         let (nm, nm2, nf2) = (mobile.len(), 2 * mobile.len(), 2 * fixed.len());
         let n = nm2 + nf2;
         let pos: Vec<[f64; 2]> = mobile.iter().chain(fixed).copied().collect();
-        let m = self.far_field(&pos)?;
+        let mut m = self.mobility_operator(&pos)?;
         mark(Stage::FarField);
         let (l, force) = split_lubrication(self.lubrication(lub, &pos, |k| k < nm)?, nm, f, u_f);
         mark(Stage::Lubrication);
-        let mut fixed_factor: Vec<f64> = (nm2..n).flat_map(|r| m[r * n + nm2..(r + 1) * n].to_vec()).collect();
-        if nf2 > 0 && !dense::cholesky(&mut fixed_factor, nf2) {
-            return Err(self.not_pd(mobile, fixed));
-        }
+        let fixed_factor = self.fixed_factor(&m, fixed, nm).ok_or_else(|| self.not_pd(mobile, fixed))?;
         mark(Stage::Factorisation);
         let zeros = vec![0.0; n];
-        let mut mobility = |x: &[f64], y: &mut [f64]| {
-            for (r, y) in y.iter_mut().enumerate() {
-                *y = m[r * n..(r + 1) * n].iter().zip(x).map(|(a, b)| a * b).sum();
-            }
-        };
+        let mut mobility = |x: &[f64], y: &mut [f64]| m.apply(x, y);
         let problem = Problem {
             mobility: &mut mobility,
             fixed_factor: &fixed_factor,
@@ -115,6 +111,90 @@ impl Hydro {
                 tolerance: settings.tolerance,
             }),
         }
+    }
+}
+
+/// M∞ for one solve: the dense matrix or the spectral operator.
+pub(super) enum Mobility<'a> {
+    Dense(Vec<f64>),
+    Spectral(SpectralMobility<'a>),
+}
+
+impl Mobility<'_> {
+    /// y = M∞ x.
+    pub(super) fn apply(&mut self, x: &[f64], y: &mut [f64]) {
+        match self {
+            Mobility::Dense(m) => {
+                let n = x.len();
+                for (r, y) in y.iter_mut().enumerate() {
+                    *y = m[r * n..(r + 1) * n].iter().zip(x).map(|(a, b)| a * b).sum();
+                }
+            }
+            Mobility::Spectral(op) => op.apply(x, y),
+        }
+    }
+}
+
+impl Hydro {
+    /// M∞ of `pos` as an operator: the spectral one when the far field is spectral, else the
+    /// dense matrix.
+    pub(super) fn mobility_operator(&self, pos: &[[f64; 2]]) -> Result<Mobility<'_>> {
+        match &self.spectral {
+            Some(s) => s.prepare(pos).map(Mobility::Spectral).map_err(|e| Error::invalid("particles", e)),
+            None => self.far_field(pos).map(Mobility::Dense),
+        }
+    }
+
+    /// Cholesky factor of the fixed spheres' block of M∞ (the last `fixed.len()` of the
+    /// operator's spheres, after `nm` mobile ones): read from the dense matrix, or summed by the
+    /// Ewald sum at the spectral tolerance. `None` if not positive definite.
+    pub(super) fn fixed_factor(&self, m: &Mobility<'_>, fixed: &[[f64; 2]], nm: usize) -> Option<Vec<f64>> {
+        let nf2 = 2 * fixed.len();
+        let mut mff = match (m, &self.ewald) {
+            (Mobility::Dense(m), _) => {
+                let (nm2, n) = (2 * nm, 2 * nm + nf2);
+                (nm2..n).flat_map(|r| m[r * n + nm2..(r + 1) * n].to_vec()).collect()
+            }
+            (Mobility::Spectral(_), Some(e)) => e.mobility(fixed),
+            (Mobility::Spectral(_), None) => return None,
+        };
+        (nf2 == 0 || dense::cholesky(&mut mff, nf2)).then_some(mff)
+    }
+
+    /// Far-field tier, matrix-free: U = [M∞ (F; 0)]_m − [M∞ (0; λ)]_m with
+    /// M_ff λ = [M∞ (F; 0)]_f + u∞_f (fixed spheres at rest), two applications.
+    pub(super) fn far_field_velocity_applied(
+        &self,
+        mobile: &[[f64; 2]],
+        fixed: &[[f64; 2]],
+        f: Vec<f64>,
+        u_f: Option<&[f64]>,
+        mark: &mut dyn FnMut(Stage),
+    ) -> Result<Vec<f64>> {
+        let (nm2, n) = (2 * mobile.len(), 2 * (mobile.len() + fixed.len()));
+        let pos: Vec<[f64; 2]> = mobile.iter().chain(fixed).copied().collect();
+        let mut m = self.mobility_operator(&pos)?;
+        mark(Stage::FarField);
+        let mut x = f;
+        x.resize(n, 0.0);
+        let mut y = vec![0.0; n];
+        m.apply(&x, &mut y);
+        if n > nm2 {
+            let factor = self.fixed_factor(&m, fixed, mobile.len()).ok_or_else(|| self.not_pd(mobile, fixed))?;
+            let mut lambda = y[nm2..].to_vec();
+            if let Some(uf) = u_f {
+                lambda.iter_mut().zip(uf).for_each(|(a, b)| *a += b);
+            }
+            dense::cholesky_solve(&factor, n - nm2, &mut lambda);
+            x.iter_mut().for_each(|v| *v = 0.0);
+            x[nm2..].copy_from_slice(&lambda);
+            let mut w = vec![0.0; n];
+            m.apply(&x, &mut w);
+            y.iter_mut().zip(&w).for_each(|(a, b)| *a -= b);
+        }
+        mark(Stage::Solve);
+        y.truncate(nm2);
+        Ok(y)
     }
 }
 

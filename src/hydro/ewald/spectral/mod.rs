@@ -39,6 +39,16 @@ pub struct Spectral {
     self_const: [f64; 3],
 }
 
+impl std::fmt::Debug for Spectral {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Spectral")
+            .field("cell", &self.cell)
+            .field("xi", &self.xi())
+            .field("grid", &self.grid())
+            .finish()
+    }
+}
+
 impl Spectral {
     /// Spectral sum for `cell` at relative accuracy `tol` of M∞F, with ξ chosen by a cost
     /// model of one apply (real-space blocks against grid work, for a packed bed; `Params::apply_cost`).
