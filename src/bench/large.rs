@@ -9,6 +9,12 @@ use serde::Serialize;
 
 /// Mobile counts of the large-bed benchmark.
 pub const LARGE_SIZES: [usize; 5] = [100, 400, 1000, 4000, 10_000];
+/// The sizes the page's benchmark box adds (random beds, iterative solve, spectral far field).
+pub const PAGE_SIZES: [usize; 2] = [1000, 4000];
+/// Timed steps per size in the page.
+pub const PAGE_STEPS: usize = 3;
+/// The spectral tolerance of the large-bed runs (the wide presets').
+pub const SPECTRAL: FarField = FarField::Spectral { tolerance: 1e-6 };
 /// Width over height of the wide cells (the wide bubbling preset's 70 × 100).
 pub const WIDE_ASPECT: f64 = 0.7;
 /// Distributor pitch along x (the thesis's 3.5 radii).
@@ -117,6 +123,16 @@ fn packed(cell: [f64; 3], n: usize) -> Result<Vec<[f64; 2]>> {
         Some(p) if p[1] > cell[2] - 1.0 => Err(Error::invalid("mobile", "the packed bed does not fit the cell")),
         _ => Ok(out),
     }
+}
+
+/// The page's large-bed table: [`LargeRow::HEADER`] and one line per [`PAGE_SIZES`] size.
+pub fn page_table(now_ms: &dyn Fn() -> f64) -> Result<String> {
+    let mut text = format!("{}\n", LargeRow::HEADER);
+    for n in PAGE_SIZES {
+        text += &large_row(n, Bed::Random, Solver::Iterative, SPECTRAL, PAGE_STEPS, now_ms)?.line();
+        text.push('\n');
+    }
+    Ok(text)
 }
 
 /// Times `steps` steps (after one untimed warm-up step) of [`wide_scene`].

@@ -113,8 +113,14 @@ def test_bench_in_worker(page):
     d = page
     d.set_value("bench-repeats", "1", ["input"])
     d.click("bench-run")
-    d.wait_for(lambda: "total_ms" in d.text("bench-out"), 120, "the benchmark table")
-    rows = [line.split() for line in d.text("bench-out").splitlines()[1:] if "+" in line]
+    d.wait_for(lambda: "total_ms" in d.text("bench-out"), 180, "the benchmark tables")
+    stages, large = d.text("bench-out").split("steps/s")
+    rows = [line.split() for line in stages.splitlines()[1:] if "+" in line]
     assert [r[0] for r in rows] == ["25+5", "50+5", "100+5", "200+5", "400+5"], rows
     assert all(float(r[6]) > 0 for r in rows), rows
     d.note(f"N = 100 + 5 total (1 repeat): {rows[2][6]} ms")
+    # The large beds: whole steps by the iterative solve with the spectral far field.
+    beds = [line.split() for line in large.splitlines() if "+" in line]
+    assert [b[0].split("+")[0] for b in beds] == ["1000", "4000"], large
+    assert all(b[2] == "iterative" and float(b[6]) > 0 for b in beds), large
+    d.note("large beds (wasm, steps/s): " + ", ".join(f"N = {b[0]}: {b[7]}" for b in beds))

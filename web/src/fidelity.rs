@@ -10,7 +10,8 @@ use stokesbed::study::{Cost, Measure, Row, StudyFile};
 const STUDY_JSON: &str = include_str!("../../docs/accuracy/study.json");
 
 /// Far-field evaluations offered, as the study labels them.
-pub const FAR_FIELDS: &[&str] = &["table 0.1", "table 0.25", "table 0.5", "direct 1e-4", "direct 1e-8", "direct 1e-12"];
+pub const FAR_FIELDS: &[&str] =
+    &["table 0.1", "table 0.25", "table 0.5", "direct 1e-4", "direct 1e-8", "direct 1e-12", "spectral 1e-6"];
 /// Lubrication cutoffs offered (the study's).
 pub const CUTOFFS: &[&str] = &["3", "4", "6", "8", "12"];
 
@@ -143,10 +144,12 @@ mod tests {
         let s = study().unwrap();
         let text = summary(s, &Fidelity::default(), 0.1, &[]);
         assert!(text.contains("“default”") && text.contains("U0 error") && text.contains("ms/step"), "{text}");
-        // Every offered far field and cutoff is a studied setting (one knob from the default).
+        // Every offered far field and cutoff is a studied setting (one knob from the default), but
+        // the spectral sum: the study predates it (tests/core/iterative.rs measures its U0 error).
         for label in FAR_FIELDS {
             let f = Fidelity { far_field: parse_far_field(label).unwrap(), ..Fidelity::default() };
-            assert!(summary(s, &f, 0.1, &[]).starts_with("Measured"), "{label}");
+            let spectral = label.starts_with("spectral");
+            assert_eq!(summary(s, &f, 0.1, &[]).starts_with("Measured"), !spectral, "{label}");
             assert_eq!(&f.far_field.label(), label);
         }
         for c in CUTOFFS {

@@ -51,10 +51,13 @@ pub enum ToWorker {
     Snapshot,
     /// Test hook: the next step panics, to show that a panic reaches the page and is survived.
     InjectPanic,
-    /// Time the hydrodynamic stages in this worker (`stokesbed::bench`), `repeats` per size;
+    /// Time the hydrodynamic stages in this worker (`stokesbed::bench`), `repeats` per size, and
+    /// with `large` whole steps of the large beds (`stokesbed::bench::large::page_table`);
     /// answered by `Bench`. The run pauses while it works.
     Bench {
         repeats: u32,
+        #[serde(default)]
+        large: bool,
     },
     /// Time `steps` steps of every studied fidelity setting in this worker (`stokesbed::study::cost`);
     /// answered by `Cost` messages, one per finished setting. The run pauses while it works.

@@ -304,7 +304,7 @@ fn bench_job_answers_with_the_table_and_pauses_the_run() {
     e.send(init());
     e.send(ToWorker::Run);
     assert!(e.running());
-    let out = e.send(ToWorker::Bench { repeats: 1 });
+    let out = e.send(ToWorker::Bench { repeats: 1, large: false });
     assert!(!e.running(), "the run pauses while the worker benchmarks");
     let texts: Vec<&str> = out
         .iter()
@@ -323,7 +323,7 @@ fn bench_job_answers_with_the_table_and_pauses_the_run() {
     assert_eq!(sizes, ["25+5", "50+5", "100+5", "200+5", "400+5"], "{}", texts[0]);
     assert!(lines.last().unwrap().contains("GFLOP/s"));
     // No run is needed to benchmark.
-    let out = Engine::default().send(ToWorker::Bench { repeats: 1 });
+    let out = Engine::default().send(ToWorker::Bench { repeats: 1, large: false });
     assert!(matches!(out.as_slice(), [Outgoing::Message(FromWorker::Bench { .. })]), "{out:?}");
 }
 
@@ -436,4 +436,16 @@ fn frames_report_the_solver_and_its_iterations() {
         }
         other => panic!("{other:?}"),
     }
+}
+
+/// Native only: the large beds take seconds in a debug wasm build.
+#[cfg(not(target_arch = "wasm32"))]
+#[test]
+fn the_bench_box_adds_the_large_beds() {
+    let out = Engine::default().send(ToWorker::Bench { repeats: 1, large: true });
+    let Some(Outgoing::Message(FromWorker::Bench { text })) = out.first() else { panic!("{out:?}") };
+    let large = text.split_once(stokesbed::bench::large::LargeRow::HEADER).map(|(_, rows)| rows).unwrap_or("");
+    let sizes: Vec<&str> = large.lines().filter_map(|l| l.split_whitespace().next()).collect();
+    assert_eq!(sizes.len(), stokesbed::bench::large::PAGE_SIZES.len(), "{text}");
+    assert!(large.lines().skip(1).all(|l| l.contains("iterative") && l.contains("spectral")), "{text}");
 }

@@ -509,7 +509,7 @@ fn y_images_need_cohesion() {
 fn bench_and_cost_run_in_the_worker_and_fill_their_boxes() {
     let mut l = Loop::open("");
     let effects = l.page.update(Event::Bench { repeats: "500".into() });
-    assert!(posts(&effects).contains(&&ToWorker::Bench { repeats: 50 }), "repeats clamped");
+    assert!(posts(&effects).contains(&&ToWorker::Bench { repeats: 50, large: true }), "repeats clamped");
     l.page.update(Event::Worker(FromWorker::Bench { text: "N table".into() }));
     assert_eq!(l.page.bench_text(), "N table");
     l.page.update(Event::MeasureCost);

@@ -13,12 +13,17 @@ pub const MAX_BENCH_REPEATS: u32 = 50;
 /// Most timed steps per setting a page may ask of the cost job.
 pub const MAX_COST_STEPS: u32 = 1000;
 
-/// Runs `stokesbed::bench` (`repeats` per size, clamped to 1..=[`MAX_BENCH_REPEATS`]) and answers
-/// with its table as `stokesbed bench` prints it (`Report::table`), or the core's error.
-pub fn bench(repeats: u32, now: &dyn Fn() -> f64) -> Outgoing {
+/// Runs `stokesbed::bench` (`repeats` per size, clamped to 1..=[`MAX_BENCH_REPEATS`]) and, with
+/// `large`, the large beds' whole steps (`bench::large::page_table`); answers with the tables as
+/// `stokesbed bench` and `stokesbed bench --large` print them, or the core's error.
+pub fn bench(repeats: u32, large: bool, now: &dyn Fn() -> f64) -> Outgoing {
     let repeats = repeats.clamp(1, MAX_BENCH_REPEATS) as usize;
-    Outgoing::Message(match stokesbed::bench::run(repeats, 1, now, &mut |_| {}) {
-        Ok(report) => FromWorker::Bench { text: report.table() },
+    let tables = stokesbed::bench::run(repeats, 1, now, &mut |_| {}).and_then(|report| match large {
+        true => Ok(format!("{}\n{}", report.table(), stokesbed::bench::large::page_table(now)?)),
+        false => Ok(report.table()),
+    });
+    Outgoing::Message(match tables {
+        Ok(text) => FromWorker::Bench { text },
         Err(e) => FromWorker::error(ErrorCode::from(&e), e.to_string()),
     })
 }

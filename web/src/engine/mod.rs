@@ -121,9 +121,9 @@ impl Engine {
         let started = now();
         let steps_before = self.steps();
         match msg {
-            ToWorker::Bench { repeats } => {
+            ToWorker::Bench { repeats, large } => {
                 self.running = false;
-                post(jobs::bench(repeats, now));
+                post(jobs::bench(repeats, large, now));
             }
             ToWorker::Cost { steps } => {
                 self.running = false;

@@ -224,7 +224,7 @@ impl Page {
                 let repeats = repeats.trim().parse::<u32>().unwrap_or(5).clamp(1, 50);
                 self.bench = None;
                 out.push(Effect::ShowBench);
-                out.push(Effect::Post(ToWorker::Bench { repeats }));
+                out.push(Effect::Post(ToWorker::Bench { repeats, large: true }));
             }
             Event::Display(change) => self.on_display(change, &mut out),
             Event::Probe(text) => self.on_probe(&text, &mut out),

@@ -50,6 +50,7 @@ impl Page {
         let far = match p.far_field {
             FarField::Table { spacing } => format!("tabulated far field (spacing {spacing})"),
             FarField::Direct { tolerance } => format!("direct Ewald (tolerance {tolerance:e})"),
+            FarField::Spectral { tolerance } => format!("spectral Ewald (tolerance {tolerance:e})"),
         };
         let solver = match h.solver {
             Some(SolveInfo::Direct) => ", direct solve".to_string(),
