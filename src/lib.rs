@@ -8,6 +8,7 @@ pub mod error;
 pub mod hydro;
 pub mod integrate;
 pub mod neighbors;
+pub mod packing;
 pub mod parameters;
 pub mod scene;
 pub mod simulation;

@@ -13,8 +13,8 @@ pub const LARGE_SIZES: [usize; 5] = [100, 400, 1000, 4000, 10_000];
 pub const PAGE_SIZES: [usize; 2] = [1000, 4000];
 /// Timed steps per size in the page.
 pub const PAGE_STEPS: usize = 3;
-/// The spectral tolerance of the large-bed runs (the wide presets').
-pub const SPECTRAL: FarField = FarField::Spectral { tolerance: 1e-6 };
+/// The spectral far field of the large-bed runs (the wide presets').
+pub const SPECTRAL: FarField = crate::packing::LARGE_BED_FAR_FIELD;
 /// Width over height of the wide cells (the wide bubbling preset's 70 × 100).
 pub const WIDE_ASPECT: f64 = 0.7;
 /// Distributor pitch along x (the thesis's 3.5 radii).

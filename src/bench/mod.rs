@@ -18,8 +18,8 @@ pub const THESIS_CELL: [f64; 3] = [17.5, 2.0, 50.0];
 pub const SIZES: [usize; 5] = [25, 50, 100, 200, 400];
 /// The distributor of the sedimentation preset: 5 fixed spheres at z = 1.
 pub const FIXED: [[f64; 2]; 5] = [[1.75, 1.0], [5.25, 1.0], [8.75, 1.0], [12.25, 1.0], [15.75, 1.0]];
-/// Largest in-plane area fraction N π / (L1 L3) before the cell is made taller (RSA jams at 0.547).
-pub const MAX_AREA_FRACTION: f64 = 0.36;
+/// Largest in-plane area fraction N π / (L1 L3) before the cell is made taller.
+pub use crate::packing::MAX_AREA_FRACTION;
 /// Direct-sum tolerance timed against the table.
 pub const DIRECT_TOLERANCE: f64 = 1e-10;
 

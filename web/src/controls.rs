@@ -110,7 +110,7 @@ pub const SLIDERS: &[Slider] = &[
     s(Control::Fmax, "F_max", parameters::COHESION_F_MAX, Apply::Live),
     s(Control::Fraction, "cohesive fraction", parameters::COHESIVE_FRACTION, Apply::Live),
     s(Control::Dt, "dt", parameters::DT, Apply::Live),
-    travel(s(Control::Count, "spheres", parameters::COUNT, Apply::Restart), [1.0, 1000.0]),
+    travel(s(Control::Count, "spheres", parameters::COUNT, Apply::Restart), [1.0, 2000.0]),
     travel(s(Control::L1, "cell L1", parameters::CELL[0], Apply::Restart), [4.0, 100.0]),
     travel(s(Control::L3, "cell L3", parameters::CELL[2], Apply::Restart), [4.0, 200.0]),
     travel(s(Control::Seed, "seed", parameters::SEED, Apply::Restart), [0.0, 999_999.0]),
@@ -313,12 +313,16 @@ pub fn apply(id: Control, v: f64, scene: &Scene, values: &Values) -> Result<Chan
         }
         Control::Speed => return Ok(Change::Budget(v as u32)),
         Control::Count => {
-            let z_range = match &scene.mobile {
-                Mobile::Random { z_range, .. } => *z_range,
-                Mobile::Positions { .. } => None,
-            };
-            next.mobile = Mobile::Random { count: v as usize, z_range };
-            return restart(next, format!("{v} spheres"));
+            // The core grows the cell to keep the packing below jamming (stokesbed::packing).
+            let next = scene.with_count(v as usize).map_err(|e| e.to_string())?;
+            let mut what = format!("{v} spheres");
+            if next.cell != scene.cell {
+                what += &format!(" (the cell grows to {} × {})", fmt(next.cell[0]), fmt(next.cell[2]));
+            }
+            if next.fidelity.far_field != scene.fidelity.far_field {
+                what += &format!(", {} far field", next.fidelity.far_field.label());
+            }
+            return restart(next, what);
         }
         Control::L1 => {
             let ratio = v / scene.cell[0];

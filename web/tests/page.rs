@@ -77,7 +77,19 @@ fn controls_check_ranges_and_classify_changes() {
     }
     assert!(matches!(controls::apply(Control::Seed, 7.0, &scene, &values).unwrap(), Change::Restart { .. }));
     assert!(matches!(controls::apply(Control::Count, 50.0, &scene, &values).unwrap(), Change::Restart { .. }));
-    assert!(controls::apply(Control::Count, 1000.0, &scene, &values).is_err(), "too dense to place");
+    // Too dense to place in this cell: the cell grows (stokesbed::packing), and past the dense
+    // limit the far field turns spectral.
+    match controls::apply(Control::Count, 1000.0, &scene, &values).unwrap() {
+        Change::Restart { scene: next, what } => {
+            assert!(next.cell[0] > scene.cell[0] && what.contains("the cell grows to"), "{what}");
+        }
+        other => panic!("{other:?}"),
+    }
+    match controls::apply(Control::Count, 5000.0, &scene, &values).unwrap() {
+        Change::Restart { what, .. } => assert!(what.ends_with(", spectral 1e-6 far field"), "{what}"),
+        other => panic!("{other:?}"),
+    }
+    assert!(controls::apply(Control::Count, 20_000.0, &scene, &values).is_err());
     assert!(controls::apply(Control::Speed, 1001.0, &scene, &values).is_err());
     match controls::apply(Control::Fmax, 20.0, &scene, &values).unwrap() {
         Change::Live { key, scene, .. } => assert!(key == "cohesion" && scene.cohesion.is_some()),

@@ -117,7 +117,7 @@ impl Hydro {
 /// M∞ for one solve: the dense matrix or the spectral operator.
 pub(super) enum Mobility<'a> {
     Dense(Vec<f64>),
-    Spectral(SpectralMobility<'a>),
+    Spectral(Box<SpectralMobility<'a>>),
 }
 
 impl Mobility<'_> {
@@ -140,7 +140,7 @@ impl Hydro {
     /// dense matrix.
     pub(super) fn mobility_operator(&self, pos: &[[f64; 2]]) -> Result<Mobility<'_>> {
         match &self.spectral {
-            Some(s) => s.prepare(pos).map(Mobility::Spectral).map_err(|e| Error::invalid("particles", e)),
+            Some(s) => s.prepare(pos).map(|op| Mobility::Spectral(Box::new(op))).map_err(|e| Error::invalid("particles", e)),
             None => self.far_field(pos).map(Mobility::Dense),
         }
     }

@@ -1,0 +1,71 @@
+//! How densely random placement may pack the mobile spheres, and a scene resized to stay below
+//! that when the sphere count grows (the page's count control, the large-bed benchmark).
+use crate::error::{Error, Result};
+use crate::hydro::FarField;
+use crate::parameters as par;
+use crate::scene::{Mobile, Scene};
+
+/// In-plane area fraction N π / (L1 h) of the band h the spheres start in, above which the cell
+/// grows: the presets' 0.36, well below random sequential adsorption's jamming at 0.547.
+pub const MAX_AREA_FRACTION: f64 = 0.36;
+
+/// The far field a bed beyond the dense limit gets (`parameters::MAX_DENSE_SPHERES`).
+pub const LARGE_BED_FAR_FIELD: FarField = FarField::Spectral { tolerance: 1e-6 };
+
+impl Scene {
+    /// This scene with `n` mobile spheres placed at random in its band. Where they would pack
+    /// denser than [`MAX_AREA_FRACTION`], both cell sides and the band grow by the same factor
+    /// (the aspect kept) and a distributor row is re-tiled at its pitch; beyond the dense limit
+    /// the far field becomes [`LARGE_BED_FAR_FIELD`]. Validated.
+    pub fn with_count(&self, n: usize) -> Result<Scene> {
+        par::COUNT.check(n as f64)?;
+        let mut next = self.clone();
+        let [l1, _, l3] = self.cell;
+        let [lo, hi] = match &self.mobile {
+            Mobile::Random { z_range: Some(r), .. } => *r,
+            _ => [0.0, l3],
+        };
+        let fraction = n as f64 * std::f64::consts::PI / (l1 * (hi - lo));
+        let grow = (fraction / MAX_AREA_FRACTION).sqrt().max(1.0);
+        let z_range = match &self.mobile {
+            Mobile::Random { z_range: None, .. } if grow == 1.0 => None,
+            _ => Some([lo, lo + (hi - lo) * grow]),
+        };
+        if grow > 1.0 {
+            next.cell[0] = (l1 * grow).ceil();
+            next.cell[2] = (l3 * grow).ceil();
+            for (side, p) in [0, 2].into_iter().zip([par::CELL[0], par::CELL[2]]) {
+                if next.cell[side] > p.max {
+                    return Err(Error::invalid(
+                        "mobile.random.count",
+                        format!(
+                            "{n} spheres would need a cell side of {:.0} radii (at most {})",
+                            next.cell[side], p.max
+                        ),
+                    ));
+                }
+            }
+            next.fixed = retile(&self.fixed, l1, next.cell[0]);
+        }
+        next.mobile = Mobile::Random { count: n, z_range };
+        if n + next.fixed.len() > par::MAX_DENSE_SPHERES
+            && !matches!(next.fidelity.far_field, FarField::Spectral { .. })
+        {
+            next.fidelity.far_field = LARGE_BED_FAR_FIELD;
+        }
+        next.validate()?;
+        Ok(next)
+    }
+}
+
+/// Fixed spheres for a cell widened from `from` to `to`: a distributor row (every centre at one
+/// height) keeps its pitch across the new width; anything else is stretched along x.
+fn retile(fixed: &[[f64; 2]], from: f64, to: f64) -> Vec<[f64; 2]> {
+    match fixed.first() {
+        Some(first) if fixed.iter().all(|p| p[1] == first[1]) => {
+            let count = ((fixed.len() as f64) * to / from).round().max(1.0);
+            (0..count as usize).map(|i| [(i as f64 + 0.5) * to / count, first[1]]).collect()
+        }
+        _ => fixed.iter().map(|p| [p[0] * to / from, p[1]]).collect(),
+    }
+}
