@@ -161,7 +161,11 @@ enum Command {
         /// With --large: how the bed starts, random (the preset's start) or packed (at contact).
         #[arg(long, default_value = "random")]
         bed: String,
-        /// With --large: far field, as the study labels it ("table 0.25", "direct 1e-8").
+        /// With --large: hydrodynamics tier (full, far-field, free-draining).
+        #[arg(long, default_value = "full")]
+        tier: String,
+        /// With --large: far field, as the study labels it ("table 0.25", "direct 1e-8",
+        /// "spectral 1e-6").
         #[arg(long, default_value = "table 0.25")]
         far_field: String,
         /// With --large: timed steps per size (after one warm-up step).
@@ -289,8 +293,9 @@ fn main() -> ExitCode {
         Command::Map { dir } => cli::map::map(&dir).map(|d| eprintln!("wrote {}", d.join("map.json").display())),
         Command::Classify { dir, windows } => cli::classify::classify(&dir, windows),
         Command::Solve { case, mobility, resistance } => solve(&case, mobility, resistance),
-        Command::Bench { json, large, solver, bed, far_field, steps, .. } if !large.is_empty() => {
-            cli::bench::large(cli::bench::LargeOptions { sizes: large, solvers: solver, bed, far_field, steps, json })
+        Command::Bench { json, large, solver, bed, tier, far_field, steps, .. } if !large.is_empty() => {
+            let options = cli::bench::LargeOptions { sizes: large, solvers: solver, bed, tier, far_field, steps, json };
+            cli::bench::large(options)
         }
         Command::Bench { json, repeats, seed, .. } => bench(json, repeats, seed),
         Command::Study { cost: true, steps, .. } => cli::study::cost(steps),

@@ -3,7 +3,7 @@
 //! and the page's benchmark box. The clock is a callback, as in the stage benchmark.
 use crate::error::{Error, Result};
 use crate::hydro::resistance::SolveInfo;
-use crate::scene::{FarField, Gas, Mobile, Scene, Solver};
+use crate::scene::{FarField, Gas, Hydrodynamics, Mobile, Scene, Solver};
 use crate::Simulation;
 use serde::Serialize;
 
@@ -40,6 +40,7 @@ pub struct LargeRow {
     pub fixed: usize,
     pub cell: [f64; 3],
     pub bed: Bed,
+    pub tier: Hydrodynamics,
     pub solver: Solver,
     pub far_field: String,
     /// Building the simulation (far-field table or sums, placement).
@@ -54,16 +55,17 @@ pub struct LargeRow {
 
 impl LargeRow {
     pub const HEADER: &'static str =
-        "      N+Nf  bed     solver     far field        setup_ms   ms/step  steps/s  iters(mean/max)";
+        "      N+Nf  bed     tier       solver     far field        setup_ms   ms/step  steps/s  iters(mean/max)";
 
     pub fn line(&self) -> String {
         format!(
-            "{:>10} {:<7} {:<10} {:<15} {:>9.0} {:>9.2} {:>8.2}  {:>6.1} / {}",
+            "{:>10} {:<7} {:<10} {:<10} {:<15} {:>9.0} {:>9.2} {:>8.2}  {:>6.1} / {}",
             format!("{}+{}", self.mobile, self.fixed),
             match self.bed {
                 Bed::Random => "random",
                 Bed::Packed => "packed",
             },
+            self.tier.name(),
             self.solver.name(),
             self.far_field,
             self.setup_ms,
@@ -83,9 +85,17 @@ pub fn wide_cell(n: usize) -> [f64; 3] {
     [l1, 2.0, (area / l1).ceil()]
 }
 
-/// The benchmark scene: the bubbling preset (St 10, u* 0.2, full tier) in the wide cell for `n`,
-/// a distributor every [`DISTRIBUTOR_PITCH`] at z = 1, with `solver` and `far_field`.
-pub fn wide_scene(n: usize, bed: Bed, solver: Solver, far_field: FarField) -> Result<Scene> {
+/// What a benchmark row runs: the hydrodynamics tier, the solver and the far field.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Method {
+    pub tier: Hydrodynamics,
+    pub solver: Solver,
+    pub far_field: FarField,
+}
+
+/// The benchmark scene: the bubbling preset (St 10, u* 0.2) in the wide cell for `n`, a
+/// distributor every [`DISTRIBUTOR_PITCH`] at z = 1, with `method`.
+pub fn wide_scene(n: usize, bed: Bed, method: Method) -> Result<Scene> {
     let mut scene = Scene::preset("bubbling")?;
     let mut cell = wide_cell(n);
     if bed == Bed::Packed {
@@ -101,8 +111,9 @@ pub fn wide_scene(n: usize, bed: Bed, solver: Solver, far_field: FarField) -> Re
         Bed::Packed => Mobile::Positions { positions: packed(cell, n)?, velocities: None },
     };
     scene.gas = Gas::Uniform { u: 0.2 };
-    scene.fidelity.solver = solver;
-    scene.fidelity.far_field = far_field;
+    scene.fidelity.hydrodynamics = method.tier;
+    scene.fidelity.solver = method.solver;
+    scene.fidelity.far_field = method.far_field;
     scene.validate()?;
     Ok(scene)
 }
@@ -129,22 +140,16 @@ fn packed(cell: [f64; 3], n: usize) -> Result<Vec<[f64; 2]>> {
 pub fn page_table(now_ms: &dyn Fn() -> f64) -> Result<String> {
     let mut text = format!("{}\n", LargeRow::HEADER);
     for n in PAGE_SIZES {
-        text += &large_row(n, Bed::Random, Solver::Iterative, SPECTRAL, PAGE_STEPS, now_ms)?.line();
+        let method = Method { tier: Hydrodynamics::Full, solver: Solver::Iterative, far_field: SPECTRAL };
+        text += &large_row(n, Bed::Random, method, PAGE_STEPS, now_ms)?.line();
         text.push('\n');
     }
     Ok(text)
 }
 
 /// Times `steps` steps (after one untimed warm-up step) of [`wide_scene`].
-pub fn large_row(
-    n: usize,
-    bed: Bed,
-    solver: Solver,
-    far_field: FarField,
-    steps: usize,
-    now_ms: &dyn Fn() -> f64,
-) -> Result<LargeRow> {
-    let scene = wide_scene(n, bed, solver, far_field)?;
+pub fn large_row(n: usize, bed: Bed, method: Method, steps: usize, now_ms: &dyn Fn() -> f64) -> Result<LargeRow> {
+    let scene = wide_scene(n, bed, method)?;
     let t0 = now_ms();
     let mut sim = Simulation::new(&scene)?;
     let setup_ms = now_ms() - t0;
@@ -164,8 +169,9 @@ pub fn large_row(
         fixed: scene.fixed.len(),
         cell: scene.cell,
         bed,
-        solver,
-        far_field: far_field.label(),
+        tier: method.tier,
+        solver: method.solver,
+        far_field: method.far_field.label(),
         setup_ms,
         steps: times.len(),
         ms_per_step: super::median(times),

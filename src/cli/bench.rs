@@ -1,13 +1,14 @@
 //! `stokesbed bench --large`: whole steps of wide beds by size and solver
 //! (`stokesbed::bench::large`), with the process's peak resident memory after each size.
-use stokesbed::bench::large::{large_row, Bed, LargeRow};
-use stokesbed::scene::{FarField, Solver};
+use stokesbed::bench::large::{large_row, Bed, LargeRow, Method};
+use stokesbed::scene::{FarField, Hydrodynamics, Solver};
 
 /// What `--large` was asked for.
 pub struct LargeOptions {
     pub sizes: Vec<usize>,
     pub solvers: Vec<String>,
     pub bed: String,
+    pub tier: String,
     pub far_field: String,
     pub steps: usize,
     pub json: bool,
@@ -28,6 +29,7 @@ pub fn large(o: LargeOptions) -> Result<(), String> {
         other => return Err(format!("--bed must be random or packed; got {other:?}")),
     };
     let far_field = FarField::parse(&o.far_field).map_err(|e| e.to_string())?;
+    let tier = Hydrodynamics::parse(&o.tier).map_err(|e| e.to_string())?;
     let solvers: Vec<Solver> =
         o.solvers.iter().map(|s| Solver::parse(s)).collect::<Result<_, _>>().map_err(|e| e.to_string())?;
     let t0 = std::time::Instant::now();
@@ -37,8 +39,9 @@ pub fn large(o: LargeOptions) -> Result<(), String> {
     }
     for &n in &o.sizes {
         for &solver in &solvers {
-            let row = large_row(n, bed, solver, far_field, o.steps, &now_ms)
-                .map_err(|e| format!("N = {n}, {}: {e}", solver.name()))?;
+            let method = Method { tier, solver, far_field };
+            let row =
+                large_row(n, bed, method, o.steps, &now_ms).map_err(|e| format!("N = {n}, {}: {e}", solver.name()))?;
             let rss = peak_rss_mb();
             if o.json {
                 let mut v = serde_json::to_value(&row).map_err(|e| e.to_string())?;

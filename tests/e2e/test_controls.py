@@ -122,5 +122,5 @@ def test_bench_in_worker(page):
     # The large beds: whole steps by the iterative solve with the spectral far field.
     beds = [line.split() for line in large.splitlines() if "+" in line]
     assert [b[0].split("+")[0] for b in beds] == ["1000", "4000"], large
-    assert all(b[2] == "iterative" and float(b[6]) > 0 for b in beds), large
-    d.note("large beds (wasm, steps/s): " + ", ".join(f"N = {b[0]}: {b[7]}" for b in beds))
+    assert all(b[3] == "iterative" and float(b[7]) > 0 for b in beds), large
+    d.note("large beds (wasm, steps/s): " + ", ".join(f"N = {b[0]}: {b[8]}" for b in beds))

@@ -140,7 +140,9 @@ impl Hydro {
     /// dense matrix.
     pub(super) fn mobility_operator(&self, pos: &[[f64; 2]]) -> Result<Mobility<'_>> {
         match &self.spectral {
-            Some(s) => s.prepare(pos).map(|op| Mobility::Spectral(Box::new(op))).map_err(|e| Error::invalid("particles", e)),
+            Some(s) => {
+                s.prepare(pos).map(|op| Mobility::Spectral(Box::new(op))).map_err(|e| Error::invalid("particles", e))
+            }
             None => self.far_field(pos).map(Mobility::Dense),
         }
     }
