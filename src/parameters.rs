@@ -305,7 +305,7 @@ mod tests {
     fn one_message_format() {
         assert_eq!(ST.check(1e300).unwrap_err().to_string(), "st: must be between 0.001 and 10000; got 1e300");
         assert_eq!(DT.message(5.0), "must be between 1e-4 and 1 a/u_t; got 5");
-        assert_eq!(COUNT.message(2.5), "must be a whole number between 1 and 2000; got 2.5");
+        assert_eq!(COUNT.message(2.5), "must be a whole number between 1 and 12000; got 2.5");
         assert_eq!(TIME.message(-1.0), "must be at least 0 a/u_t; got -1");
         assert_eq!(GAS_WIDTH.with_max(17.5).message(20.0), "must be between 0 and 17.5 a; got 20");
         assert!(ST.check(f64::NAN).is_err() && ST.check(1e-3).is_ok() && ST.check(1e4).is_ok());

@@ -1,9 +1,10 @@
 //! stokesbed-web: the page (main thread) and the module worker around the core.
 //! Pure Rust (tested natively too): `protocol` (messages), `engine` (the worker's state machine and its
 //! timed jobs), `rate` (steps per second), `regime_map` (shipped maps, the operating point, sweeps' grids, the fluidization curve),
-//! `controls` (slider ranges and what a change does), `fidelity` (measured error and cost of a
+//! `controls` (slider ranges and what a change does), `cell_colours` (the cell view's colours, one fill per colour), `fidelity` (measured error and cost of a
 //! fidelity, automatic choice), `share` (URL-fragment state), `units` (physical units). Page only (wasm32): `dom`, `ui` (control panel DOM), `render` (the cell),
 //! `chart` (plotters), `export` (downloads), `map_view` (the map panel).
+pub mod cell_colours;
 pub mod controls;
 pub mod engine;
 pub mod fidelity;

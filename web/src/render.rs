@@ -4,42 +4,8 @@
 use stokesbed::scene::Gas;
 use web_sys::CanvasRenderingContext2d;
 
-/// Colour-blind-safe role colours (Okabe–Ito).
-pub const MOBILE: &str = "#0072B2";
-pub const COHESIVE: &str = "#D55E00";
-pub const FIXED: &str = "#6b6b6b";
-
-/// What to draw and how.
-pub struct View<'a> {
-    pub cell: [f64; 3],
-    /// x, z of the mobile spheres, then the fixed ones.
-    pub positions: &'a [f32],
-    /// ux, uz of the mobile spheres.
-    pub velocities: &'a [f32],
-    pub n_mobile: usize,
-    /// Per mobile sphere: cohesive or not.
-    pub cohesive: &'a [bool],
-    pub gas: Gas,
-    pub by_speed: bool,
-    pub ghosts: bool,
-    pub arrows: bool,
-    /// Earlier positions of the mobile spheres, oldest first (empty: no trails).
-    pub trails: &'a [Vec<f32>],
-}
-
-/// Viridis-like ramp (perceptually uniform, colour-blind safe), `f` in [0, 1].
-pub fn speed_colour(f: f64) -> String {
-    const STOPS: [[f64; 3]; 5] =
-        [[68.0, 1.0, 84.0], [59.0, 82.0, 139.0], [33.0, 145.0, 140.0], [94.0, 201.0, 98.0], [253.0, 231.0, 37.0]];
-    let x = f.clamp(0.0, 1.0) * 4.0;
-    let i = (x.floor() as usize).min(3);
-    let t = x - i as f64;
-    let c: Vec<u8> = (0..3).map(|k| (STOPS[i][k] + t * (STOPS[i + 1][k] - STOPS[i][k])).round() as u8).collect();
-    format!("#{:02x}{:02x}{:02x}", c[0], c[1], c[2])
-}
-
-/// Speed mapped to the full ramp.
-pub const SPEED_SCALE: f64 = 1.2;
+use crate::cell_colours::colour_batches;
+pub use crate::cell_colours::{speed_colour, View, COHESIVE, FIXED, MOBILE, SPEED_LEVELS, SPEED_SCALE};
 
 /// Room around the cell in canvas pixels: the z ticks on the left, the x ticks below, the gas
 /// caption above.
@@ -61,7 +27,6 @@ pub fn draw_cell(ctx: &CanvasRenderingContext2d, width: f64, height: f64, view: 
     let py = |z: f64| oy + scale * (l3 - z);
     ctx.set_fill_style_str("#ffffff");
     ctx.fill_rect(0.0, 0.0, width, height);
-    let colours: Vec<String> = (0..view.positions.len() / 2).map(|i| colour_of(view, i)).collect();
     let images: &[f64] = &[-1.0, 0.0, 1.0];
     // Every image of sphere i whose disk reaches the region [−m, L + m].
     let copies = |m: f64| {
@@ -83,10 +48,13 @@ pub fn draw_cell(ctx: &CanvasRenderingContext2d, width: f64, height: f64, view: 
         let dash = js_sys::Array::of2(&3.0.into(), &2.0.into());
         let _ = ctx.set_line_dash(&dash);
         ctx.set_line_width(1.2);
-        for (i, cx, cz) in copies(margin) {
-            ctx.set_stroke_style_str(&colours[i]);
+        for (colour, centres) in colour_batches(view, copies(margin)) {
+            ctx.set_stroke_style_str(&colour);
             ctx.begin_path();
-            let _ = ctx.arc(px(cx), py(cz), scale - 0.6, 0.0, std::f64::consts::TAU);
+            for [cx, cz] in centres {
+                ctx.move_to(px(cx) + scale - 0.6, py(cz));
+                let _ = ctx.arc(px(cx), py(cz), scale - 0.6, 0.0, std::f64::consts::TAU);
+            }
             ctx.stroke();
         }
         let _ = ctx.set_line_dash(&js_sys::Array::new());
@@ -102,10 +70,13 @@ pub fn draw_cell(ctx: &CanvasRenderingContext2d, width: f64, height: f64, view: 
     if !view.trails.is_empty() {
         draw_trails(ctx, view, &px, &py);
     }
-    for (i, cx, cz) in copies(0.0) {
-        ctx.set_fill_style_str(&colours[i]);
+    for (colour, centres) in colour_batches(view, copies(0.0)) {
+        ctx.set_fill_style_str(&colour);
         ctx.begin_path();
-        let _ = ctx.arc(px(cx), py(cz), scale, 0.0, std::f64::consts::TAU);
+        for [cx, cz] in centres {
+            ctx.move_to(px(cx) + scale, py(cz));
+            let _ = ctx.arc(px(cx), py(cz), scale, 0.0, std::f64::consts::TAU);
+        }
         ctx.fill();
     }
     if view.arrows {
@@ -116,20 +87,6 @@ pub fn draw_cell(ctx: &CanvasRenderingContext2d, width: f64, height: f64, view: 
     ctx.set_line_width(1.5);
     ctx.stroke_rect(px(0.0), py(l3), scale * l1, scale * l3);
     draw_axes(ctx, view, &px, &py, [width, height]);
-}
-
-/// Sphere i's colour: fixed, by speed, cohesive or mobile.
-fn colour_of(view: &View, i: usize) -> String {
-    if i >= view.n_mobile {
-        FIXED.to_string()
-    } else if view.by_speed {
-        let v = view.velocities.get(2 * i..2 * i + 2).map_or(0.0, |v| (v[0] as f64).hypot(v[1] as f64));
-        speed_colour(v / SPEED_SCALE)
-    } else if view.cohesive.get(i).copied().unwrap_or(false) {
-        COHESIVE.to_string()
-    } else {
-        MOBILE.to_string()
-    }
 }
 
 /// Ticks in radii (z every 10, x at both walls of the cell) and the gas's direction and speed.

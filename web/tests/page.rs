@@ -166,3 +166,38 @@ fn chart_draws_on_a_page_canvas() {
     assert!(ink > 300, "the chart drew almost nothing ({ink} dark pixels)");
     assert!(stokesbed_web::chart::draw_series("no-such-canvas", "h", "h", &points).is_err());
 }
+
+#[test]
+fn the_cell_is_filled_one_path_per_colour_however_many_spheres() {
+    use stokesbed_web::cell_colours::{colour_batches, View, COHESIVE, FIXED, MOBILE, SPEED_LEVELS};
+    let n = 10_000;
+    let positions: Vec<f32> = (0..n + 10).flat_map(|k| [(k % 100) as f32 * 2.1, (k / 100) as f32 * 2.1]).collect();
+    let velocities: Vec<f32> = (0..n).flat_map(|k| [0.0, k as f32 / n as f32 * 2.0]).collect();
+    let cohesive: Vec<bool> = (0..n).map(|k| k % 7 == 0).collect();
+    let mut view = View {
+        cell: [210.0, 2.0, 220.0],
+        positions: &positions,
+        velocities: &velocities,
+        n_mobile: n,
+        cohesive: &cohesive,
+        gas: stokesbed::scene::Gas::None,
+        by_speed: false,
+        ghosts: false,
+        arrows: false,
+        trails: &[],
+    };
+    let disks = || (0..n + 10).map(|i| (i, positions[2 * i] as f64, positions[2 * i + 1] as f64));
+    let roles = colour_batches(&view, disks());
+    let colours: Vec<&str> = roles.iter().map(|(c, _)| c.as_str()).collect();
+    assert_eq!(colours, [FIXED, COHESIVE, MOBILE]);
+    assert_eq!(roles.iter().map(|(_, d)| d.len()).collect::<Vec<_>>(), [10, 1429, 8571]);
+    view.by_speed = true;
+    let speeds = colour_batches(&view, disks());
+    assert!(speeds.len() <= 1 + SPEED_LEVELS, "{} fills", speeds.len());
+    assert_eq!(speeds.iter().map(|(_, d)| d.len()).sum::<usize>(), n + 10, "every disk once");
+    assert_eq!(
+        speeds.last().unwrap().0,
+        stokesbed_web::cell_colours::speed_colour(1.0),
+        "the fastest at the ramp's end"
+    );
+}
