@@ -96,7 +96,8 @@ fn every_parameter_is_a_set_key_checked_by_its_row() {
         }
     }
     assert!(parameter("nope").is_none());
-    assert_eq!(par::COUNT.message(2.5), "must be a whole number between 1 and 2000; got 2.5");
+    let max = stokesbed::parameters::MAX_SPHERES;
+    assert_eq!(par::COUNT.message(2.5), format!("must be a whole number between 1 and {max}; got 2.5"));
 }
 
 #[test]
