@@ -115,7 +115,7 @@ def test_bench_in_worker(page):
     d.click("bench-run")
     d.wait_for(lambda: "total_ms" in d.text("bench-out"), 180, "the benchmark tables")
     stages, large = d.text("bench-out").split("steps/s")
-    rows = [line.split() for line in stages.splitlines()[1:] if "+" in line]
+    rows = [line.split() for line in stages.splitlines()[1:] if "+" in line and line.split()[0][0].isdigit()]
     assert [r[0] for r in rows] == ["25+5", "50+5", "100+5", "200+5", "400+5"], rows
     assert all(float(r[6]) > 0 for r in rows), rows
     d.note(f"N = 100 + 5 total (1 repeat): {rows[2][6]} ms")
