@@ -7,6 +7,9 @@ cd "$(dirname "$0")/.."
 bash scripts/setup.sh || { echo "setup failed"; echo "total: 0 passed, 1 failed"; exit 1; }
 export PATH="$PWD/node_modules/.bin:$HOME/.cargo/bin:$PATH"
 export CHROMEDRIVER=/usr/bin/chromedriver
+# wasm-bindgen-test-runner allows 20 s for a whole test binary by default; the core's suite in one
+# browser worker now takes about that (the iterative and spectral tests, the wide presets).
+export WASM_BINDGEN_TEST_TIMEOUT=${WASM_BINDGEN_TEST_TIMEOUT:-180}
 unset RUSTFLAGS  # it would silently replace .cargo/config.toml's rustflags
 LOGS=target/test-logs
 mkdir -p "$LOGS"
