@@ -15,7 +15,9 @@ const OVER_RELAXATION: f64 = 1.9;
 /// Overlaps below this depth are over-relaxed; the gaps this opens (< 1e-4) are below the
 /// default lubrication clamp ξ_min = 1e-4, so the hydrodynamics does not see them.
 const OVERSHOOT_BELOW: f64 = 1e-4;
-/// Candidate pairs of a sweep: centre distance below contact plus this margin at the sweep's start.
+/// Candidate pairs: centre distance below contact plus this margin when the list was built. The
+/// list serves every sweep until some sphere has moved `MARGIN / 2` since then (no pair outside it
+/// can have come into contact before that), so a sweep costs a pass over the list, not a search.
 const MARGIN: f64 = 0.5;
 /// Overlap tolerated by the final check (round-off of packings built at exact contact).
 const ROUND_OFF: f64 = 1e-12;
@@ -30,6 +32,10 @@ const ROUND_OFF: f64 = 1e-12;
 /// step had none, the spheres in it go back to where they were, at rest (they did not move:
 /// X' = X means U' = 0), and so do any they then overlap, until none does. So no step ends with
 /// an overlap (beyond round-off). Returns the number of collisions.
+///
+/// Candidate mobile–mobile and mobile–fixed pairs come from the cell lists of neighbors.rs and
+/// are kept across sweeps (see `MARGIN`), so all sweeps together cost O(N) searches only when
+/// the spheres move far.
 pub fn resolve(
     cell: &Cell,
     pos: &mut [[f64; 2]],
@@ -38,16 +44,22 @@ pub fn resolve(
     before: &[[f64; 2]],
 ) -> usize {
     let mut collisions = 0;
+    let mut candidates: Option<Candidates> = None;
     for sweep in 0..MAX_SWEEPS {
-        let Some(candidates) = candidate_pairs(cell, pos, CONTACT + MARGIN) else { return collisions };
+        if candidates.as_ref().is_none_or(|c| c.moved_past_margin(cell, pos)) {
+            let Some(fresh) = Candidates::new(cell, pos, fixed, CONTACT + MARGIN) else { return collisions };
+            candidates = Some(fresh);
+        }
+        let Some(c) = &candidates else { return collisions };
         let mut overlaps = 0;
-        let mut next = candidates.iter().peekable();
+        let mut next = c.mobile.iter().peekable();
+        let mut next_fixed = c.fixed.iter().peekable();
         for a in 0..pos.len() {
             while let Some(&(_, b)) = next.next_if(|(i, _)| *i == a) {
                 overlaps += separate_pair(cell, pos, vel, a, b, sweep == 0, &mut collisions);
             }
-            for f in fixed {
-                overlaps += separate_fixed(cell, &mut pos[a], &mut vel[a], *f, sweep == 0, &mut collisions);
+            while let Some(&(_, f)) = next_fixed.next_if(|(i, _)| *i == a) {
+                overlaps += separate_fixed(cell, &mut pos[a], &mut vel[a], fixed[f], sweep == 0, &mut collisions);
             }
         }
         for p in pos.iter_mut() {
@@ -72,15 +84,45 @@ fn relaxed(depth: f64) -> f64 {
     }
 }
 
-/// Distinct pairs (i < j) closer than `range` in the plane (any x/z image; a y-image is never
-/// closer than its in-plane image), sorted; None if a position is not finite (the step's blow-up
-/// check reports that).
-fn candidate_pairs(cell: &Cell, pos: &[[f64; 2]], range: f64) -> Option<Vec<(usize, usize)>> {
-    let mut pairs: Vec<(usize, usize)> =
-        neighbors::pairs_in_plane(cell, pos, range).ok()?.iter().map(|p| (p.i, p.j)).collect();
-    pairs.sort_unstable();
-    pairs.dedup();
-    Some(pairs)
+/// Pairs closer than a range in the plane (any x/z image; a y-image is never closer than its
+/// in-plane image), and the positions they were found at.
+struct Candidates {
+    /// Mobile pairs (i < j), sorted.
+    mobile: Vec<(usize, usize)>,
+    /// Mobile sphere and fixed sphere (index into `fixed`), sorted.
+    fixed: Vec<(usize, usize)>,
+    at: Vec<[f64; 2]>,
+}
+
+impl Candidates {
+    /// One cell-list search over the mobile and fixed spheres together; None if a position is
+    /// not finite (the step's blow-up check reports that).
+    fn new(cell: &Cell, pos: &[[f64; 2]], fixed: &[[f64; 2]], range: f64) -> Option<Candidates> {
+        let n = pos.len();
+        let all: Vec<[f64; 2]> = pos.iter().chain(fixed).copied().collect();
+        let (mut mobile, mut with_fixed) = (Vec::new(), Vec::new());
+        for p in neighbors::pairs_in_plane(cell, &all, range).ok()? {
+            match (p.i < n, p.j < n) {
+                (true, true) => mobile.push((p.i, p.j)),
+                (true, false) => with_fixed.push((p.i, p.j - n)),
+                _ => {}
+            }
+        }
+        for list in [&mut mobile, &mut with_fixed] {
+            list.sort_unstable();
+            list.dedup();
+        }
+        Some(Candidates { mobile, fixed: with_fixed, at: pos.to_vec() })
+    }
+
+    /// Whether some sphere has moved `MARGIN / 2` or more since the list was built.
+    fn moved_past_margin(&self, cell: &Cell, pos: &[[f64; 2]]) -> bool {
+        let limit = 0.25 * MARGIN * MARGIN;
+        pos.iter().zip(&self.at).any(|(p, q)| {
+            let d = cell.separation(*p, *q);
+            !(d[0] * d[0] + d[1] * d[1] < limit)
+        })
+    }
 }
 
 /// Eq 55 for one mobile pair, then the push apart; returns 1 if the pair overlapped.
@@ -156,11 +198,9 @@ pub fn overlaps_any(cell: &Cell, pos: &[[f64; 2]], fixed: &[[f64; 2]]) -> bool {
 
 /// Mobile spheres in an overlap (mobile–mobile or mobile–fixed, beyond round-off).
 fn overlapping(cell: &Cell, pos: &[[f64; 2]], fixed: &[[f64; 2]]) -> Vec<usize> {
-    let limit = CONTACT - ROUND_OFF;
-    let close = |d: [f64; 2]| d[0] * d[0] + d[1] * d[1] < limit * limit;
+    let Some(c) = Candidates::new(cell, pos, fixed, CONTACT - ROUND_OFF) else { return Vec::new() };
     let mut out: Vec<usize> =
-        candidate_pairs(cell, pos, limit).unwrap_or_default().iter().flat_map(|&(i, j)| [i, j]).collect();
-    out.extend((0..pos.len()).filter(|&i| fixed.iter().any(|f| close(cell.separation(pos[i], *f)))));
+        c.mobile.iter().flat_map(|&(i, j)| [i, j]).chain(c.fixed.iter().map(|&(i, _)| i)).collect();
     out.sort_unstable();
     out.dedup();
     out
