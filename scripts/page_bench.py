@@ -2,8 +2,9 @@
 """Runs the page's bench mode (the "Run benchmark" button: stokesbed::bench in the web worker,
 wasm in headless Chromium) on the release page in dist/ and prints the table it writes; with
 --cost, the fidelity panel's "Measure cost here" (stokesbed::study::cost, as `stokesbed study
---cost` natively) instead.
-Usage: python3 scripts/page_bench.py [repeats] | --cost   (build first: trunk build --release)"""
+--cost` natively) instead; with --curves, the box's "cost against N" (stokesbed::bench::large::
+curve_table, the wasm curves of scripts/cost_plot.py: save the output and pass it as --wasm).
+Usage: python3 scripts/page_bench.py [repeats] | --cost | --curves   (build first: trunk build --release)"""
 import os
 import sys
 import time
@@ -14,7 +15,8 @@ import helpers  # noqa: E402  (the end-to-end tests' server, Chromium driver and
 
 def main():
     cost = "--cost" in sys.argv[1:]
-    numbers = [a for a in sys.argv[1:] if a != "--cost"]
+    curves = "--curves" in sys.argv[1:]
+    numbers = [a for a in sys.argv[1:] if not a.startswith("--")]
     repeats = int(numbers[0]) if numbers else 20
     httpd = helpers.serve(helpers.DIST)
     try:
@@ -32,9 +34,12 @@ def main():
                 helpers.wait_for(lambda: "wasm in this browser" in d.text("cost-out"), 900, "the cost table")
                 print(d.text("cost-out"))
                 return 0
+            if curves:
+                d.set_value("bench-scope", "curves")
             d.set_value("bench-repeats", str(repeats))
             d.click("bench-run")
-            helpers.wait_for(lambda: "total_ms" in d.text("bench-out"), 900, "the bench table")
+            done = "steps/s" if curves else "total_ms"
+            helpers.wait_for(lambda: done in d.text("bench-out"), 1800, "the bench table")
             print(d.text("bench-out"))
         finally:
             helpers.quit_chromium(driver)

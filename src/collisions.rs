@@ -120,7 +120,7 @@ impl Candidates {
         let limit = 0.25 * MARGIN * MARGIN;
         pos.iter().zip(&self.at).any(|(p, q)| {
             let d = cell.separation(*p, *q);
-            !(d[0] * d[0] + d[1] * d[1] < limit)
+            d[0] * d[0] + d[1] * d[1] >= limit
         })
     }
 }

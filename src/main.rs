@@ -171,6 +171,10 @@ enum Command {
         /// With --large: timed steps per size (after one warm-up step).
         #[arg(long, default_value_t = 10)]
         steps: usize,
+        /// Print the points of the cost-against-N curves (size, bed, solver, far field; one JSON
+        /// object per line) and exit: scripts/cost_plot.py times each with --large.
+        #[arg(long)]
+        curve_plan: bool,
     },
     /// Measure error against cost for every fidelity knob (docs/ACCURACY.md): DIR/study.md, .json,
     /// .csv and pareto.png.
@@ -293,6 +297,7 @@ fn main() -> ExitCode {
         Command::Map { dir } => cli::map::map(&dir).map(|d| eprintln!("wrote {}", d.join("map.json").display())),
         Command::Classify { dir, windows } => cli::classify::classify(&dir, windows),
         Command::Solve { case, mobility, resistance } => solve(&case, mobility, resistance),
+        Command::Bench { curve_plan: true, .. } => cli::bench::curve_plan(),
         Command::Bench { json, large, solver, bed, tier, far_field, steps, .. } if !large.is_empty() => {
             let options = cli::bench::LargeOptions { sizes: large, solvers: solver, bed, tier, far_field, steps, json };
             cli::bench::large(options)

@@ -13,6 +13,11 @@ pub const LARGE_SIZES: [usize; 5] = [100, 400, 1000, 4000, 10_000];
 pub const PAGE_SIZES: [usize; 2] = [1000, 4000];
 /// Timed steps per size in the page.
 pub const PAGE_STEPS: usize = 3;
+/// Sizes of the cost-against-N curves (docs/cost-vs-n.png: `scripts/cost_plot.py` natively,
+/// the page's benchmark box in wasm).
+pub const CURVE_SIZES: [usize; 4] = [100, 400, 1000, 4000];
+/// Largest N of the curves' methods that hold M∞ as a matrix.
+pub const CURVE_DENSE_MAX: usize = 1000;
 /// The spectral far field of the large-bed runs (the wide presets').
 pub const SPECTRAL: FarField = crate::packing::LARGE_BED_FAR_FIELD;
 /// Width over height of the wide cells (the wide bubbling preset's 70 × 100).
@@ -134,6 +139,53 @@ fn packed(cell: [f64; 3], n: usize) -> Result<Vec<[f64; 2]>> {
         Some(p) if p[1] > cell[2] - 1.0 => Err(Error::invalid("mobile", "the packed bed does not fit the cell")),
         _ => Ok(out),
     }
+}
+
+/// One point of the cost-against-N curves.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct CurvePoint {
+    pub n: usize,
+    pub bed: Bed,
+    pub solver: Solver,
+    /// As the study labels it (`FarField::label`).
+    #[serde(serialize_with = "far_field_label")]
+    pub far_field: FarField,
+}
+
+fn far_field_label<S: serde::Serializer>(f: &FarField, s: S) -> std::result::Result<S::Ok, S::Error> {
+    s.serialize_str(&f.label())
+}
+
+/// The curves: on random and packed beds, the direct and the iterative solve with the pair
+/// table up to [`CURVE_DENSE_MAX`], and the iterative solve with the spectral far field at
+/// every [`CURVE_SIZES`] size; full tier.
+pub fn curve_plan() -> Vec<CurvePoint> {
+    let table = FarField::default();
+    let methods =
+        [(Solver::Direct, table, true), (Solver::Iterative, table, true), (Solver::Iterative, SPECTRAL, false)];
+    let mut plan = Vec::new();
+    for bed in [Bed::Random, Bed::Packed] {
+        for (solver, far_field, dense) in methods {
+            for n in CURVE_SIZES.into_iter().filter(|&n| !dense || n <= CURVE_DENSE_MAX) {
+                plan.push(CurvePoint { n, bed, solver, far_field });
+            }
+        }
+    }
+    plan
+}
+
+/// Every point of [`curve_plan`], [`PAGE_STEPS`] steps each: [`LargeRow::HEADER`] and one line
+/// per point; `progress` sees each line as it completes.
+pub fn curve_table(now_ms: &dyn Fn() -> f64, progress: &mut dyn FnMut(&str)) -> Result<String> {
+    let mut text = format!("{}\n", LargeRow::HEADER);
+    for p in curve_plan() {
+        let method = Method { tier: Hydrodynamics::Full, solver: p.solver, far_field: p.far_field };
+        let line = large_row(p.n, p.bed, method, PAGE_STEPS, now_ms)?.line();
+        progress(&line);
+        text += &line;
+        text.push('\n');
+    }
+    Ok(text)
 }
 
 /// The page's large-bed table: [`LargeRow::HEADER`] and one line per [`PAGE_SIZES`] size.

@@ -54,3 +54,11 @@ pub fn large(o: LargeOptions) -> Result<(), String> {
     }
     Ok(())
 }
+
+/// `--curve-plan`: the curves' points, one JSON object per line.
+pub fn curve_plan() -> Result<(), String> {
+    for p in stokesbed::bench::large::curve_plan() {
+        println!("{}", serde_json::to_string(&p).map_err(|e| e.to_string())?);
+    }
+    Ok(())
+}

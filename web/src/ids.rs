@@ -46,6 +46,7 @@ pub const SHARE_URL: &str = "share-url";
 pub const IMPORT: &str = "import";
 pub const BENCH_RUN: &str = "bench-run";
 pub const BENCH_REPEATS: &str = "bench-repeats";
+pub const BENCH_SCOPE: &str = "bench-scope";
 pub const BENCH_OUT: &str = "bench-out";
 pub const LARGE: &str = "large";
 pub const COLOUR: &str = "colour";

@@ -51,13 +51,12 @@ pub enum ToWorker {
     Snapshot,
     /// Test hook: the next step panics, to show that a panic reaches the page and is survived.
     InjectPanic,
-    /// Time the hydrodynamic stages in this worker (`stokesbed::bench`), `repeats` per size, and
-    /// with `large` whole steps of the large beds (`stokesbed::bench::large::page_table`);
+    /// Time in this worker what `scope` names, `repeats` evaluations per size for the stages;
     /// answered by `Bench`. The run pauses while it works.
     Bench {
         repeats: u32,
         #[serde(default)]
-        large: bool,
+        scope: BenchScope,
     },
     /// Time `steps` steps of every studied fidelity setting in this worker (`stokesbed::study::cost`);
     /// answered by `Cost` messages, one per finished setting. The run pauses while it works.
@@ -72,6 +71,27 @@ pub enum ToWorker {
         scene: Box<Scene>,
         until: f64,
     },
+}
+
+/// What the benchmark box times.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BenchScope {
+    /// The hydrodynamic stages of one evaluation, N = 25 … 400 (`stokesbed::bench`).
+    Stages,
+    /// The stages, then whole steps of the large beds (`stokesbed::bench::large::page_table`).
+    #[default]
+    Large,
+    /// Only the cost-against-N curves (`stokesbed::bench::large::curve_table`): about a minute.
+    Curves,
+}
+
+impl BenchScope {
+    /// From the benchmark box's select (its option values are the serde names); the default
+    /// for anything else.
+    pub fn parse(value: &str) -> BenchScope {
+        serde_json::from_value(serde_json::Value::String(value.to_string())).unwrap_or_default()
+    }
 }
 
 /// Worker → page.

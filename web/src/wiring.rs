@@ -51,7 +51,9 @@ pub fn wire(dispatch: fn(Event)) {
     });
     listen_id(ids::Y_IMAGES, "change", move |_| dispatch(Event::YImages(dom::checked(ids::Y_IMAGES))));
     listen_id(ids::COST_RUN, "click", move |_| dispatch(Event::MeasureCost));
-    listen_id(ids::BENCH_RUN, "click", move |_| dispatch(Event::Bench { repeats: value(ids::BENCH_REPEATS) }));
+    listen_id(ids::BENCH_RUN, "click", move |_| {
+        dispatch(Event::Bench { repeats: value(ids::BENCH_REPEATS), scope: value(ids::BENCH_SCOPE) })
+    });
     wire_display(dispatch);
     listen_id(ids::PROBE, "change", move |_| dispatch(Event::Probe(value(ids::PROBE))));
     for kind in Export::ALL {

@@ -11,7 +11,7 @@ use stokesbed::hydro::resistance::SolveInfo;
 use stokesbed::scene::Solver;
 use stokesbed::Scene;
 use stokesbed_web::engine::{Engine, Outgoing};
-use stokesbed_web::protocol::{ErrorCode, FromWorker, ToWorker, PROTOCOL_VERSION};
+use stokesbed_web::protocol::{BenchScope, ErrorCode, FromWorker, ToWorker, PROTOCOL_VERSION};
 use stokesbed_web::rate::RateMeter;
 
 thread_local! {
@@ -304,7 +304,7 @@ fn bench_job_answers_with_the_table_and_pauses_the_run() {
     e.send(init());
     e.send(ToWorker::Run);
     assert!(e.running());
-    let out = e.send(ToWorker::Bench { repeats: 1, large: false });
+    let out = e.send(ToWorker::Bench { repeats: 1, scope: BenchScope::Stages });
     assert!(!e.running(), "the run pauses while the worker benchmarks");
     let texts: Vec<&str> = out
         .iter()
@@ -323,7 +323,7 @@ fn bench_job_answers_with_the_table_and_pauses_the_run() {
     assert_eq!(sizes, ["25+5", "50+5", "100+5", "200+5", "400+5"], "{}", texts[0]);
     assert!(lines.last().unwrap().contains("GFLOP/s"));
     // No run is needed to benchmark.
-    let out = Engine::default().send(ToWorker::Bench { repeats: 1, large: false });
+    let out = Engine::default().send(ToWorker::Bench { repeats: 1, scope: BenchScope::Stages });
     assert!(matches!(out.as_slice(), [Outgoing::Message(FromWorker::Bench { .. })]), "{out:?}");
 }
 
@@ -442,7 +442,7 @@ fn frames_report_the_solver_and_its_iterations() {
 #[cfg(not(target_arch = "wasm32"))]
 #[test]
 fn the_bench_box_adds_the_large_beds() {
-    let out = Engine::default().send(ToWorker::Bench { repeats: 1, large: true });
+    let out = Engine::default().send(ToWorker::Bench { repeats: 1, scope: BenchScope::Large });
     let Some(Outgoing::Message(FromWorker::Bench { text })) = out.first() else { panic!("{out:?}") };
     let large = text.split_once(stokesbed::bench::large::LargeRow::HEADER).map(|(_, rows)| rows).unwrap_or("");
     let sizes: Vec<&str> = large.lines().filter_map(|l| l.split_whitespace().next()).collect();

@@ -15,7 +15,7 @@ use stokesbed_web::ids::{Chart, Choice, Export};
 use stokesbed_web::mailbox::{Mailbox, Outbox};
 use stokesbed_web::page::history::{Ring, TRAIL_FRAMES};
 use stokesbed_web::page::{key_event, DisplayChange, Download, Effect, Event, Frame, Page};
-use stokesbed_web::protocol::{ErrorCode, FromWorker, ToWorker, PROTOCOL_VERSION};
+use stokesbed_web::protocol::{BenchScope, ErrorCode, FromWorker, ToWorker, PROTOCOL_VERSION};
 use stokesbed_web::share::ShareState;
 
 thread_local! {
@@ -508,8 +508,12 @@ fn y_images_need_cohesion() {
 #[test]
 fn bench_and_cost_run_in_the_worker_and_fill_their_boxes() {
     let mut l = Loop::open("");
-    let effects = l.page.update(Event::Bench { repeats: "500".into() });
-    assert!(posts(&effects).contains(&&ToWorker::Bench { repeats: 50, large: true }), "repeats clamped");
+    let effects = l.page.update(Event::Bench { repeats: "500".into(), scope: "large".into() });
+    assert!(posts(&effects).contains(&&ToWorker::Bench { repeats: 50, scope: BenchScope::Large }), "repeats clamped");
+    for (value, scope) in [("stages", BenchScope::Stages), ("curves", BenchScope::Curves), ("<b>", BenchScope::Large)] {
+        let effects = l.page.update(Event::Bench { repeats: "5".into(), scope: value.into() });
+        assert!(posts(&effects).contains(&&ToWorker::Bench { repeats: 5, scope }), "{value}");
+    }
     l.page.update(Event::Worker(FromWorker::Bench { text: "N table".into() }));
     assert_eq!(l.page.bench_text(), "N table");
     l.page.update(Event::MeasureCost);

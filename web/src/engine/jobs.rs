@@ -1,7 +1,7 @@
 //! The worker's jobs that run to the end inside one message: `stokesbed::bench` and
 //! `stokesbed::study::cost` timed with the engine's clock, and a sweep point.
 use super::Outgoing;
-use crate::protocol::{ErrorCode, FromWorker};
+use crate::protocol::{BenchScope, ErrorCode, FromWorker};
 use stokesbed::study;
 use stokesbed::sweep::point::PointRun;
 
@@ -13,15 +13,20 @@ pub const MAX_BENCH_REPEATS: u32 = 50;
 /// Most timed steps per setting a page may ask of the cost job.
 pub const MAX_COST_STEPS: u32 = 1000;
 
-/// Runs `stokesbed::bench` (`repeats` per size, clamped to 1..=[`MAX_BENCH_REPEATS`]) and, with
-/// `large`, the large beds' whole steps (`bench::large::page_table`); answers with the tables as
-/// `stokesbed bench` and `stokesbed bench --large` print them, or the core's error.
-pub fn bench(repeats: u32, large: bool, now: &dyn Fn() -> f64) -> Outgoing {
+/// Runs what `scope` names: `stokesbed::bench` (`repeats` per size, clamped to
+/// 1..=[`MAX_BENCH_REPEATS`]), then for `Large` the large beds' whole steps
+/// (`bench::large::page_table`), or for `Curves` only the cost-against-N curves
+/// (`bench::large::curve_table`). Answers with the tables as `stokesbed bench` and
+/// `stokesbed bench --large` print them, or the core's error.
+pub fn bench(repeats: u32, scope: BenchScope, now: &dyn Fn() -> f64) -> Outgoing {
+    use stokesbed::bench::large;
     let repeats = repeats.clamp(1, MAX_BENCH_REPEATS) as usize;
-    let tables = stokesbed::bench::run(repeats, 1, now, &mut |_| {}).and_then(|report| match large {
-        true => Ok(format!("{}\n{}", report.table(), stokesbed::bench::large::page_table(now)?)),
-        false => Ok(report.table()),
-    });
+    let stages = || stokesbed::bench::run(repeats, 1, now, &mut |_| {}).map(|report| report.table());
+    let tables = match scope {
+        BenchScope::Stages => stages(),
+        BenchScope::Large => stages().and_then(|t| Ok(format!("{t}\n{}", large::page_table(now)?))),
+        BenchScope::Curves => large::curve_table(now, &mut |_| {}),
+    };
     Outgoing::Message(match tables {
         Ok(text) => FromWorker::Bench { text },
         Err(e) => FromWorker::error(ErrorCode::from(&e), e.to_string()),

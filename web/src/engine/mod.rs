@@ -121,9 +121,9 @@ impl Engine {
         let started = now();
         let steps_before = self.steps();
         match msg {
-            ToWorker::Bench { repeats, large } => {
+            ToWorker::Bench { repeats, scope } => {
                 self.running = false;
-                post(jobs::bench(repeats, large, now));
+                post(jobs::bench(repeats, scope, now));
             }
             ToWorker::Cost { steps } => {
                 self.running = false;

@@ -61,8 +61,10 @@ pub enum Event {
         target: String,
     },
     MeasureCost,
+    /// The benchmark box's button: its repeats box and scope select, as typed.
     Bench {
         repeats: String,
+        scope: String,
     },
     Display(DisplayChange),
     /// A new probe height, as typed.

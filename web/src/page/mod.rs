@@ -12,8 +12,9 @@ mod share;
 mod text;
 
 use crate::controls::{Control, Values};
+use crate::engine::jobs::MAX_BENCH_REPEATS;
 use crate::ids::Chart;
-use crate::protocol::{ErrorCode, FrameHeader, FromWorker, ToWorker, PROTOCOL_VERSION};
+use crate::protocol::{BenchScope, ErrorCode, FrameHeader, FromWorker, ToWorker, PROTOCOL_VERSION};
 use crate::share::ShareState;
 pub use events::{key_event, DisplayChange, Download, Effect, Event};
 use explore::MapPanel;
@@ -100,6 +101,8 @@ pub struct Page {
     pub costs: Vec<Cost>,
     pub costs_done: Option<bool>,
     pub bench: Option<String>,
+    /// What the benchmark box last asked the worker to time.
+    pub bench_scope: BenchScope,
     /// Mean time the page spends on its statistics per frame (ms).
     pub observe_ms: f64,
     /// The exact state (mobile spheres and time) of the last snapshot of this run, for links.
@@ -152,6 +155,7 @@ impl Page {
             costs: Vec::new(),
             costs_done: None,
             bench: None,
+            bench_scope: BenchScope::default(),
             observe_ms: 0.0,
             snapshots: VecDeque::new(),
             generation: 0,
@@ -220,11 +224,12 @@ impl Page {
                 out.push(Effect::ShowCosts);
                 out.push(Effect::Post(ToWorker::Cost { steps: stokesbed::study::COST_STEPS as u32 }));
             }
-            Event::Bench { repeats } => {
-                let repeats = repeats.trim().parse::<u32>().unwrap_or(5).clamp(1, 50);
+            Event::Bench { repeats, scope } => {
+                let repeats = repeats.trim().parse::<u32>().unwrap_or(5).clamp(1, MAX_BENCH_REPEATS);
                 self.bench = None;
+                self.bench_scope = BenchScope::parse(&scope);
                 out.push(Effect::ShowBench);
-                out.push(Effect::Post(ToWorker::Bench { repeats, large: true }));
+                out.push(Effect::Post(ToWorker::Bench { repeats, scope: self.bench_scope }));
             }
             Event::Display(change) => self.on_display(change, &mut out),
             Event::Probe(text) => self.on_probe(&text, &mut out),

@@ -3,7 +3,7 @@
 use super::Page;
 use crate::controls::fmt;
 use crate::fidelity;
-use crate::protocol::Params;
+use crate::protocol::{BenchScope, Params};
 use stokesbed::hydro::resistance::SolveInfo;
 use stokesbed::scene::{FarField, Gas};
 use stokesbed::study::{Cost, COST_SCENE, COST_STEPS, COST_WARMUP};
@@ -101,7 +101,16 @@ impl Page {
     pub fn bench_text(&self) -> String {
         match &self.bench {
             Some(t) => t.clone(),
-            None => "running the benchmark in the worker (N = 25 … 400 + 5)…".to_string(),
+            None => match self.bench_scope {
+                BenchScope::Stages => "running the benchmark in the worker (N = 25 … 400 + 5)…".to_string(),
+                BenchScope::Large => {
+                    "running the benchmark in the worker (N = 25 … 400 + 5, then 1000 and 4000)…".to_string()
+                }
+                BenchScope::Curves => format!(
+                    "timing the cost-against-N curves in the worker ({} points, about a minute)…",
+                    stokesbed::bench::large::curve_plan().len()
+                ),
+            },
         }
     }
 }
