@@ -449,3 +449,24 @@ fn the_bench_box_adds_the_large_beds() {
     assert_eq!(sizes.len(), stokesbed::bench::large::PAGE_SIZES.len(), "{text}");
     assert!(large.lines().skip(1).all(|l| l.contains("iterative") && l.contains("spectral")), "{text}");
 }
+
+/// The box's cost-against-N curves (the plot's wasm points): every size by the matrix-free
+/// method, the methods holding M∞ as a matrix only within the dense limit, on both beds.
+#[test]
+fn the_curve_plan_keeps_the_dense_methods_within_their_limit() {
+    use stokesbed::bench::large::{curve_plan, Bed, CURVE_DENSE_MAX, CURVE_SIZES};
+    use stokesbed::scene::FarField;
+    let plan = curve_plan();
+    assert!(CURVE_DENSE_MAX <= stokesbed::parameters::MAX_DENSE_SPHERES);
+    for bed in [Bed::Random, Bed::Packed] {
+        let spectral: Vec<usize> = plan
+            .iter()
+            .filter(|p| p.bed == bed && matches!(p.far_field, FarField::Spectral { .. }))
+            .map(|p| p.n)
+            .collect();
+        assert_eq!(spectral, CURVE_SIZES, "{bed:?}");
+        let dense = plan.iter().filter(|p| p.bed == bed && !matches!(p.far_field, FarField::Spectral { .. }));
+        assert!(dense.clone().all(|p| p.n <= CURVE_DENSE_MAX), "{plan:?}");
+        assert_eq!(dense.count(), 2 * CURVE_SIZES.iter().filter(|&&n| n <= CURVE_DENSE_MAX).count());
+    }
+}
