@@ -457,7 +457,7 @@ fn the_curve_plan_keeps_the_dense_methods_within_their_limit() {
     use stokesbed::bench::large::{curve_plan, Bed, CURVE_DENSE_MAX, CURVE_SIZES};
     use stokesbed::scene::FarField;
     let plan = curve_plan();
-    assert!(CURVE_DENSE_MAX <= stokesbed::parameters::MAX_DENSE_SPHERES);
+    const { assert!(CURVE_DENSE_MAX <= stokesbed::parameters::MAX_DENSE_SPHERES) };
     for bed in [Bed::Random, Bed::Packed] {
         let spectral: Vec<usize> = plan
             .iter()
