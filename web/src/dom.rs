@@ -39,6 +39,12 @@ pub fn set_hidden(id: &str, hidden: bool) {
     }
 }
 
+pub fn set_disabled(id: &str, disabled: bool) {
+    if let Some(el) = by_id(id) {
+        let _ = if disabled { el.set_attribute("disabled", "") } else { el.remove_attribute("disabled") };
+    }
+}
+
 /// Calls `f` on every `event` of `target`, for the page's lifetime.
 pub fn listen(target: &EventTarget, event: &str, f: impl FnMut(Event) + 'static) {
     let cb = Closure::<dyn FnMut(Event)>::new(f);

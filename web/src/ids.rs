@@ -61,6 +61,33 @@ pub const UNIT_INPUTS: [&str; 6] = ["unit-a", "unit-rhop", "unit-rhof", "unit-mu
 /// Outputs of the units panel: u_t, Re_p, St, Pe, t_p.
 pub const UNIT_OUTPUTS: [&str; 5] = ["unit-ut", "unit-rep", "unit-st", "unit-pe", "unit-tp"];
 
+pub const VIEW_MODE: &str = "view-mode";
+pub const LESSON_MENU: &str = "lesson-menu";
+pub const LESSON_PANEL: &str = "lesson-panel";
+pub const LESSON_TITLE: &str = "lesson-title";
+pub const LESSON_INTRO: &str = "lesson-intro";
+pub const LESSON_STEP: &str = "lesson-step";
+/// The step's text: what to look for.
+pub const LESSON: &str = "lesson";
+pub const LESSON_QUESTION: &str = "lesson-question";
+pub const LESSON_SHOW_ANSWER: &str = "lesson-show-answer";
+pub const LESSON_ANSWER: &str = "lesson-answer";
+pub const LESSON_BACK: &str = "lesson-back";
+pub const LESSON_NEXT: &str = "lesson-next";
+pub const LESSON_EXIT: &str = "lesson-exit";
+/// The panels the Basics view hides.
+pub const FULL_ONLY: [&str; 9] = [
+    "cell-options",
+    "plots-pick",
+    "params",
+    "perf",
+    "map-panel",
+    "fidelity",
+    "share-panel",
+    "bench-panel",
+    "units-panel",
+];
+
 /// The message slot beside a control or a panel.
 pub fn message(slot: &str) -> String {
     format!("msg-{slot}")
@@ -68,6 +95,10 @@ pub fn message(slot: &str) -> String {
 /// A slider's range input.
 pub fn range(control: &str) -> String {
     format!("range-{control}")
+}
+/// A slider's row: label, range, number entry and message.
+pub fn row(control: &str) -> String {
+    format!("ctl-{control}")
 }
 /// A slider's typed number entry.
 pub fn number(control: &str) -> String {

@@ -9,6 +9,7 @@ pub mod controls;
 pub mod engine;
 pub mod fidelity;
 pub mod ids;
+pub mod lesson;
 pub mod mailbox;
 pub mod page;
 pub mod protocol;

@@ -3,11 +3,12 @@
 //! `#z=…`. A link taken from a running page also holds the mobile spheres' positions and
 //! velocities and the clock (`Mobile::Positions`, `Scene::time`), so opening it resumes the run
 //! where it was shared. Links of format 2 (`#s=…`, plain JSON) still open.
+use crate::lesson::ViewMode;
 use serde::{Deserialize, Serialize};
 use stokesbed::Scene;
 
 /// Bumped whenever a share link changes shape (the scene JSON inside it, or these fields).
-pub const SHARE_VERSION: u32 = 3;
+pub const SHARE_VERSION: u32 = 4;
 /// The oldest format that still opens (2: the same fields, not compressed).
 pub const OLDEST_SHARE_VERSION: u32 = 2;
 /// The longest fragment read (characters) and the most its JSON may inflate to (bytes): a link
@@ -23,6 +24,9 @@ pub struct ShareState {
     pub scene: Scene,
     pub paused: bool,
     pub steps_per_frame: u32,
+    /// Basics or Full (format 4; older links open in Full).
+    #[serde(default)]
+    pub view: ViewMode,
 }
 
 /// Deflate level of links: 6 of 10 gives nearly all of level 9's size at half its time, which
@@ -33,7 +37,7 @@ const PLAIN_PREFIX: &str = "#s=";
 
 impl ShareState {
     pub fn new(scene: Scene, paused: bool, steps_per_frame: u32) -> ShareState {
-        ShareState { version: SHARE_VERSION, scene, paused, steps_per_frame }
+        ShareState { version: SHARE_VERSION, scene, paused, steps_per_frame, view: ViewMode::Full }
     }
 
     /// The URL fragment, including the leading `#`.

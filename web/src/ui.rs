@@ -4,8 +4,16 @@ use crate::controls::{self, Control, Slider, Values, SLIDERS};
 use crate::dom::{append, by_id, element, input, select};
 use crate::ids::{self, Choice};
 
-/// Fills `#sliders` and the selects; safe to call once at start.
-pub fn build(presets: &[&str]) {
+/// Fills `#sliders`, the selects and the lesson menu (value: the lesson's name); safe to call
+/// once at start.
+pub fn build(presets: &[&str], lessons: &[(&str, &str)]) {
+    if let Some(menu) = by_id(ids::LESSON_MENU) {
+        for (name, title) in lessons {
+            if let Some(opt) = element("option", &[("value", name)], Some(title)) {
+                append(&menu, &opt);
+            }
+        }
+    }
     if let Some(parent) = by_id(ids::SLIDERS) {
         for s in SLIDERS {
             if let Some(row) = slider_row(s) {
@@ -29,8 +37,8 @@ fn fill_select(id: &str, options: &[&str]) {
 }
 
 fn slider_row(s: &Slider) -> Option<web_sys::Element> {
-    let row = element("div", &[("class", "ctl")], None)?;
     let name = s.id.name();
+    let row = element("div", &[("class", "ctl"), ("id", &ids::row(name))], None)?;
     let (rid, nid, mid) = (ids::range(name), ids::number(name), ids::message(name));
     let label = element("label", &[("for", &nid), ("title", s.parameter.help)], Some(s.label))?;
     let scale = if s.parameter.log { " (log)" } else { "" };

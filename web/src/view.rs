@@ -37,6 +37,8 @@ pub fn show(page: &Page, effect: &Effect) {
         Effect::ShowFidelity => show_fidelity(page),
         Effect::ShowCosts => set_text(ids::COST_OUT, &page.costs_text()),
         Effect::ShowBench => set_text(ids::BENCH_OUT, &page.bench_text()),
+        Effect::ShowLesson => show_lesson(page),
+        Effect::ShowLayout => show_layout(page),
         Effect::ShowChart(chart, shown) => dom::set_hidden(&chart.figure(), !shown),
         Effect::ResizeCharts(large) => resize_charts(*large),
         Effect::ShowShareLink(fragment) => {
@@ -56,6 +58,41 @@ pub fn show(page: &Page, effect: &Effect) {
         | Effect::StopSweepWorkers
         | Effect::PostSweep { .. }
         | Effect::Download(_) => {}
+    }
+}
+
+/// The lesson panel, hidden without a lesson; the menu follows.
+fn show_lesson(page: &Page) {
+    let text = page.lesson_text();
+    dom::set_hidden(ids::LESSON_PANEL, text.is_none());
+    ui::set_select(ids::LESSON_MENU, page.lesson.as_ref().map_or("", |l| l.lesson.name.as_str()));
+    let Some(t) = text else { return };
+    set_text(ids::LESSON_TITLE, &t.title);
+    set_text(ids::LESSON_INTRO, &t.intro);
+    dom::set_hidden(ids::LESSON_INTRO, t.intro.is_empty());
+    set_text(ids::LESSON_STEP, &t.position);
+    set_text(ids::LESSON, &t.text);
+    set_text(ids::LESSON_QUESTION, t.question.as_deref().unwrap_or(""));
+    dom::set_hidden(ids::LESSON_QUESTION, t.question.is_none());
+    dom::set_hidden(ids::LESSON_SHOW_ANSWER, t.question.is_none() || t.answer.is_some());
+    set_text(ids::LESSON_ANSWER, t.answer.as_deref().unwrap_or(""));
+    dom::set_hidden(ids::LESSON_ANSWER, t.answer.is_none());
+    dom::set_disabled(ids::LESSON_BACK, t.first);
+    dom::set_disabled(ids::LESSON_NEXT, t.last);
+}
+
+/// Shows and hides the sliders and the Full-only panels (`Page::layout`).
+fn show_layout(page: &Page) {
+    let layout = page.layout();
+    for (control, shown) in layout.sliders {
+        dom::set_hidden(&ids::row(control.name()), !shown);
+    }
+    for (id, shown) in layout.panels {
+        dom::set_hidden(id, !shown);
+    }
+    ui::set_select(ids::VIEW_MODE, if page.mode == crate::lesson::ViewMode::Basics { "basics" } else { "full" });
+    if let Some(body) = dom::document().and_then(|d| d.body()) {
+        let _ = body.class_list().toggle_with_force("basics", page.mode == crate::lesson::ViewMode::Basics);
     }
 }
 

@@ -5,7 +5,7 @@ use crate::dom::{self, input, listen, listen_id};
 use crate::export;
 use crate::ids::{self, Chart, Choice, Export};
 use crate::page::explore::{SweepKind, SweepRequest, MAX_WORKERS};
-use crate::page::{key_event, DisplayChange, Event};
+use crate::page::{key_event, DisplayChange, Event, LessonEvent};
 use crate::view;
 use stokesbed::sweep::point::{GRID_SIZE, RUN_LENGTH};
 use wasm_bindgen::prelude::*;
@@ -43,6 +43,16 @@ pub fn wire(dispatch: fn(Event)) {
         listen_id(&number, "change", move |_| dispatch(Event::Typed { control, text: value(&n) }));
     }
     listen_id(ids::PRESET, "change", move |_| dispatch(Event::Preset(value(ids::PRESET))));
+    listen_id(ids::VIEW_MODE, "change", move |_| dispatch(Event::Mode(value(ids::VIEW_MODE))));
+    listen_id(ids::LESSON_MENU, "change", move |_| dispatch(Event::Lesson(LessonEvent::Open(value(ids::LESSON_MENU)))));
+    for (id, event) in [
+        (ids::LESSON_NEXT, LessonEvent::Next),
+        (ids::LESSON_BACK, LessonEvent::Back),
+        (ids::LESSON_SHOW_ANSWER, LessonEvent::ShowAnswer),
+        (ids::LESSON_EXIT, LessonEvent::Exit),
+    ] {
+        listen_id(id, "click", move |_| dispatch(Event::Lesson(event.clone())));
+    }
     for choice in Choice::ALL {
         listen_id(choice.id(), "change", move |_| dispatch(Event::Choose { choice, value: value(choice.id()) }));
     }

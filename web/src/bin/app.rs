@@ -136,7 +136,12 @@ mod imp {
             web_sys::console::error_1(&text.clone().into());
             set_text(ids::STATUS, &text);
         }));
-        ui::build(&PRESETS.iter().map(|(n, _)| *n).collect::<Vec<_>>());
+        let lessons = stokesbed_web::lesson::Lesson::all().unwrap_or_else(|e| {
+            web_sys::console::error_1(&e.clone().into());
+            Vec::new()
+        });
+        let menu: Vec<(&str, &str)> = lessons.iter().map(|l| (l.name.as_str(), l.title.as_str())).collect();
+        ui::build(&PRESETS.iter().map(|(n, _)| *n).collect::<Vec<_>>(), &menu);
         let hash = web_sys::window().and_then(|w| w.location().hash().ok()).unwrap_or_default();
         let (page, effects) = Page::open(&hash, now).map_err(|e| {
             set_text(ids::STATUS, &format!("cannot open the default scene: {e}"));

@@ -43,7 +43,7 @@ impl Page {
                 out.push(Effect::Post(ToWorker::Set { key, value }));
                 self.error = None;
                 self.notice = None;
-                out.push(Effect::SetUrl(self.fragment()));
+                out.push(Effect::SetUrl(self.address()));
                 out.push(Effect::ShowFidelity);
                 out.push(Effect::ShowMap);
             }
@@ -51,7 +51,7 @@ impl Page {
                 self.steps_per_frame = n;
                 self.values.insert(Control::Speed, n as f64);
                 out.push(Effect::Post(ToWorker::SetBudget { steps_per_frame: n }));
-                out.push(Effect::SetUrl(self.fragment()));
+                out.push(Effect::SetUrl(self.address()));
             }
             Change::Restart { scene, what } => {
                 out.push(Effect::AskRestart(format!("Changing {what} needs a new configuration. Restart the run?")));
@@ -140,7 +140,7 @@ impl Page {
                 self.values = controls::values_of(&self.scene, &self.values, self.steps_per_frame);
                 out.push(Effect::ShowScene);
                 out.push(Effect::Message { slot: "auto", text: String::new() });
-                out.push(Effect::SetUrl(self.fragment()));
+                out.push(Effect::SetUrl(self.address()));
                 self.notify(why, out);
             }
             Err(e) => {

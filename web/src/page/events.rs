@@ -1,6 +1,7 @@
 //! What reaches the page model and what it asks for: [`Event`]s from the worker and the user,
 //! [`Effect`]s for the view and the shell to carry out.
 use super::explore::SweepRequest;
+use super::lesson::LessonEvent;
 use super::Frame;
 use crate::controls::Control;
 use crate::ids::{Chart, Choice, Export};
@@ -105,6 +106,9 @@ pub enum Event {
     },
     /// An effect could not be carried out (a download, say): why.
     EffectFailed(String),
+    Lesson(LessonEvent),
+    /// The view select: "basics" or "full".
+    Mode(String),
 }
 
 /// The event of a key pressed on the page (space plays or pauses, `s` steps, `r` resets); none
@@ -188,6 +192,10 @@ pub enum Effect {
     ShowFidelity,
     ShowCosts,
     ShowBench,
+    /// The lesson panel from `Page::lesson_text` (hidden without a lesson).
+    ShowLesson,
+    /// Which sliders and panels show (`Page::layout`) and the view select.
+    ShowLayout,
     ShowChart(Chart, bool),
     ResizeCharts(bool),
     /// Replace the address bar's fragment.

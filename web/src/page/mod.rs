@@ -7,6 +7,7 @@ mod controls;
 mod events;
 pub mod explore;
 pub mod history;
+pub mod lesson;
 pub mod regime;
 mod share;
 mod text;
@@ -14,11 +15,13 @@ mod text;
 use crate::controls::{Control, Values};
 use crate::engine::jobs::MAX_BENCH_REPEATS;
 use crate::ids::Chart;
+use crate::lesson::ViewMode;
 use crate::protocol::{BenchScope, ErrorCode, FrameHeader, FromWorker, ToWorker, PROTOCOL_VERSION};
 use crate::share::ShareState;
 pub use events::{key_event, DisplayChange, Download, Effect, Event};
 use explore::MapPanel;
 use history::History;
+pub use lesson::{Layout, LessonEvent, LessonState, LessonText};
 use regime::RegimeLog;
 use share::SnapshotFor;
 use std::collections::{BTreeSet, VecDeque};
@@ -105,6 +108,12 @@ pub struct Page {
     pub bench_scope: BenchScope,
     /// Mean time the page spends on its statistics per frame (ms).
     pub observe_ms: f64,
+    /// The lesson being followed.
+    pub lesson: Option<LessonState>,
+    /// Basics or Full.
+    pub mode: ViewMode,
+    /// The plots the Full view shows outside a lesson (kept while Basics or a lesson decides).
+    full_charts: BTreeSet<crate::ids::Chart>,
     /// The exact state (mobile spheres and time) of the last snapshot of this run, for links.
     resume: Option<Scene>,
     snapshots: VecDeque<(SnapshotFor, u64)>,
@@ -125,18 +134,26 @@ impl Page {
     /// link opens the defaults and says why.
     pub fn open(fragment: &str, clock: fn() -> f64) -> Result<(Page, Vec<Effect>), String> {
         let defaults = || Scene::preset(DEFAULT_PRESET).map_err(|e| e.to_string());
-        let (scene, paused, steps_per_frame, notice) = match ShareState::from_fragment(fragment) {
+        let lesson_link = crate::lesson::parse_fragment(fragment);
+        let share = match &lesson_link {
+            Ok(None) => ShareState::from_fragment(fragment),
+            _ => Ok(None),
+        };
+        let (scene, paused, steps_per_frame, mut notice, mode) = match share {
             Ok(Some(s)) => {
                 let notice = if s.scene.time > 0.0 {
                     format!("opened a run shared at time {}", crate::controls::fmt(s.scene.time))
                 } else {
                     "opened a shared run".to_string()
                 };
-                (s.scene, s.paused, s.steps_per_frame, Some(notice))
+                (s.scene, s.paused, s.steps_per_frame, Some(notice), s.view)
             }
-            Ok(None) => (defaults()?, false, DEFAULT_STEPS_PER_FRAME, None),
-            Err(msg) => (defaults()?, false, DEFAULT_STEPS_PER_FRAME, Some(msg)),
+            Ok(None) => (defaults()?, false, DEFAULT_STEPS_PER_FRAME, None, ViewMode::Full),
+            Err(msg) => (defaults()?, false, DEFAULT_STEPS_PER_FRAME, Some(msg), ViewMode::Full),
         };
+        if let Err(e) = &lesson_link {
+            notice = Some(format!("{e}; opened the defaults"));
+        }
         let mut page = Page {
             values: crate::controls::values_of(&scene, &Values::new(), steps_per_frame),
             // A shared state is the scene itself; `resume` holds later snapshots of this run.
@@ -157,6 +174,9 @@ impl Page {
             bench: None,
             bench_scope: BenchScope::default(),
             observe_ms: 0.0,
+            lesson: None,
+            mode,
+            full_charts: crate::ids::Chart::SHOWN_AT_START.into_iter().collect(),
             snapshots: VecDeque::new(),
             generation: 0,
             resync: false,
@@ -173,6 +193,13 @@ impl Page {
         }
         out.extend([Effect::ShowScene, Effect::ShowStatus]);
         page.follow_family(&mut out);
+        if let Ok(Some((name, step))) = lesson_link {
+            page.open_lesson(&name, step, &mut out);
+        } else if page.mode == ViewMode::Basics {
+            page.mode = ViewMode::Full;
+            page.on_mode("basics", &mut out);
+        }
+        out.push(Effect::ShowLayout);
         Ok((page, out))
     }
 
@@ -249,6 +276,8 @@ impl Page {
             Event::ImportMap { name, text: Ok(text) } => self.on_map_import(&name, &text, &mut out),
             Event::ImportMap { text: Err(e), .. } => self.notify(format!("map import failed: {e}"), &mut out),
             Event::EffectFailed(e) => self.notify(e, &mut out),
+            Event::Lesson(e) => self.on_lesson(e, &mut out),
+            Event::Mode(value) => self.on_mode(&value, &mut out),
         }
         out
     }
@@ -280,7 +309,7 @@ impl Page {
         if was_running && !self.running {
             self.ask_snapshot(SnapshotFor::Url, out);
         } else if was_running != self.running {
-            out.push(Effect::SetUrl(self.fragment()));
+            out.push(Effect::SetUrl(self.address()));
         } else if self.running && now - self.snapshot_asked_at >= SHARE_REFRESH_MS {
             self.ask_snapshot(SnapshotFor::Url, out);
         }
@@ -379,6 +408,7 @@ impl Page {
                     d.charts.remove(&chart);
                 }
                 out.push(Effect::ShowChart(chart, on));
+                self.remember_charts();
                 self.charts_dirty = true;
             }
             DisplayChange::ToggleLarge => {
@@ -416,7 +446,7 @@ impl Page {
         }
         self.values = crate::controls::values_of(&self.scene, &self.values, self.steps_per_frame);
         out.push(Effect::ShowScene);
-        out.push(Effect::SetUrl(self.fragment()));
+        out.push(Effect::SetUrl(self.address()));
         self.follow_family(out);
     }
 

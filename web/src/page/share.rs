@@ -55,7 +55,7 @@ impl Page {
         }
         self.resume = Some(scene);
         let fragment = self.fragment();
-        out.push(Effect::SetUrl(fragment.clone()));
+        out.push(Effect::SetUrl(self.address()));
         if purpose == SnapshotFor::Share {
             out.push(Effect::ShowShareLink(fragment));
             self.notify(format!("share link below: it resumes the run at t = {}", crate::controls::fmt(t)), out);
@@ -70,6 +70,6 @@ impl Page {
             scene.mobile = state.mobile.clone();
             scene.time = state.time;
         }
-        ShareState::new(scene, !self.running, self.steps_per_frame).to_fragment()
+        ShareState { view: self.mode, ..ShareState::new(scene, !self.running, self.steps_per_frame) }.to_fragment()
     }
 }
