@@ -157,6 +157,28 @@ impl Simulation {
         &self.u0
     }
 
+    /// Puts the run back to an earlier state of itself (time, step count, positions and
+    /// velocities; a replay's "resume from here"), keeping the current settings. The clock
+    /// continues from `t` (t = t0 + (step − step0) dt with the origin moved there). The
+    /// iterative solver starts cold, so with it the continuation agrees to its tolerance; the
+    /// direct one continues as the original run did from that state.
+    pub fn rewind(&mut self, t: f64, step: u64, pos: &[[f64; 2]], vel: &[[f64; 2]]) -> Result<()> {
+        if pos.len() != self.pos.len() || vel.len() != self.vel.len() {
+            return Err(Error::invalid(
+                "positions",
+                format!("{} spheres to rewind to, the run has {}", pos.len(), self.pos.len()),
+            ));
+        }
+        if !t.is_finite() || pos.iter().chain(vel).any(|p| !(p[0].is_finite() && p[1].is_finite())) {
+            return Err(Error::invalid("positions", "the state to rewind to is not finite"));
+        }
+        (self.t, self.step, self.origin) = (t, step, (t, step));
+        self.pos = pos.to_vec();
+        self.vel = vel.to_vec();
+        self.solver = SolverState::default();
+        Ok(())
+    }
+
     /// The scene with the current time, positions and velocities: resumes this state.
     pub fn state_scene(&self) -> Scene {
         let mut scene = self.scene.clone();

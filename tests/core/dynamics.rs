@@ -185,3 +185,35 @@ fn cohesion_reaches_the_y_images_only_when_asked() {
         }
     }
 }
+
+/// Resuming from an earlier state of the run (the page's replay): with the direct solve, the
+/// continuation repeats the original run bit for bit, and the clock continues from there.
+#[test]
+fn a_run_rewound_to_an_earlier_state_repeats_itself_and_its_clock() {
+    let mut scene = Scene::preset("bubbling").unwrap();
+    scene.mobile = Mobile::Random { count: 30, z_range: Some([3.0, 30.0]) };
+    let mut sim = Simulation::new(&scene).unwrap();
+    for _ in 0..5 {
+        sim.step().unwrap();
+    }
+    let (t, step, pos, vel) = (sim.time(), sim.steps(), sim.positions().to_vec(), sim.velocities().to_vec());
+    for _ in 0..5 {
+        sim.step().unwrap();
+    }
+    let (t10, pos10) = (sim.time(), sim.positions().to_vec());
+    for _ in 0..7 {
+        sim.step().unwrap();
+    }
+    sim.rewind(t, step, &pos, &vel).unwrap();
+    assert_eq!((sim.time(), sim.steps()), (t, step));
+    for _ in 0..5 {
+        sim.step().unwrap();
+    }
+    assert_eq!(sim.positions(), pos10.as_slice(), "the same five steps again");
+    assert_eq!((sim.time(), sim.steps()), (t10, step + 5));
+    assert!(sim.rewind(t, step, &pos[1..], &vel).is_err(), "another sphere count");
+    let mut nan = pos.clone();
+    nan[0][0] = f64::NAN;
+    assert!(sim.rewind(t, step, &nan, &vel).is_err());
+    assert_eq!(sim.positions(), pos10.as_slice(), "a refused rewind changes nothing");
+}

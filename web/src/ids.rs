@@ -62,6 +62,9 @@ pub const UNIT_INPUTS: [&str; 6] = ["unit-a", "unit-rhop", "unit-rhof", "unit-mu
 pub const UNIT_OUTPUTS: [&str; 5] = ["unit-ut", "unit-rep", "unit-st", "unit-pe", "unit-tp"];
 
 pub const VIEW_MODE: &str = "view-mode";
+pub const REPLAY: &str = "replay";
+pub const REPLAY_AT: &str = "replay-at";
+pub const RESUME_HERE: &str = "resume-here";
 pub const LESSON_MENU: &str = "lesson-menu";
 pub const LESSON_PANEL: &str = "lesson-panel";
 pub const LESSON_TITLE: &str = "lesson-title";

@@ -15,6 +15,7 @@ pub mod page;
 pub mod protocol;
 pub mod rate;
 pub mod regime_map;
+pub mod replay;
 pub mod share;
 pub mod units;
 

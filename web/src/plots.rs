@@ -14,12 +14,15 @@ use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement};
 const PLOT_POINTS: usize = 600;
 
 pub fn draw_cell(page: &Page) {
-    let Some(f) = &page.frame else { return };
+    let Some(f) = page.shown_frame() else { return };
     let Some(canvas) = by_id(ids::CELL).and_then(|e| e.dyn_into::<HtmlCanvasElement>().ok()) else { return };
     let Ok(Some(ctx)) = canvas.get_context("2d") else { return };
     let Ok(ctx) = ctx.dyn_into::<CanvasRenderingContext2d>() else { return };
     let d = &page.display;
-    let trails: Vec<Vec<f32>> = if d.trails { page.history.trails.iter().cloned().collect() } else { Vec::new() };
+    let trails: Vec<Vec<f32>> = match d.trails && !page.scrubbing() {
+        true => page.history.trails.iter().cloned().collect(),
+        false => Vec::new(),
+    };
     let view = View {
         cell: f.header.cell,
         positions: &f.positions,

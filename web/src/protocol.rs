@@ -7,8 +7,9 @@ use stokesbed::stats::regime::{Regime, WindowLabel};
 use stokesbed::{Sample, Scene};
 
 /// Bumped whenever a message changes shape (3: far field and cutoff in `Params`, `Cost`; 4: the
-/// regime windows in frames, `Sweep`; 5: the solver in `Params` and its report in frames).
-pub const PROTOCOL_VERSION: u32 = 5;
+/// regime windows in frames, `Sweep`; 5: the solver in `Params` and its report in frames; 6:
+/// `Rewind`, the bench's scope).
+pub const PROTOCOL_VERSION: u32 = 6;
 
 /// Page → worker.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -49,6 +50,11 @@ pub enum ToWorker {
     FrameAck,
     /// Ask for the current state as a resumable scene (answered by `Snapshot`).
     Snapshot,
+    /// Resume from the state of an earlier frame (step `step`, one the worker still keeps, see
+    /// `replay`) with the current settings; the run forks there.
+    Rewind {
+        step: u64,
+    },
     /// Test hook: the next step panics, to show that a panic reaches the page and is survived.
     InjectPanic,
     /// Time in this worker what `scope` names, `repeats` evaluations per size for the stages;

@@ -38,6 +38,7 @@ pub fn show(page: &Page, effect: &Effect) {
         Effect::ShowCosts => set_text(ids::COST_OUT, &page.costs_text()),
         Effect::ShowBench => set_text(ids::BENCH_OUT, &page.bench_text()),
         Effect::ShowLesson => show_lesson(page),
+        Effect::ShowReplay => show_replay(page),
         Effect::ShowLayout => show_layout(page),
         Effect::ShowChart(chart, shown) => dom::set_hidden(&chart.figure(), !shown),
         Effect::ResizeCharts(large) => resize_charts(*large),
@@ -116,6 +117,16 @@ fn show_run(page: &Page) {
     }
     set_text(ids::PARAMS, &page.params_text());
     set_text(ids::PERF, &page.perf_text());
+    show_replay(page);
+}
+
+fn show_replay(page: &Page) {
+    let (position, caption) = page.replay_text();
+    if let Some(r) = input(ids::REPLAY) {
+        r.set_value(&fmt(position));
+    }
+    set_text(ids::REPLAY_AT, &caption);
+    dom::set_disabled(ids::RESUME_HERE, !page.scrubbing());
 }
 
 /// Shows the page's scene in every control.

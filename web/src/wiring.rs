@@ -43,6 +43,12 @@ pub fn wire(dispatch: fn(Event)) {
         listen_id(&number, "change", move |_| dispatch(Event::Typed { control, text: value(&n) }));
     }
     listen_id(ids::PRESET, "change", move |_| dispatch(Event::Preset(value(ids::PRESET))));
+    listen_id(ids::REPLAY, "input", move |_| {
+        if let Ok(position) = value(ids::REPLAY).parse::<f64>() {
+            dispatch(Event::Scrub(position));
+        }
+    });
+    listen_id(ids::RESUME_HERE, "click", move |_| dispatch(Event::ResumeHere));
     listen_id(ids::VIEW_MODE, "change", move |_| dispatch(Event::Mode(value(ids::VIEW_MODE))));
     listen_id(ids::LESSON_MENU, "change", move |_| dispatch(Event::Lesson(LessonEvent::Open(value(ids::LESSON_MENU)))));
     for (id, event) in [

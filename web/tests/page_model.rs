@@ -5,124 +5,20 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 #[cfg(target_arch = "wasm32")]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
-use std::cell::{Cell, RefCell};
-use std::collections::VecDeque;
+use std::cell::RefCell;
 use stokesbed::scene::{Gas, Mobile};
 use stokesbed::Scene;
 use stokesbed_web::controls::Control;
-use stokesbed_web::engine::{Engine, Outgoing};
+use stokesbed_web::engine::Engine;
 use stokesbed_web::ids::{Chart, Choice, Export};
 use stokesbed_web::mailbox::{Mailbox, Outbox};
 use stokesbed_web::page::history::{Ring, TRAIL_FRAMES};
-use stokesbed_web::page::{key_event, DisplayChange, Download, Effect, Event, Frame, Page};
+use stokesbed_web::page::{key_event, DisplayChange, Download, Effect, Event, Page};
 use stokesbed_web::protocol::{BenchScope, ErrorCode, FromWorker, ToWorker, PROTOCOL_VERSION};
 use stokesbed_web::share::ShareState;
 
-thread_local! {
-    static NOW: Cell<f64> = const { Cell::new(0.0) };
-}
-
-/// The test's clock: moved on by hand.
-fn now() -> f64 {
-    NOW.with(|t| t.get())
-}
-fn advance_clock(ms: f64) {
-    NOW.with(|t| t.set(t.get() + ms));
-}
-
-fn posts(effects: &[Effect]) -> Vec<&ToWorker> {
-    effects.iter().filter_map(|e| if let Effect::Post(m) = e { Some(m) } else { None }).collect()
-}
-
-fn url(effects: &[Effect]) -> Option<&String> {
-    effects.iter().rev().find_map(|e| if let Effect::SetUrl(f) = e { Some(f) } else { None })
-}
-
-/// A page and an engine wired back to back, as the worker link would wire them. What the engine
-/// posts waits in `inbox` until the loop delivers it: a running engine answers every
-/// acknowledgement with a new frame, so a delivery stops after a few frames.
-struct Loop {
-    page: Page,
-    engine: Engine,
-    inbox: VecDeque<Outgoing>,
-    /// Every effect the page asked for, in order.
-    effects: Vec<Effect>,
-}
-
-/// Frames delivered per event: enough for the engine to answer what the event asked.
-const FRAMES_PER_EVENT: usize = 3;
-
-impl Loop {
-    /// Opens `fragment`; "" opens the default preset, free-draining so that the browser runs
-    /// these tests quickly (the hydrodynamics are the core's tests; here only the page matters).
-    fn open(fragment: &str) -> Loop {
-        let cheap = cheap_default();
-        let fragment = if fragment.is_empty() { cheap.as_str() } else { fragment };
-        let (page, effects) = Page::open(fragment, now).unwrap();
-        let mut l = Loop { page, engine: Engine::default(), inbox: VecDeque::new(), effects: Vec::new() };
-        l.carry(effects);
-        l.deliver(FRAMES_PER_EVENT);
-        l
-    }
-
-    /// Sends an event to the page, its posts to the engine and the engine's answers back.
-    fn send(&mut self, event: Event) -> Vec<Effect> {
-        let effects = self.page.update(event);
-        self.carry(effects.clone());
-        self.deliver(FRAMES_PER_EVENT);
-        effects
-    }
-
-    /// Posts the page's messages to the engine.
-    fn carry(&mut self, effects: Vec<Effect>) {
-        for e in &effects {
-            if let Effect::Post(msg) = e {
-                self.inbox.extend(self.engine.collect(msg.clone(), &now));
-            }
-        }
-        self.effects.extend(effects);
-    }
-
-    /// Delivers what the engine posted, up to `frames` frames.
-    fn deliver(&mut self, frames: usize) {
-        let mut delivered = 0;
-        while let Some(out) = self.inbox.pop_front() {
-            let event = match out {
-                Outgoing::Frame(header, positions, velocities) => {
-                    if delivered == frames {
-                        self.inbox.push_front(Outgoing::Frame(header, positions, velocities));
-                        return;
-                    }
-                    delivered += 1;
-                    Event::Frame(Box::new(Frame { header: *header, positions, velocities }))
-                }
-                Outgoing::Message(m) => Event::Worker(m),
-            };
-            let effects = self.page.update(event);
-            self.carry(effects);
-        }
-    }
-
-    /// Delivers the next frame.
-    fn frame(&mut self) {
-        self.deliver(1);
-    }
-
-    fn t(&self) -> f64 {
-        self.page.frame.as_ref().map_or(-1.0, |f| f.header.t)
-    }
-}
-
-/// The default preset, running, with free-draining hydrodynamics.
-fn cheap_default() -> String {
-    let scene =
-        Scene::preset("sedimentation").unwrap().with_set("fidelity.hydrodynamics", "\"free-draining\"").unwrap();
-    ShareState::new(scene, false, 10).to_fragment()
-}
-
-fn paused_link(scene: Scene) -> String {
-    ShareState::new(scene, true, 5).to_fragment()
-}
+mod common;
+use common::*;
 
 #[test]
 fn opens_the_default_preset_running() {

@@ -8,6 +8,7 @@ use crate::protocol::{
     ErrorCode, FrameHeader, FromWorker, Params, RegimeWindow, ToWorker, MAX_STEPS_PER_FRAME, PROTOCOL_VERSION,
 };
 use crate::rate::RateMeter;
+use crate::replay::Replay;
 use stokesbed::stats::regime_run::SampledRegime;
 use stokesbed::{Sample, Scene, Simulation};
 
@@ -39,6 +40,16 @@ pub struct Engine {
     panic_next: bool,
     /// Steps per second and ms per step of wall time, measured by the caller's clock.
     rate: RateMeter,
+    /// The exact state of every frame sent, the last few thousand (`replay`), for `Rewind`.
+    kept: Replay<Kept>,
+}
+
+/// A frame's exact state: time, positions, velocities.
+#[derive(Clone, Debug)]
+struct Kept {
+    t: f64,
+    pos: Vec<[f64; 2]>,
+    vel: Vec<[f64; 2]>,
 }
 
 impl Default for Engine {
@@ -58,6 +69,7 @@ impl Default for Engine {
             closed: Vec::new(),
             panic_next: false,
             rate: RateMeter::default(),
+            kept: Replay::default(),
         }
     }
 }
@@ -158,6 +170,7 @@ impl Engine {
         self.sim = Some(sim);
         self.samples.clear();
         self.closed.clear();
+        self.kept.clear();
         self.frame_due = true;
         self.fresh = true;
         Ok(())
@@ -259,6 +272,12 @@ impl Engine {
                 }
             }
             ToWorker::InjectPanic => self.panic_next = true,
+            ToWorker::Rewind { step } => {
+                if let Err(e) = self.rewind(step) {
+                    out.push(error(ErrorCode::Invalid, e));
+                }
+                self.frame_due = true;
+            }
             // The timed jobs need the clock and the sink: `Engine::handle` runs them.
             ToWorker::Bench { .. } | ToWorker::Cost { .. } | ToWorker::Sweep { .. } => return out,
         }
@@ -268,6 +287,19 @@ impl Engine {
         }
         out.extend(self.pump());
         out
+    }
+
+    /// Back to the kept state of `step`, with the current settings; the frames after it go.
+    fn rewind(&mut self, step: u64) -> Result<(), String> {
+        let Some(sim) = self.sim.as_mut() else { return Ok(()) };
+        let kept = self.kept.find(step).ok_or_else(|| {
+            format!("the state at step {step} is no longer kept (the last {} frames are)", self.kept.len())
+        })?;
+        sim.rewind(kept.t, step, &kept.pos, &kept.vel).map_err(|e| e.to_string())?;
+        self.kept.truncate_after(step);
+        self.samples.clear();
+        self.regime = Some(SampledRegime::new(sim));
+        Ok(())
     }
 
     /// Steps a batch and emits a frame when one is due and none is in flight.
@@ -341,6 +373,8 @@ impl Engine {
             solver: sim.solve_info(),
         };
         self.cohesion_changed = false;
+        let kept = Kept { t: sim.time(), pos: sim.positions().to_vec(), vel: sim.velocities().to_vec() };
+        self.kept.push(sim.steps(), kept, 32 * sim.positions().len() + 64);
         Some(Outgoing::Frame(Box::new(header), positions, velocities))
     }
 }

@@ -109,6 +109,10 @@ pub enum Event {
     Lesson(LessonEvent),
     /// The view select: "basics" or "full".
     Mode(String),
+    /// The replay slider's position (0 the oldest kept frame, `SCRUB_TRAVEL` the newest).
+    Scrub(f64),
+    /// "Resume from here": fork the run from the frame the replay shows.
+    ResumeHere,
 }
 
 /// The event of a key pressed on the page (space plays or pauses, `s` steps, `r` resets); none
@@ -196,6 +200,8 @@ pub enum Effect {
     ShowLesson,
     /// Which sliders and panels show (`Page::layout`) and the view select.
     ShowLayout,
+    /// The replay slider, its caption and the resume button.
+    ShowReplay,
     ShowChart(Chart, bool),
     ResizeCharts(bool),
     /// Replace the address bar's fragment.

@@ -42,6 +42,12 @@ impl<T> Ring<T> {
     pub fn iter(&self) -> impl Iterator<Item = &T> {
         self.items.iter()
     }
+    /// Drops items from the newest end while `newer` says so.
+    pub fn drop_newest_while(&mut self, newer: impl Fn(&T) -> bool) {
+        while self.items.back().is_some_and(&newer) {
+            self.items.pop_back();
+        }
+    }
 }
 
 /// The core's volume-fraction profile and velocity distributions (src/stats), recorded once per
@@ -143,6 +149,13 @@ impl History {
                 self.trails.push(prev);
             }
         }
+    }
+
+    /// Forgets what came after time `t` (a run resumed from there); the trails start again.
+    pub fn truncate_after(&mut self, t: f64) {
+        self.series.drop_newest_while(|s| s.t > t);
+        self.probe.drop_newest_while(|p| p.0 > t);
+        self.trails.clear();
     }
 
     /// The series as CSV: one row per sample, the probe's volume fraction where a frame ended.

@@ -9,6 +9,7 @@ pub mod explore;
 pub mod history;
 pub mod lesson;
 pub mod regime;
+mod replay;
 mod share;
 mod text;
 
@@ -112,6 +113,9 @@ pub struct Page {
     pub lesson: Option<LessonState>,
     /// Basics or Full.
     pub mode: ViewMode,
+    /// The last frames, for the replay slider, and the step of the one shown while scrubbing.
+    replay: crate::replay::Replay<Frame>,
+    scrub: Option<u64>,
     /// The plots the Full view shows outside a lesson (kept while Basics or a lesson decides).
     full_charts: BTreeSet<crate::ids::Chart>,
     /// The exact state (mobile spheres and time) of the last snapshot of this run, for links.
@@ -175,6 +179,8 @@ impl Page {
             bench_scope: BenchScope::default(),
             observe_ms: 0.0,
             lesson: None,
+            replay: crate::replay::Replay::default(),
+            scrub: None,
             mode,
             full_charts: crate::ids::Chart::SHOWN_AT_START.into_iter().collect(),
             snapshots: VecDeque::new(),
@@ -227,6 +233,7 @@ impl Page {
                 out.push(Effect::ShowStatus);
             }
             Event::Play => {
+                self.stop_scrubbing(&mut out);
                 self.error = None;
                 self.notice = None;
                 out.push(Effect::Post(if self.running { ToWorker::Pause } else { ToWorker::Run }));
@@ -278,6 +285,8 @@ impl Page {
             Event::EffectFailed(e) => self.notify(e, &mut out),
             Event::Lesson(e) => self.on_lesson(e, &mut out),
             Event::Mode(value) => self.on_mode(&value, &mut out),
+            Event::Scrub(position) => self.on_scrub(position, &mut out),
+            Event::ResumeHere => self.on_resume_here(&mut out),
         }
         out
     }
@@ -287,6 +296,7 @@ impl Page {
         let started = (self.clock)();
         let previous = self.frame.take().filter(|p| p.header.step != frame.header.step).map(|p| p.positions);
         self.history.record(&frame.header, &frame.positions, &frame.velocities, previous);
+        self.keep_frame(&frame);
         let now = (self.clock)();
         self.observe_ms = 0.9 * self.observe_ms + 0.1 * (now - started);
         if frame.header.fresh {

@@ -1,0 +1,92 @@
+//! Replay in the page: the last few thousand frames kept (`crate::replay`), a time slider that
+//! scrubs back through them (the run pauses), and "Resume from here", which forks the run from
+//! the frame shown with the current settings (the worker keeps the exact states).
+use super::{Effect, Frame, Page};
+use crate::protocol::ToWorker;
+
+/// Positions of the replay slider (0 the oldest kept frame, this the newest).
+pub const SCRUB_TRAVEL: f64 = 1000.0;
+
+impl Page {
+    /// Keeps a frame for replay.
+    pub(super) fn keep_frame(&mut self, frame: &Frame) {
+        if frame.header.fresh {
+            self.replay.clear();
+            self.scrub = None;
+        }
+        let bytes = 4 * (frame.positions.len() + frame.velocities.len()) + 256;
+        self.replay.push(frame.header.step, frame.clone(), bytes);
+    }
+
+    /// The replay slider moved to `position` (0 … [`SCRUB_TRAVEL`]): shows that kept frame and
+    /// pauses the run; the newest frame while not scrubbing leaves the run alone.
+    pub(super) fn on_scrub(&mut self, position: f64, out: &mut Vec<Effect>) {
+        let n = self.replay.len();
+        if n == 0 || !position.is_finite() {
+            return;
+        }
+        let i = ((position / SCRUB_TRAVEL).clamp(0.0, 1.0) * (n - 1) as f64).round() as usize;
+        let Some((step, _)) = self.replay.get(i) else { return };
+        if i + 1 == n && self.scrub.is_none() {
+            return;
+        }
+        if self.running {
+            out.push(Effect::Post(ToWorker::Pause));
+        }
+        self.scrub = Some(step);
+        out.push(Effect::ShowReplay);
+        out.push(Effect::ShowStatus);
+        self.request_draw(out);
+    }
+
+    /// Forks the run from the frame shown: the worker goes back to its exact state, the page's
+    /// series and frames after it go, the run plays.
+    pub(super) fn on_resume_here(&mut self, out: &mut Vec<Effect>) {
+        let Some(step) = self.scrub.take() else {
+            return self.notify("scrub back with the replay slider first", out);
+        };
+        let t = self.replay.find(step).map_or(0.0, |f| f.header.t);
+        out.push(Effect::Post(ToWorker::Rewind { step }));
+        out.push(Effect::Post(ToWorker::Run));
+        self.replay.truncate_after(step);
+        self.history.truncate_after(t);
+        self.regimes.clear();
+        out.extend([Effect::ShowReplay, Effect::ShowRegime]);
+        self.charts_dirty = true;
+        self.notify(
+            format!("resumed from t = {}: the run forks here with the current settings", crate::controls::fmt(t)),
+            out,
+        );
+    }
+
+    /// Back to the live end of the run (Play while scrubbing).
+    pub(super) fn stop_scrubbing(&mut self, out: &mut Vec<Effect>) {
+        if self.scrub.take().is_some() {
+            out.push(Effect::ShowReplay);
+            self.request_draw(out);
+        }
+    }
+
+    /// The frame the cell shows: the one scrubbed to, or the newest.
+    pub fn shown_frame(&self) -> Option<&Frame> {
+        self.scrub.and_then(|s| self.replay.find(s)).or(self.frame.as_ref())
+    }
+
+    /// Whether the cell shows a kept frame rather than the newest.
+    pub fn scrubbing(&self) -> bool {
+        self.scrub.is_some()
+    }
+
+    /// The replay slider's position and its caption.
+    pub fn replay_text(&self) -> (f64, String) {
+        let n = self.replay.len();
+        match self.scrub.and_then(|s| self.replay.index_of(s).map(|i| (i, s))) {
+            Some((i, step)) => {
+                let t = self.replay.find(step).map_or(0.0, |f| f.header.t);
+                let position = if n > 1 { SCRUB_TRAVEL * i as f64 / (n - 1) as f64 } else { SCRUB_TRAVEL };
+                (position, format!("replay: t = {t:.2}, frame {} of {n} kept", i + 1))
+            }
+            None => (SCRUB_TRAVEL, format!("live · {n} frames kept")),
+        }
+    }
+}
