@@ -63,6 +63,12 @@ pub const UNIT_OUTPUTS: [&str; 5] = ["unit-ut", "unit-rep", "unit-st", "unit-pe"
 
 pub const VIEW_MODE: &str = "view-mode";
 pub const REPLAY: &str = "replay";
+pub const CELL_B: &str = "cell-b";
+pub const COMPARE_CAPTION: &str = "compare-caption";
+pub const COMPARE_KEY: &str = "compare-key";
+pub const COMPARE_VALUE: &str = "compare-value";
+pub const COMPARE_START: &str = "compare-start";
+pub const COMPARE_STOP: &str = "compare-stop";
 pub const REPLAY_AT: &str = "replay-at";
 pub const RESUME_HERE: &str = "resume-here";
 pub const LESSON_MENU: &str = "lesson-menu";
@@ -79,7 +85,8 @@ pub const LESSON_BACK: &str = "lesson-back";
 pub const LESSON_NEXT: &str = "lesson-next";
 pub const LESSON_EXIT: &str = "lesson-exit";
 /// The panels the Basics view hides.
-pub const FULL_ONLY: [&str; 9] = [
+pub const FULL_ONLY: [&str; 10] = [
+    "compare-panel",
     "cell-options",
     "plots-pick",
     "params",

@@ -12,6 +12,14 @@ use web_sys::{MessageEvent, Worker, WorkerOptions, WorkerType};
 /// trunk's loader shim of the worker binary.
 const WORKER_SCRIPT: &str = "./worker_loader.js";
 
+/// Which worker a link is to: the main run's, a numbered sweep worker, or run B of a comparison.
+#[derive(Clone, Copy)]
+enum Role {
+    Main,
+    Sweep(usize),
+    Compare,
+}
+
 pub struct Link {
     worker: Worker,
     outbox: Outbox,
@@ -20,25 +28,38 @@ pub struct Link {
 impl Link {
     /// Starts the main worker; everything it posts reaches `dispatch` as an [`Event`].
     pub fn start(dispatch: fn(Event)) -> Result<Link, JsValue> {
-        Link::start_as(dispatch, None)
+        Link::start_as(dispatch, Role::Main)
     }
 
     /// Starts sweep worker `worker`: its messages reach `dispatch` as `SweepWorker` events.
     pub fn start_sweep(dispatch: fn(Event), worker: usize) -> Result<Link, JsValue> {
-        Link::start_as(dispatch, Some(worker))
+        Link::start_as(dispatch, Role::Sweep(worker))
     }
 
-    fn start_as(dispatch: fn(Event), sweep: Option<usize>) -> Result<Link, JsValue> {
+    /// Starts the worker of a comparison's run B: its posts reach `dispatch` as `Compare…` events.
+    pub fn start_compare(dispatch: fn(Event)) -> Result<Link, JsValue> {
+        Link::start_as(dispatch, Role::Compare)
+    }
+
+    fn start_as(dispatch: fn(Event), role: Role) -> Result<Link, JsValue> {
         let options = WorkerOptions::new();
         options.set_type(WorkerType::Module);
         let worker = Worker::new_with_options(WORKER_SCRIPT, &options)?;
-        let tag = move |e: Event| match (sweep, e) {
-            (None, e) => e,
-            (Some(worker), Event::Worker(message)) => Event::SweepWorker { worker, message },
-            (Some(worker), Event::WorkerGarbled(message) | Event::WorkerFailed(message)) => {
+        let tag = move |e: Event| match (role, e) {
+            (Role::Main, e) => e,
+            (Role::Sweep(worker), Event::Worker(message)) => Event::SweepWorker { worker, message },
+            (Role::Sweep(worker), Event::WorkerGarbled(message) | Event::WorkerFailed(message)) => {
                 Event::SweepWorkerFailed { worker, message }
             }
-            (Some(worker), _) => Event::SweepWorkerFailed { worker, message: "a frame from a sweep worker".into() },
+            (Role::Sweep(worker), _) => {
+                Event::SweepWorkerFailed { worker, message: "a frame from a sweep worker".into() }
+            }
+            (Role::Compare, Event::Frame(frame)) => Event::CompareFrame(frame),
+            (Role::Compare, Event::Worker(message)) => Event::CompareWorker(message),
+            (Role::Compare, Event::WorkerGarbled(message) | Event::WorkerFailed(message)) => {
+                Event::CompareFailed(message)
+            }
+            (Role::Compare, other) => other,
         };
         let onmessage =
             Closure::<dyn FnMut(MessageEvent)>::new(move |e: MessageEvent| dispatch(tag(event_of(&e.data()))));

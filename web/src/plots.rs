@@ -4,6 +4,7 @@ use crate::chart::{self, Line};
 use crate::controls::fmt;
 use crate::dom::by_id;
 use crate::ids::{self, Chart};
+use crate::page::history::History;
 use crate::page::Page;
 use crate::render::{self, View};
 use stokesbed::Sample;
@@ -13,14 +14,24 @@ use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement};
 /// Points drawn per line (the series is decimated for drawing only).
 const PLOT_POINTS: usize = 600;
 
+/// The cell (the frame shown), and run B's beside it while comparing.
 pub fn draw_cell(page: &Page) {
-    let Some(f) = page.shown_frame() else { return };
-    let Some(canvas) = by_id(ids::CELL).and_then(|e| e.dyn_into::<HtmlCanvasElement>().ok()) else { return };
+    if let Some(f) = page.shown_frame() {
+        let live = !page.scrubbing();
+        draw_cell_on(ids::CELL, page, f, &page.history, live);
+    }
+    if let Some((c, f)) = page.compare.as_ref().and_then(|c| c.frame.as_ref().map(|f| (c, f))) {
+        draw_cell_on(ids::CELL_B, page, f, &c.history, true);
+    }
+}
+
+fn draw_cell_on(id: &str, page: &Page, f: &crate::page::Frame, history: &History, live: bool) {
+    let Some(canvas) = by_id(id).and_then(|e| e.dyn_into::<HtmlCanvasElement>().ok()) else { return };
     let Ok(Some(ctx)) = canvas.get_context("2d") else { return };
     let Ok(ctx) = ctx.dyn_into::<CanvasRenderingContext2d>() else { return };
     let d = &page.display;
-    let trails: Vec<Vec<f32>> = match d.trails && !page.scrubbing() {
-        true => page.history.trails.iter().cloned().collect(),
+    let trails: Vec<Vec<f32>> = match d.trails && live {
+        true => history.trails.iter().cloned().collect(),
         false => Vec::new(),
     };
     let view = View {
@@ -28,7 +39,7 @@ pub fn draw_cell(page: &Page) {
         positions: &f.positions,
         velocities: &f.velocities,
         n_mobile: f.header.n_mobile,
-        cohesive: &page.history.cohesive,
+        cohesive: &history.cohesive,
         gas: f.header.params.gas,
         by_speed: d.by_speed,
         ghosts: d.ghosts,
@@ -38,9 +49,17 @@ pub fn draw_cell(page: &Page) {
     render::draw_cell(&ctx, canvas.width() as f64, canvas.height() as f64, &view);
 }
 
-fn series(page: &Page, f: impl Fn(&Sample) -> f64) -> Vec<(f64, f64)> {
-    let all: Vec<(f64, f64)> = page.history.series.iter().map(|s| (s.t, f(s))).collect();
+fn series(history: &History, f: impl Fn(&Sample) -> f64) -> Vec<(f64, f64)> {
+    let all: Vec<(f64, f64)> = history.series.iter().map(|s| (s.t, f(s))).collect();
     chart::decimate(&all, PLOT_POINTS)
+}
+
+/// A time series of run A, and of run B while comparing, for one chart.
+/// Points of one line.
+type Points = Vec<(f64, f64)>;
+
+fn series_ab(page: &Page, f: impl Fn(&Sample) -> f64 + Copy) -> (Points, Option<Points>) {
+    (series(&page.history, f), page.compare.as_ref().map(|c| series(&c.history, f)))
 }
 
 /// Draws every shown plot; a plot that fails is reported on the console.
@@ -58,17 +77,22 @@ fn draw_chart(page: &Page, chart: Chart, font: f64) -> Result<(), String> {
     let id = &chart.canvas();
     match chart {
         Chart::Com => {
-            let p = series(page, |s| s.com_height);
+            let (p, b) = series_ab(page, |s| s.com_height);
             let (title, bands) = ("h(t), regime strip at the foot", page.regimes.bands());
-            chart::draw_lines_over(id, title, t, "h (a)", &[Line { name: "h", points: &p }], &bands, font)
+            chart::draw_lines_over(id, title, t, "h (a)", &ab_lines("h", &p, &b), &bands, font)
         }
         Chart::Ke => {
-            let p = series(page, |s| s.kinetic_energy);
+            let (p, b) = series_ab(page, |s| s.kinetic_energy);
             let title = "kinetic energy per sphere E(t)";
-            chart::draw_lines(id, title, t, "E (u_t²)", &[Line { name: "E", points: &p }], font)
+            chart::draw_lines(id, title, t, "E (u_t²)", &ab_lines("E", &p, &b), font)
+        }
+        Chart::Spread if page.compare.is_some() => {
+            let (p, b) = series_ab(page, |s| s.std_speed);
+            chart::draw_lines(id, "velocity spread", t, "std |u| (u_t)", &ab_lines("std |u|", &p, &b), font)
         }
         Chart::Spread => {
-            let (a, b, c) = (series(page, |s| s.std_ux), series(page, |s| s.std_uz), series(page, |s| s.std_speed));
+            let h = &page.history;
+            let (a, b, c) = (series(h, |s| s.std_ux), series(h, |s| s.std_uz), series(h, |s| s.std_speed));
             let lines = [
                 Line { name: "std u_x", points: &a },
                 Line { name: "std u_z", points: &b },
@@ -101,5 +125,13 @@ fn draw_chart(page: &Page, chart: Chart, font: f64) -> Result<(), String> {
             let title = format!("volume fraction at h = {}", fmt(page.history.probe_height));
             chart::draw_lines(id, &title, t, "volume fraction", &[Line { name: "vf", points: &p }], font)
         }
+    }
+}
+
+/// One line, or run A's and run B's while comparing.
+fn ab_lines<'a>(name: &'a str, a: &'a [(f64, f64)], b: &'a Option<Points>) -> Vec<Line<'a>> {
+    match b {
+        Some(b) => vec![Line { name: "A", points: a }, Line { name: "B", points: b }],
+        None => vec![Line { name, points: a }],
     }
 }

@@ -4,6 +4,7 @@
 //! velocities and the clock (`Mobile::Positions`, `Scene::time`), so opening it resumes the run
 //! where it was shared. Links of format 2 (`#s=…`, plain JSON) still open.
 use crate::lesson::ViewMode;
+use crate::page::compare::CompareSpec;
 use serde::{Deserialize, Serialize};
 use stokesbed::Scene;
 
@@ -27,6 +28,9 @@ pub struct ShareState {
     /// Basics or Full (format 4; older links open in Full).
     #[serde(default)]
     pub view: ViewMode,
+    /// A second run beside this one (format 4).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub compare: Option<CompareSpec>,
 }
 
 /// Deflate level of links: 6 of 10 gives nearly all of level 9's size at half its time, which
@@ -37,7 +41,7 @@ const PLAIN_PREFIX: &str = "#s=";
 
 impl ShareState {
     pub fn new(scene: Scene, paused: bool, steps_per_frame: u32) -> ShareState {
-        ShareState { version: SHARE_VERSION, scene, paused, steps_per_frame, view: ViewMode::Full }
+        ShareState { version: SHARE_VERSION, scene, paused, steps_per_frame, view: ViewMode::Full, compare: None }
     }
 
     /// The URL fragment, including the leading `#`.

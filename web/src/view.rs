@@ -39,6 +39,7 @@ pub fn show(page: &Page, effect: &Effect) {
         Effect::ShowBench => set_text(ids::BENCH_OUT, &page.bench_text()),
         Effect::ShowLesson => show_lesson(page),
         Effect::ShowReplay => show_replay(page),
+        Effect::ShowCompare => show_compare(page),
         Effect::ShowLayout => show_layout(page),
         Effect::ShowChart(chart, shown) => dom::set_hidden(&chart.figure(), !shown),
         Effect::ResizeCharts(large) => resize_charts(*large),
@@ -58,6 +59,9 @@ pub fn show(page: &Page, effect: &Effect) {
         | Effect::StartSweepWorkers(_)
         | Effect::StopSweepWorkers
         | Effect::PostSweep { .. }
+        | Effect::StartCompareWorker
+        | Effect::StopCompareWorker
+        | Effect::PostCompare(_)
         | Effect::Download(_) => {}
     }
 }
@@ -118,6 +122,21 @@ fn show_run(page: &Page) {
     set_text(ids::PARAMS, &page.params_text());
     set_text(ids::PERF, &page.perf_text());
     show_replay(page);
+    if page.compare.is_some() {
+        show_compare(page);
+    }
+}
+
+/// Run B's cell and the caption over both cells, shown while comparing.
+fn show_compare(page: &Page) {
+    let text = page.compare_text();
+    dom::set_hidden(ids::CELL_B, text.is_none());
+    dom::set_hidden(ids::COMPARE_CAPTION, text.is_none());
+    set_text(ids::COMPARE_CAPTION, text.as_deref().unwrap_or(""));
+    dom::set_disabled(ids::COMPARE_STOP, text.is_none());
+    if let Some(body) = dom::document().and_then(|d| d.body()) {
+        let _ = body.class_list().toggle_with_force("comparing", text.is_some());
+    }
 }
 
 fn show_replay(page: &Page) {

@@ -49,6 +49,10 @@ pub fn wire(dispatch: fn(Event)) {
         }
     });
     listen_id(ids::RESUME_HERE, "click", move |_| dispatch(Event::ResumeHere));
+    listen_id(ids::COMPARE_START, "click", move |_| {
+        dispatch(Event::Compare { key: value(ids::COMPARE_KEY), value: value(ids::COMPARE_VALUE) })
+    });
+    listen_id(ids::COMPARE_STOP, "click", move |_| dispatch(Event::StopCompare));
     listen_id(ids::VIEW_MODE, "change", move |_| dispatch(Event::Mode(value(ids::VIEW_MODE))));
     listen_id(ids::LESSON_MENU, "change", move |_| dispatch(Event::Lesson(LessonEvent::Open(value(ids::LESSON_MENU)))));
     for (id, event) in [

@@ -22,6 +22,8 @@ mod imp {
         link: Link,
         /// The sweep workers, by number.
         sweepers: Vec<Link>,
+        /// Run B's worker while comparing.
+        compare: Option<Link>,
     }
 
     thread_local! {
@@ -42,6 +44,11 @@ mod imp {
                     let app = a.as_mut()?;
                     match &e {
                         Event::Worker(FromWorker::Ready { .. }) => app.link.ready(),
+                        Event::CompareWorker(FromWorker::Ready { .. }) => {
+                            if let Some(l) = app.compare.as_mut() {
+                                l.ready();
+                            }
+                        }
                         Event::SweepWorker { worker, message: FromWorker::Ready { .. } } => {
                             if let Some(l) = app.sweepers.get_mut(*worker) {
                                 l.ready();
@@ -95,6 +102,19 @@ mod imp {
                 }
             }
             Effect::StopSweepWorkers => app.sweepers.drain(..).for_each(|l| l.terminate()),
+            Effect::StartCompareWorker => match Link::start_compare(dispatch) {
+                Ok(link) => app.compare = Some(link),
+                Err(e) => web_sys::console::error_2(&"stokesbed: the comparison's worker did not start".into(), &e),
+            },
+            Effect::StopCompareWorker => {
+                if let Some(l) = app.compare.take() {
+                    l.terminate();
+                }
+            }
+            Effect::PostCompare(msg) => match app.compare.as_mut() {
+                Some(l) => l.post(msg.to_json()),
+                None => dispatch(Event::CompareFailed("the worker did not start".into())),
+            },
             Effect::PostSweep { worker, message } => match app.sweepers.get_mut(*worker) {
                 Some(l) => l.post(message.to_json()),
                 None => {
@@ -151,7 +171,7 @@ mod imp {
         if let Some(i) = stokesbed_web::dom::input(ids::PROBE) {
             i.set_value(&stokesbed_web::controls::fmt(page.history.probe_height));
         }
-        APP.with(|a| *a.borrow_mut() = Some(App { page, link, sweepers: Vec::new() }));
+        APP.with(|a| *a.borrow_mut() = Some(App { page, link, sweepers: Vec::new(), compare: None }));
         APP.with(|a| {
             if let Some(app) = a.borrow_mut().as_mut() {
                 effects.iter().for_each(|e| carry_out(app, e));

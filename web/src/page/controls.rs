@@ -39,6 +39,7 @@ impl Page {
                 self.scene = scene;
                 if let Some((c, v)) = control {
                     self.values.insert(c, v);
+                    self.mirror_control(c, v, out);
                 }
                 out.push(Effect::Post(ToWorker::Set { key, value }));
                 self.error = None;
@@ -50,7 +51,7 @@ impl Page {
             Change::Budget(n) => {
                 self.steps_per_frame = n;
                 self.values.insert(Control::Speed, n as f64);
-                out.push(Effect::Post(ToWorker::SetBudget { steps_per_frame: n }));
+                self.post_both(ToWorker::SetBudget { steps_per_frame: n }, out);
                 out.push(Effect::SetUrl(self.address()));
             }
             Change::Restart { scene, what } => {
@@ -89,7 +90,10 @@ impl Page {
 
     pub(super) fn on_choice(&mut self, choice: Choice, value: &str, out: &mut Vec<Effect>) {
         match controls::apply_choice(choice, value, &self.scene) {
-            Ok(change) => self.apply_change(change, None, out),
+            Ok(change) => {
+                self.apply_change(change, None, out);
+                self.mirror_choice(choice, value, out);
+            }
             Err(e) => {
                 out.push(Effect::ShowScene);
                 self.notify(e, out);

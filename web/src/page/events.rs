@@ -113,6 +113,17 @@ pub enum Event {
     Scrub(f64),
     /// "Resume from here": fork the run from the frame the replay shows.
     ResumeHere,
+    /// "Compare": the parameter (a `CompareKey` name) and run B's value, as typed.
+    Compare {
+        key: String,
+        value: String,
+    },
+    StopCompare,
+    /// A frame of run B, and its other messages.
+    CompareFrame(Box<Frame>),
+    CompareWorker(FromWorker),
+    /// Run B's worker failed.
+    CompareFailed(String),
 }
 
 /// The event of a key pressed on the page (space plays or pauses, `s` steps, `r` resets); none
@@ -202,6 +213,12 @@ pub enum Effect {
     ShowLayout,
     /// The replay slider, its caption and the resume button.
     ShowReplay,
+    /// Start and stop run B's worker, post to it.
+    StartCompareWorker,
+    StopCompareWorker,
+    PostCompare(ToWorker),
+    /// The compare panel, run B's cell and the caption over the cells.
+    ShowCompare,
     ShowChart(Chart, bool),
     ResizeCharts(bool),
     /// Replace the address bar's fragment.

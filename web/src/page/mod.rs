@@ -3,6 +3,7 @@
 //! messages for the user), changed only by [`Page::update`], which turns one [`Event`] into the
 //! [`Effect`]s the page must carry out. No DOM here: `view` reads a `&Page` and writes the DOM,
 //! `wiring` turns DOM events into events, `link` posts to the worker. Tested natively.
+pub mod compare;
 mod controls;
 mod events;
 pub mod explore;
@@ -113,6 +114,8 @@ pub struct Page {
     pub lesson: Option<LessonState>,
     /// Basics or Full.
     pub mode: ViewMode,
+    /// Run B of a comparison.
+    pub compare: Option<compare::CompareRun>,
     /// The last frames, for the replay slider, and the step of the one shown while scrubbing.
     replay: crate::replay::Replay<Frame>,
     scrub: Option<u64>,
@@ -143,8 +146,10 @@ impl Page {
             Ok(None) => ShareState::from_fragment(fragment),
             _ => Ok(None),
         };
+        let mut compare = None;
         let (scene, paused, steps_per_frame, mut notice, mode) = match share {
             Ok(Some(s)) => {
+                compare = s.compare.clone();
                 let notice = if s.scene.time > 0.0 {
                     format!("opened a run shared at time {}", crate::controls::fmt(s.scene.time))
                 } else {
@@ -179,6 +184,7 @@ impl Page {
             bench_scope: BenchScope::default(),
             observe_ms: 0.0,
             lesson: None,
+            compare: None,
             replay: crate::replay::Replay::default(),
             scrub: None,
             mode,
@@ -199,6 +205,10 @@ impl Page {
         }
         out.extend([Effect::ShowScene, Effect::ShowStatus]);
         page.follow_family(&mut out);
+        if let Some(spec) = compare {
+            page.start_compare(spec, &mut out);
+            page.restart_compare(&mut out);
+        }
         if let Ok(Some((name, step))) = lesson_link {
             page.open_lesson(&name, step, &mut out);
         } else if page.mode == ViewMode::Basics {
@@ -236,12 +246,16 @@ impl Page {
                 self.stop_scrubbing(&mut out);
                 self.error = None;
                 self.notice = None;
-                out.push(Effect::Post(if self.running { ToWorker::Pause } else { ToWorker::Run }));
+                let msg = if self.running { ToWorker::Pause } else { ToWorker::Run };
+                self.post_both(msg, &mut out);
                 out.push(Effect::ShowStatus);
             }
-            Event::Step => out.push(Effect::Post(ToWorker::Step { n: self.steps_per_frame })),
+            Event::Step => self.post_both(ToWorker::Step { n: self.steps_per_frame }, &mut out),
             Event::Reset => {
-                out.push(Effect::Post(ToWorker::Reset { seed: None }));
+                self.post_both(ToWorker::Reset { seed: None }, &mut out);
+                if let Some(c) = &mut self.compare {
+                    (c.history, c.frame) = (Default::default(), None);
+                }
                 self.notify("reset to the start of the run", &mut out);
             }
             Event::Slide { control, position, released } => self.on_slide(control, position, released, &mut out),
@@ -286,13 +300,20 @@ impl Page {
             Event::Lesson(e) => self.on_lesson(e, &mut out),
             Event::Mode(value) => self.on_mode(&value, &mut out),
             Event::Scrub(position) => self.on_scrub(position, &mut out),
+            Event::Compare { key, value } => self.on_compare(&key, &value, &mut out),
+            Event::StopCompare => self.stop_compare(&mut out),
+            Event::CompareFrame(frame) => self.on_compare_frame(*frame, &mut out),
+            Event::CompareWorker(msg) => self.on_compare_worker(msg, &mut out),
+            Event::CompareFailed(e) => self.compare_failed(e, &mut out),
             Event::ResumeHere => self.on_resume_here(&mut out),
         }
         out
     }
 
     fn on_frame(&mut self, frame: Frame, out: &mut Vec<Effect>) {
-        out.push(Effect::Post(ToWorker::FrameAck));
+        if self.ack_a(&frame, out) {
+            out.push(Effect::Post(ToWorker::FrameAck));
+        }
         let started = (self.clock)();
         let previous = self.frame.take().filter(|p| p.header.step != frame.header.step).map(|p| p.positions);
         self.history.record(&frame.header, &frame.positions, &frame.velocities, previous);
@@ -458,6 +479,7 @@ impl Page {
         out.push(Effect::ShowScene);
         out.push(Effect::SetUrl(self.address()));
         self.follow_family(out);
+        self.restart_compare(out);
     }
 
     fn on_import(&mut self, text: &str, out: &mut Vec<Effect>) {

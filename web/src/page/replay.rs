@@ -31,7 +31,7 @@ impl Page {
             return;
         }
         if self.running {
-            out.push(Effect::Post(ToWorker::Pause));
+            self.post_both(ToWorker::Pause, out);
         }
         self.scrub = Some(step);
         out.push(Effect::ShowReplay);
@@ -42,6 +42,9 @@ impl Page {
     /// Forks the run from the frame shown: the worker goes back to its exact state, the page's
     /// series and frames after it go, the run plays.
     pub(super) fn on_resume_here(&mut self, out: &mut Vec<Effect>) {
+        if self.compare.is_some() {
+            return self.notify("stop the comparison to resume from an earlier frame", out);
+        }
         let Some(step) = self.scrub.take() else {
             return self.notify("scrub back with the replay slider first", out);
         };

@@ -66,10 +66,13 @@ impl Page {
     /// spheres and the clock of the last snapshot of this run when there is one.
     pub fn fragment(&self) -> String {
         let mut scene = self.scene.clone();
-        if let Some(state) = &self.resume {
+        let compare = self.compare.as_ref().map(|c| c.spec.clone());
+        // A comparison's link holds the configuration both runs start from.
+        if let (Some(state), None) = (&self.resume, &compare) {
             scene.mobile = state.mobile.clone();
             scene.time = state.time;
         }
-        ShareState { view: self.mode, ..ShareState::new(scene, !self.running, self.steps_per_frame) }.to_fragment()
+        let state = ShareState::new(scene, !self.running, self.steps_per_frame);
+        ShareState { view: self.mode, compare, ..state }.to_fragment()
     }
 }
