@@ -91,6 +91,85 @@ pub fn download_stacked(name: &str, ids: &[&str]) -> Result<(), String> {
     save_png(name, &out)
 }
 
+/// The summary page: each `data-canvas="ID"` image gets that canvas's PNG, the link slot the
+/// page's address; saved as HTML.
+pub fn download_summary(name: &str, html: &str, canvases: &[String]) -> Result<(), String> {
+    let mut html = html.to_string();
+    for id in canvases {
+        let c = canvas(id).ok_or_else(|| format!("no canvas #{id}"))?;
+        let url = c.to_data_url_with_type("image/png").map_err(js_error)?;
+        html = html.replace(&format!("data-canvas=\"{id}\""), &format!("src=\"{url}\""));
+    }
+    let href = web_sys::window().and_then(|w| w.location().href().ok()).unwrap_or_default();
+    let html = html.replace(crate::page::LINK_SLOT, &href.replace('"', "%22"));
+    download_text(name, "text/html", &html)
+}
+
+/// The pieces of a clip the recorder has handed over.
+type Pieces = std::rc::Rc<std::cell::RefCell<Vec<Blob>>>;
+
+thread_local! {
+    /// The clip being recorded: the recorder and its pieces.
+    static CLIP: std::cell::RefCell<Option<(web_sys::MediaRecorder, Pieces)>> = const { std::cell::RefCell::new(None) };
+}
+
+/// Frames per second of a clip.
+const CLIP_FPS: f64 = 30.0;
+
+/// Starts recording the cell canvas (WebM); `name` is the file the clip is saved as on stop.
+pub fn start_clip(name: &str, on_error: fn(String)) -> Result<(), String> {
+    let c = canvas(crate::ids::CELL).ok_or("no cell canvas")?;
+    let stream = c.capture_stream_with_frame_request_rate(CLIP_FPS).map_err(js_error)?;
+    let options = web_sys::MediaRecorderOptions::new();
+    options.set_mime_type("video/webm");
+    let recorder = web_sys::MediaRecorder::new_with_media_stream_and_media_recorder_options(&stream, &options)
+        .map_err(js_error)?;
+    let pieces = std::rc::Rc::new(std::cell::RefCell::new(Vec::<Blob>::new()));
+    let keep = pieces.clone();
+    let ondata = Closure::<dyn FnMut(web_sys::BlobEvent)>::new(move |e: web_sys::BlobEvent| {
+        if let Some(b) = e.data() {
+            keep.borrow_mut().push(b);
+        }
+    });
+    recorder.set_ondataavailable(Some(ondata.as_ref().unchecked_ref()));
+    ondata.forget();
+    let (saved, name) = (pieces.clone(), name.to_string());
+    let onstop = Closure::<dyn FnMut()>::new(move || {
+        if let Err(e) = save_clip(&name, &saved.borrow()) {
+            on_error(e);
+        }
+    });
+    recorder.set_onstop(Some(onstop.as_ref().unchecked_ref()));
+    onstop.forget();
+    recorder.start().map_err(js_error)?;
+    CLIP.with(|c| *c.borrow_mut() = Some((recorder, pieces)));
+    Ok(())
+}
+
+/// Stops the recorder; its `stop` event saves the clip.
+pub fn stop_clip() -> Result<(), String> {
+    let clip = CLIP.with(|c| c.borrow_mut().take()).ok_or("no clip is being recorded")?;
+    clip.0.stop().map_err(js_error)
+}
+
+fn save_clip(name: &str, pieces: &[Blob]) -> Result<(), String> {
+    let parts = Array::new();
+    pieces.iter().for_each(|b| {
+        parts.push(b);
+    });
+    let options = BlobPropertyBag::new();
+    options.set_type("video/webm");
+    let blob = Blob::new_with_blob_sequence_and_options(&parts, &options).map_err(js_error)?;
+    let size = blob.size() as usize;
+    if size == 0 {
+        return Err("the recorder gave an empty clip".into());
+    }
+    let url = Url::create_object_url_with_blob(&blob).map_err(js_error)?;
+    click_link(name, &url).map_err(js_error)?;
+    record(name, size, "video/webm");
+    Ok(())
+}
+
 pub fn js_error(e: JsValue) -> String {
     e.as_string()
         .or_else(|| Reflect::get(&e, &"message".into()).ok().and_then(|m| m.as_string()))

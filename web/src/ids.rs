@@ -85,7 +85,7 @@ pub const LESSON_BACK: &str = "lesson-back";
 pub const LESSON_NEXT: &str = "lesson-next";
 pub const LESSON_EXIT: &str = "lesson-exit";
 /// The panels the Basics view hides.
-pub const FULL_ONLY: [&str; 10] = [
+pub const FULL_ONLY: [&str; 9] = [
     "compare-panel",
     "cell-options",
     "plots-pick",
@@ -93,7 +93,6 @@ pub const FULL_ONLY: [&str; 10] = [
     "perf",
     "map-panel",
     "fidelity",
-    "share-panel",
     "bench-panel",
     "units-panel",
 ];
@@ -163,10 +162,15 @@ pub enum Export {
     Plots,
     /// The map shown in the map panel, as map.json.
     Map,
+    /// A video clip of the cell (start, then stop and save).
+    Clip,
+    /// The printable one-page summary of the run.
+    Summary,
 }
 
 impl Export {
-    pub const ALL: [Export; 5] = [Export::Scene, Export::Csv, Export::Cell, Export::Plots, Export::Map];
+    pub const ALL: [Export; 7] =
+        [Export::Scene, Export::Csv, Export::Cell, Export::Plots, Export::Map, Export::Clip, Export::Summary];
 
     pub fn name(self) -> &'static str {
         match self {
@@ -175,6 +179,8 @@ impl Export {
             Export::Cell => "cell",
             Export::Plots => "plots",
             Export::Map => "map",
+            Export::Clip => "clip",
+            Export::Summary => "summary",
         }
     }
     pub fn button(self) -> String {

@@ -40,6 +40,10 @@ pub fn show(page: &Page, effect: &Effect) {
         Effect::ShowLesson => show_lesson(page),
         Effect::ShowReplay => show_replay(page),
         Effect::ShowCompare => show_compare(page),
+        Effect::ShowRecording => {
+            let label = if page.recording { "Stop and save clip" } else { "Record clip" };
+            set_text(&ids::Export::Clip.button(), label);
+        }
         Effect::ShowLayout => show_layout(page),
         Effect::ShowChart(chart, shown) => dom::set_hidden(&chart.figure(), !shown),
         Effect::ResizeCharts(large) => resize_charts(*large),
@@ -62,6 +66,7 @@ pub fn show(page: &Page, effect: &Effect) {
         | Effect::StartCompareWorker
         | Effect::StopCompareWorker
         | Effect::PostCompare(_)
+        | Effect::Record(_)
         | Effect::Download(_) => {}
     }
 }

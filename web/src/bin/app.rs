@@ -102,6 +102,16 @@ mod imp {
                 }
             }
             Effect::StopSweepWorkers => app.sweepers.drain(..).for_each(|l| l.terminate()),
+            Effect::Record(Some(name)) => {
+                if let Err(e) = export::start_clip(name, |e| dispatch(Event::ClipFailed(e))) {
+                    dispatch(Event::ClipFailed(e));
+                }
+            }
+            Effect::Record(None) => {
+                if let Err(e) = export::stop_clip() {
+                    dispatch(Event::ClipFailed(e));
+                }
+            }
             Effect::StartCompareWorker => match Link::start_compare(dispatch) {
                 Ok(link) => app.compare = Some(link),
                 Err(e) => web_sys::console::error_2(&"stokesbed: the comparison's worker did not start".into(), &e),
@@ -134,6 +144,7 @@ mod imp {
         match d {
             Download::Text { name, mime, text } => export::download_text(name, mime, text),
             Download::Cell { name } => export::download_canvas(name, ids::CELL),
+            Download::Summary { name, html, canvases } => export::download_summary(name, html, canvases),
             Download::Plots { name, charts } => {
                 let canvases: Vec<String> = charts.iter().map(|c| c.canvas()).collect();
                 export::download_stacked(name, &canvases.iter().map(String::as_str).collect::<Vec<_>>())

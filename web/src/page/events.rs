@@ -124,6 +124,8 @@ pub enum Event {
     CompareWorker(FromWorker),
     /// Run B's worker failed.
     CompareFailed(String),
+    /// The clip recorder could not start or save: why.
+    ClipFailed(String),
 }
 
 /// The event of a key pressed on the page (space plays or pauses, `s` steps, `r` resets); none
@@ -156,6 +158,12 @@ pub enum Download {
     Plots {
         name: String,
         charts: Vec<Chart>,
+    },
+    /// The printable summary: `html` with each `data-canvas="ID"` image filled from that canvas.
+    Summary {
+        name: String,
+        html: String,
+        canvases: Vec<String>,
     },
 }
 
@@ -213,6 +221,10 @@ pub enum Effect {
     ShowLayout,
     /// The replay slider, its caption and the resume button.
     ShowReplay,
+    /// Start recording the cell into a clip to be saved as this name, or stop and save it.
+    Record(Option<String>),
+    /// The clip button's label.
+    ShowRecording,
     /// Start and stop run B's worker, post to it.
     StartCompareWorker,
     StopCompareWorker,

@@ -12,6 +12,7 @@ pub mod lesson;
 pub mod regime;
 mod replay;
 mod share;
+mod takehome;
 mod text;
 
 use crate::controls::{Control, Values};
@@ -29,6 +30,7 @@ use share::SnapshotFor;
 use std::collections::{BTreeSet, VecDeque};
 use stokesbed::study::Cost;
 use stokesbed::Scene;
+pub use takehome::LINK_SLOT;
 
 /// The preset a page without a share link opens.
 pub const DEFAULT_PRESET: &str = "sedimentation";
@@ -114,6 +116,8 @@ pub struct Page {
     pub lesson: Option<LessonState>,
     /// Basics or Full.
     pub mode: ViewMode,
+    /// Whether the clip recorder runs.
+    pub recording: bool,
     /// Run B of a comparison.
     pub compare: Option<compare::CompareRun>,
     /// The last frames, for the replay slider, and the step of the one shown while scrubbing.
@@ -184,6 +188,7 @@ impl Page {
             bench_scope: BenchScope::default(),
             observe_ms: 0.0,
             lesson: None,
+            recording: false,
             compare: None,
             replay: crate::replay::Replay::default(),
             scrub: None,
@@ -306,6 +311,7 @@ impl Page {
             Event::CompareWorker(msg) => self.on_compare_worker(msg, &mut out),
             Event::CompareFailed(e) => self.compare_failed(e, &mut out),
             Event::ResumeHere => self.on_resume_here(&mut out),
+            Event::ClipFailed(why) => self.clip_failed(why, &mut out),
         }
         out
     }

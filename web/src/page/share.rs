@@ -24,6 +24,8 @@ impl Page {
                 Download::Text { name: format!("{name}-series.csv"), mime: "text/csv", text: self.history.csv() }
             }
             Export::Cell => Download::Cell { name: format!("{name}-cell.png") },
+            Export::Clip => return self.on_clip(out),
+            Export::Summary => self.summary(),
             Export::Plots => Download::Plots {
                 name: format!("{name}-plots.png"),
                 charts: self.display.charts.iter().copied().collect(),
