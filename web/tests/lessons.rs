@@ -103,6 +103,8 @@ fn a_lesson_opens_from_a_link_at_its_step_with_only_the_named_controls() {
     assert_eq!((l.lesson.name.as_str(), l.step), ("sedimentation", 1));
     assert_eq!(page.scene.st, 1.0, "step 2 runs St = 1");
     assert!(restarted(&effects) && posts(&effects).contains(&&ToWorker::Run), "the step's scene runs");
+    let inits = posts(&effects).iter().filter(|m| matches!(m, ToWorker::Init { .. })).count();
+    assert_eq!(inits, 1, "the worker starts on the step's scene, not the default one first");
     assert_eq!(shown_sliders(&page), vec![Control::St]);
     assert_eq!(page.display.charts, [Chart::Com, Chart::Ke].into_iter().collect());
     assert_eq!(page.mode, ViewMode::Basics);

@@ -7,6 +7,7 @@ use crate::ids::{self, Chart};
 use crate::lesson::{self, Lesson, ViewMode, BASICS_CHARTS, BASICS_CONTROLS};
 use crate::protocol::ToWorker;
 use std::collections::BTreeSet;
+use stokesbed::Scene;
 
 /// What the lesson panel's buttons and menu do.
 #[derive(Clone, Debug, PartialEq)]
@@ -102,10 +103,28 @@ impl Page {
             }
             Err(e) => return self.notify(format!("lesson {}: {e}", lesson.name), out),
         }
+        self.show_step(out);
+    }
+
+    /// The step's view, plots, panel and link (its scene already runs).
+    pub(super) fn show_step(&mut self, out: &mut Vec<Effect>) {
+        let Some(state) = &self.lesson else { return };
+        let (k, n, title) = (state.step, state.lesson.steps.len(), state.lesson.title.clone());
+        let step = state.lesson.steps[k].clone();
         self.mode = step.view;
         self.show_charts(step.plots.iter().copied().collect(), out);
         out.extend([Effect::ShowLesson, Effect::ShowLayout, Effect::SetUrl(self.address())]);
-        self.notify(format!("lesson: {}, step {} of {}", lesson.title, k + 1, lesson.steps.len()), out);
+        self.notify(format!("lesson: {title}, step {} of {n}", k + 1), out);
+    }
+
+    /// A lesson link's lesson, step and scene, to open the page on (the worker then starts
+    /// with the step's scene, not the default one first); `None` for anything else.
+    pub(super) fn lesson_opening(link: &Result<Option<(String, usize)>, String>) -> Option<(LessonState, Scene)> {
+        let Ok(Some((name, k))) = link else { return None };
+        let lesson = Lesson::find(name).ok()?;
+        let k = (*k).min(lesson.steps.len() - 1);
+        let scene = lesson.scene_at(k).ok()?;
+        Some((LessonState { lesson, step: k, answer_shown: false }, scene))
     }
 
     /// Slider values applied mid-run, as the sliders would (each checked: all are live here).

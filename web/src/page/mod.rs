@@ -167,6 +167,11 @@ impl Page {
         if let Err(e) = &lesson_link {
             notice = Some(format!("{e}; opened the defaults"));
         }
+        let opening = Page::lesson_opening(&lesson_link);
+        let (scene, paused) = match &opening {
+            Some((_, lesson_scene)) => (lesson_scene.clone(), false),
+            None => (scene, paused),
+        };
         let mut page = Page {
             values: crate::controls::values_of(&scene, &Values::new(), steps_per_frame),
             // A shared state is the scene itself; `resume` holds later snapshots of this run.
@@ -214,7 +219,10 @@ impl Page {
             page.start_compare(spec, &mut out);
             page.restart_compare(&mut out);
         }
-        if let Ok(Some((name, step))) = lesson_link {
+        if let Some((state, _)) = opening {
+            page.lesson = Some(state);
+            page.show_step(&mut out);
+        } else if let Ok(Some((name, step))) = lesson_link {
             page.open_lesson(&name, step, &mut out);
         } else if page.mode == ViewMode::Basics {
             page.mode = ViewMode::Full;
