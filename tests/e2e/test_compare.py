@@ -25,6 +25,8 @@ def test_compare_runs_two_workers_in_step(tab):
     assert "A: St = 10" in d.text("compare-caption") and "B: St = 100" in d.text("compare-caption")
     assert "compare" in d.js("return location.hash;") or d.js("return location.hash;").startswith("#z=")
     time.sleep(1.0)
+    wide = d.js("return document.documentElement.scrollWidth;")
+    assert wide <= 1280, f"the desktop layout scrolls sideways while comparing ({wide}px wide)"
     d.note(f"compare: {d.screenshot('compare.png')}")
     d.size(390, 844)
     time.sleep(0.8)
