@@ -189,6 +189,16 @@ class Page:
         self.driver.save_screenshot(path)
         return path
 
+    def phone_screenshot(self, name):
+        """A screenshot at phone width (390 × 844), then back to the desktop size; returns the
+        path and the page's width at phone size (wider than the screen: it scrolls sideways)."""
+        self.size(390, 844)
+        time.sleep(0.8)
+        path = self.screenshot(name)
+        wide = self.js("return document.documentElement.scrollWidth;")
+        self.size(1280, 900)
+        return path, wide
+
     def console(self):
         try:
             return self.driver.get_log("browser") or []

@@ -28,11 +28,8 @@ def test_compare_runs_two_workers_in_step(tab):
     wide = d.js("return document.documentElement.scrollWidth;")
     assert wide <= 1280, f"the desktop layout scrolls sideways while comparing ({wide}px wide)"
     d.note(f"compare: {d.screenshot('compare.png')}")
-    d.size(390, 844)
-    time.sleep(0.8)
-    d.note(f"compare, phone: {d.screenshot('compare-phone.png')}")
-    wide = d.js("return document.documentElement.scrollWidth;")
-    d.size(1280, 900)
+    path, wide = d.phone_screenshot("compare-phone.png")
+    d.note(f"compare, phone: {path}")
     assert wide <= 400, f"the phone layout scrolls sideways ({wide}px wide)"
     d.click("compare-stop")
     d.wait_for(lambda: not d.visible("cell-b"), 5, "run B gone")

@@ -75,9 +75,6 @@ def test_lesson_screenshots(tab):
     d.wait_running()
     time.sleep(3.0)
     d.note(f"lesson step, Basics: {d.screenshot('lesson-basics.png')}")
-    d.size(390, 844)
-    time.sleep(0.8)
-    d.note(f"lesson step, phone: {d.screenshot('lesson-phone.png')}")
-    wide = d.js("return document.documentElement.scrollWidth;")
-    d.size(1280, 900)
+    path, wide = d.phone_screenshot("lesson-phone.png")
+    d.note(f"lesson step, phone: {path}")
     assert wide <= 400, f"the phone layout scrolls sideways ({wide}px wide)"

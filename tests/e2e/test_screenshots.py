@@ -19,9 +19,6 @@ def test_screenshots(tab):
     time.sleep(0.6)
     d.note(f"large mode: {d.screenshot('page-large.png')}")
     d.click("large")
-    d.size(390, 844)
-    time.sleep(0.8)
-    d.note(f"phone: {d.screenshot('page-phone.png')}")
-    wide = d.js("return document.documentElement.scrollWidth;")
-    d.size(1280, 900)
+    path, wide = d.phone_screenshot("page-phone.png")
+    d.note(f"phone: {path}")
     assert wide <= 400, f"the phone layout scrolls sideways ({wide}px wide)"

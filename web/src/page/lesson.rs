@@ -146,12 +146,17 @@ impl Page {
         if self.lesson.take().is_some() {
             self.notify("left the lesson: the run goes on", out);
         }
+        self.show_mode_charts(out);
+        out.extend([Effect::ShowLesson, Effect::ShowLayout, Effect::SetUrl(self.address())]);
+    }
+
+    /// The plots of the view outside a lesson: Basics its two, Full the ones chosen before.
+    fn show_mode_charts(&mut self, out: &mut Vec<Effect>) {
         let charts = match self.mode {
             ViewMode::Basics => BASICS_CHARTS.into_iter().collect(),
             ViewMode::Full => self.full_charts.clone(),
         };
         self.show_charts(charts, out);
-        out.extend([Effect::ShowLesson, Effect::ShowLayout, Effect::SetUrl(self.address())]);
     }
 
     /// The view select: Basics or Full. Outside a lesson, Basics shows its two plots and Full
@@ -161,16 +166,16 @@ impl Page {
             Ok(m) => m,
             Err(e) => return self.notify(e, out),
         };
-        if mode == self.mode {
-            return;
+        if mode != self.mode {
+            self.set_mode(mode, out);
         }
+    }
+
+    /// Switches the view (and, outside a lesson, its plots).
+    pub(super) fn set_mode(&mut self, mode: ViewMode, out: &mut Vec<Effect>) {
         self.mode = mode;
         if self.lesson.is_none() {
-            let charts = match mode {
-                ViewMode::Basics => BASICS_CHARTS.into_iter().collect(),
-                ViewMode::Full => self.full_charts.clone(),
-            };
-            self.show_charts(charts, out);
+            self.show_mode_charts(out);
         }
         out.extend([Effect::ShowLayout, Effect::SetUrl(self.address())]);
     }

@@ -225,8 +225,7 @@ impl Page {
         } else if let Ok(Some((name, step))) = lesson_link {
             page.open_lesson(&name, step, &mut out);
         } else if page.mode == ViewMode::Basics {
-            page.mode = ViewMode::Full;
-            page.on_mode("basics", &mut out);
+            page.set_mode(ViewMode::Basics, &mut out);
         }
         out.push(Effect::ShowLayout);
         Ok((page, out))
