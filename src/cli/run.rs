@@ -1,5 +1,7 @@
 //! `stokesbed run`: a scene from a preset or a JSON file, streamed to DIR as CSV, a resumable
-//! final scene, a summary and PNG plots. Ctrl-C stops cleanly and keeps everything written.
+//! final scene, a summary and PNG plots. Ctrl-C stops cleanly and keeps everything written; so
+//! does a write that fails (a full disk, a directory gone): the run stops at once, every other
+//! file is still tried, and the error names the file, the time and what was kept.
 use super::plots;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::fs::File;
@@ -101,6 +103,8 @@ pub fn run(opts: RunOptions) -> Result<PathBuf, String> {
     classifier.record(&observer, sim.positions(), sim.velocities());
     pending.push(row.to_csv_line());
     rows.push(row);
+    // A failed write of the series stops the run; the rest is still written after the loop.
+    let mut written: Result<(), String> = Ok(());
     for i in 0..steps {
         if stop.load(Ordering::SeqCst) {
             outcome = Err(format!("interrupted at t = {}", sim.time()));
@@ -116,25 +120,45 @@ pub fn run(opts: RunOptions) -> Result<PathBuf, String> {
             break;
         }
         if let Some(w) = classifier.record(&observer, sim.positions(), sim.velocities()) {
-            flush_window(&mut series, &mut pending, &w).map_err(io)?;
+            written = flush_window(&mut series, &mut pending, &w).map_err(io);
         }
         pending.push(row.to_csv_line());
         if (i + 1) % keep_every == 0 {
             rows.push(row);
         }
-        if i % 50 == 0 {
+        if i % 50 == 0 && written.is_ok() {
             bar.set_position(i + 1);
             bar.set_message(format!("{:.1}", sim.time()));
-            series.flush().map_err(io)?;
+            written = series.flush().map_err(io);
+        }
+        if written.is_err() {
+            break;
         }
     }
     bar.finish_and_clear();
-    if let Some(w) = classifier.finish() {
-        flush_window(&mut series, &mut pending, &w).map_err(io)?;
+    if written.is_ok() {
+        if let Some(w) = classifier.finish() {
+            written = flush_window(&mut series, &mut pending, &w).map_err(io);
+        }
     }
-    series.flush().map_err(io)?;
-    write(&dir, "regime.json", &windows_json(&classifier))?;
-    finish(&dir, &sim, &observer, &rows, &classifier, &drag)?;
+    written = written.and_then(|_| series.flush().map_err(io));
+    // Every file is tried even after one failed: final.json is what a stopped run resumes from.
+    let mut failed: Vec<String> = written.err().into_iter().collect();
+    failed.extend(write(&dir, "regime.json", &windows_json(&classifier)).err());
+    failed.extend(finish(&dir, &sim, &observer, &rows, &classifier, &drag));
+    if let Some(first) = failed.first() {
+        let resumable = if dir.join("final.json").exists() && !failed.iter().any(|e| e.contains("final.json")) {
+            format!("; {} resumes it", dir.join("final.json").display())
+        } else {
+            String::new()
+        };
+        return Err(format!(
+            "{first}{}; stopped at t = {}, what was written before is kept in {}{resumable}",
+            if failed.len() > 1 { format!(" (and {} more files)", failed.len() - 1) } else { String::new() },
+            stokesbed::parameters::fmt(sim.time()),
+            dir.display()
+        ));
+    }
     outcome.map(|_| dir)
 }
 
@@ -153,7 +177,7 @@ fn windows_json(classifier: &RegimeClassifier) -> String {
     serde_json::to_string_pretty(&record).expect("json")
 }
 
-/// Distributions, the final state, a summary and the plots.
+/// The final state (first: a stopped run resumes from it), distributions, a summary and the plots.
 fn finish(
     dir: &Path,
     sim: &Simulation,
@@ -161,14 +185,17 @@ fn finish(
     rows: &[Row],
     regimes: &RegimeClassifier,
     drag: &LateDrag,
-) -> Result<(), String> {
-    write(dir, "profile.csv", &obs.profile().to_csv())?;
-    write(dir, "velocity_histograms.csv", &obs.velocity_distributions().to_csv())?;
-    write(dir, "spectrum.csv", &obs.spectrum().to_csv())?;
-    write(dir, "pair_distribution.csv", &obs.pair_distribution().to_csv())?;
-    write(dir, "bubbles.csv", &obs.bubbles().to_csv())?;
-    write(dir, "voids.csv", &obs.bubbles().distribution_csv())?;
-    write(dir, "final.json", &sim.state_scene().to_json())?;
+) -> Vec<String> {
+    // Each file is tried even when one before it failed; the errors come back in order.
+    let mut failed = Vec::new();
+    let mut keep = |written: Result<(), String>| failed.extend(written.err());
+    keep(write(dir, "final.json", &sim.state_scene().to_json()));
+    keep(write(dir, "profile.csv", &obs.profile().to_csv()));
+    keep(write(dir, "velocity_histograms.csv", &obs.velocity_distributions().to_csv()));
+    keep(write(dir, "spectrum.csv", &obs.spectrum().to_csv()));
+    keep(write(dir, "pair_distribution.csv", &obs.pair_distribution().to_csv()));
+    keep(write(dir, "bubbles.csv", &obs.bubbles().to_csv()));
+    keep(write(dir, "voids.csv", &obs.bubbles().distribution_csv()));
     let (ke, com) = (obs.kinetic_energy(), obs.com_height());
     let summary = serde_json::json!({
         "t": sim.time(),
@@ -183,36 +210,36 @@ fn finish(
         "regime": regime::summarize(regimes.windows(), regimes.window()),
         "gas_drag": {"late_mean": drag.mean(), "samples": drag.samples()},
     });
-    write(dir, "summary.json", &serde_json::to_string_pretty(&summary).expect("json"))?;
+    keep(write(dir, "summary.json", &serde_json::to_string_pretty(&summary).expect("json")));
     let col = |f: fn(&Row) -> f64| rows.iter().map(|r| (r.sample.t, f(r))).collect::<Vec<_>>();
-    plots::lines(
+    keep(plots::lines(
         &dir.join("kinetic_energy.png"),
         "kinetic energy per particle",
         "t",
         "E",
         &[("E(t)", col(|r| r.sample.kinetic_energy))],
-    )?;
-    plots::lines(
+    ));
+    keep(plots::lines(
         &dir.join("com_height.png"),
         "centre-of-mass height",
         "t",
         "h",
         &[("h(t)", col(|r| r.sample.com_height))],
-    )?;
-    plots::lines(
+    ));
+    keep(plots::lines(
         &dir.join("velocity_spread.png"),
         "standard deviation of velocities",
         "t",
         "std",
         &[("u_x", col(|r| r.sample.std_ux)), ("u_z", col(|r| r.sample.std_uz)), ("|u|", col(|r| r.sample.std_speed))],
-    )?;
+    ));
     let profile: Vec<(f64, f64)> = obs.profile().heights().into_iter().zip(obs.profile().mean()).collect();
-    plots::lines(
+    keep(plots::lines(
         &dir.join("profile.png"),
         "time-averaged volume fraction",
         "h",
         "volume fraction",
         &[("VF(h)", profile)],
-    )?;
-    Ok(())
+    ));
+    failed
 }

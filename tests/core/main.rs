@@ -3,6 +3,8 @@
 #[cfg(target_arch = "wasm32")]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_dedicated_worker);
 
+#[cfg(all(not(target_arch = "wasm32"), feature = "cli"))]
+mod cli_faults;
 mod cohesion;
 mod dynamics;
 mod ewald;
