@@ -57,7 +57,9 @@ def chromium():
     options.binary_location = CHROMIUM
     for arg in ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
                 "--disable-background-networking", "--disable-component-update", "--disable-sync",
-                "--disable-dev-shm-usage", "--window-size=1280,900", f"--user-data-dir={profile}"]:
+                "--disable-dev-shm-usage", "--window-size=1280,900", f"--user-data-dir={profile}",
+                # The soak test's memory figures: window.gc() and unrounded performance.memory.
+                "--js-flags=--expose-gc", "--enable-precise-memory-info"]:
         options.add_argument(arg)
     options.set_capability("goog:loggingPrefs", {"browser": "ALL"})
     service = Service(executable_path=CHROMEDRIVER, log_output=DRIVER_LOG)

@@ -11,6 +11,7 @@ pub mod fidelity;
 pub mod ids;
 pub mod lesson;
 pub mod mailbox;
+pub mod memory;
 pub mod page;
 pub mod protocol;
 pub mod rate;
@@ -25,6 +26,8 @@ pub mod chart;
 pub mod dom;
 #[cfg(target_arch = "wasm32")]
 pub mod export;
+#[cfg(target_arch = "wasm32")]
+pub mod lifeline;
 #[cfg(target_arch = "wasm32")]
 pub mod link;
 #[cfg(target_arch = "wasm32")]

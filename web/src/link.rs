@@ -1,10 +1,14 @@
 //! The page's end of a worker (wasm only): starts the module worker, holds messages until it is
 //! Ready (`mailbox::Outbox`), and turns what it posts into page events: the main run's worker,
-//! and the sweep workers (the same worker script, each its own wasm instance, numbered).
+//! and the sweep workers (the same worker script, each its own wasm instance, numbered). A worker
+//! that goes away unasked is reported as `WorkerLost` (`crate::lifeline`).
+use crate::lifeline;
 use crate::mailbox::Outbox;
 use crate::page::{Event, Frame};
 use crate::protocol::FromWorker;
 use js_sys::{Float32Array, Reflect};
+use std::cell::Cell;
+use std::rc::Rc;
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 use web_sys::{MessageEvent, Worker, WorkerOptions, WorkerType};
@@ -23,6 +27,11 @@ enum Role {
 pub struct Link {
     worker: Worker,
     outbox: Outbox,
+    /// The worker's name, which is also the name of its lifeline lock.
+    name: String,
+    /// Called once the worker is gone, unless the page stopped it (`closing`).
+    on_lost: Option<Box<dyn FnOnce()>>,
+    closing: Rc<Cell<bool>>,
 }
 
 impl Link {
@@ -44,12 +53,21 @@ impl Link {
     fn start_as(dispatch: fn(Event), role: Role) -> Result<Link, JsValue> {
         let options = WorkerOptions::new();
         options.set_type(WorkerType::Module);
+        let name = lifeline::unique_name(match role {
+            Role::Main => "main",
+            Role::Sweep(_) => "sweep",
+            Role::Compare => "compare",
+        });
+        options.set_name(&name);
         let worker = Worker::new_with_options(WORKER_SCRIPT, &options)?;
         let tag = move |e: Event| match (role, e) {
             (Role::Main, e) => e,
             (Role::Sweep(worker), Event::Worker(message)) => Event::SweepWorker { worker, message },
             (Role::Sweep(worker), Event::WorkerGarbled(message) | Event::WorkerFailed(message)) => {
                 Event::SweepWorkerFailed { worker, message }
+            }
+            (Role::Sweep(worker), Event::WorkerLost) => {
+                Event::SweepWorkerFailed { worker, message: "the worker stopped".into() }
             }
             (Role::Sweep(worker), _) => {
                 Event::SweepWorkerFailed { worker, message: "a frame from a sweep worker".into() }
@@ -59,6 +77,7 @@ impl Link {
             (Role::Compare, Event::WorkerGarbled(message) | Event::WorkerFailed(message)) => {
                 Event::CompareFailed(message)
             }
+            (Role::Compare, Event::WorkerLost) => Event::CompareFailed("the worker stopped".into()),
             (Role::Compare, other) => other,
         };
         let onmessage =
@@ -71,7 +90,14 @@ impl Link {
         });
         worker.set_onerror(Some(onerror.as_ref().unchecked_ref()));
         onerror.forget();
-        Ok(Link { worker, outbox: Outbox::default() })
+        let closing = Rc::new(Cell::new(false));
+        let stopped = closing.clone();
+        let on_lost: Box<dyn FnOnce()> = Box::new(move || {
+            if !stopped.get() {
+                dispatch(tag(Event::WorkerLost));
+            }
+        });
+        Ok(Link { worker, outbox: Outbox::default(), name, on_lost: Some(on_lost), closing })
     }
 
     /// Posts `text`, or holds it until the worker is Ready.
@@ -81,15 +107,25 @@ impl Link {
         }
     }
 
-    /// The worker said Ready: posts what was held.
+    /// The worker said Ready (it holds its lifeline now): posts what was held, and watches it.
     pub fn ready(&mut self) {
         for text in self.outbox.ready() {
             self.post_now(&text);
         }
+        if let Some(lost) = self.on_lost.take() {
+            lifeline::watch(&self.name, lost);
+        }
     }
 
-    /// Stops the worker at once (a sweep's Cancel).
+    /// Stops the worker at once (a sweep's Cancel, the end of a comparison).
     pub fn terminate(&self) {
+        self.closing.set(true);
+        self.worker.terminate();
+    }
+
+    /// Fault injection for the tests (`window.stokesbedKillWorker`): the worker ends as a crash
+    /// would end it, without the page being told; the lifeline reports it lost.
+    pub fn kill(&self) {
         self.worker.terminate();
     }
 

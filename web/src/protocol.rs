@@ -8,8 +8,8 @@ use stokesbed::{Sample, Scene};
 
 /// Bumped whenever a message changes shape (3: far field and cutoff in `Params`, `Cost`; 4: the
 /// regime windows in frames, `Sweep`; 5: the solver in `Params` and its report in frames; 6:
-/// `Rewind`, the bench's scope).
-pub const PROTOCOL_VERSION: u32 = 6;
+/// `Rewind`, the bench's scope; 7: the worker's memory in frames).
+pub const PROTOCOL_VERSION: u32 = 7;
 
 /// Page → worker.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -296,6 +296,9 @@ pub struct FrameHeader {
     /// Which solver gave the last step's terminal velocities, and its iterations.
     #[serde(default)]
     pub solver: Option<SolveInfo>,
+    /// The worker's wasm linear memory in bytes (`crate::memory`; none natively).
+    #[serde(default)]
+    pub memory: Option<u64>,
 }
 
 /// One classified window of the run: the core's `WindowLabel`, its evidence in words.

@@ -64,6 +64,7 @@ pub fn show(page: &Page, effect: &Effect) {
         | Effect::StopSweepWorkers
         | Effect::PostSweep { .. }
         | Effect::StartCompareWorker
+        | Effect::RestartWorker
         | Effect::StopCompareWorker
         | Effect::PostCompare(_)
         | Effect::Record(_)

@@ -112,6 +112,13 @@ mod imp {
                     dispatch(Event::ClipFailed(e));
                 }
             }
+            Effect::RestartWorker => match Link::start(dispatch) {
+                Ok(link) => app.link = link,
+                Err(e) => {
+                    web_sys::console::error_2(&"stokesbed: a new worker did not start".into(), &e);
+                    dispatch(Event::WorkerFailed("a new worker did not start".into()));
+                }
+            },
             Effect::StartCompareWorker => match Link::start_compare(dispatch) {
                 Ok(link) => app.compare = Some(link),
                 Err(e) => web_sys::console::error_2(&"stokesbed: the comparison's worker did not start".into(), &e),
@@ -191,8 +198,14 @@ mod imp {
         });
         wiring::wire(dispatch);
         view::show_units();
-        // Test and console hooks: a raw message to the worker, and an import from text.
+        // Test and console hooks: a raw message to the worker, an import from text, and the
+        // fault of a worker that dies (docs/RELIABILITY.md).
         if let Some(w) = web_sys::window() {
+            let kill = Closure::<dyn FnMut()>::new(|| {
+                APP.with(|a| a.borrow().as_ref().map(|app| app.link.kill()));
+            });
+            Reflect::set(&w, &"stokesbedKillWorker".into(), kill.as_ref())?;
+            kill.forget();
             let raw = Closure::<dyn FnMut(String)>::new(|text: String| dispatch(Event::Raw(text)));
             Reflect::set(&w, &"stokesbedSend".into(), raw.as_ref())?;
             raw.forget();

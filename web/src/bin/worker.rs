@@ -1,5 +1,5 @@
 //! The module web worker: hands each message to the `Engine` with this worker's clock, posts what
-//! it answers (frames with transferred Float32Arrays), survives panics.
+//! it answers (frames with transferred Float32Arrays), survives panics, holds its lifeline.
 #[cfg(target_arch = "wasm32")]
 mod imp {
     use js_sys::{Array, Float32Array, Object, Reflect};
@@ -89,7 +89,11 @@ mod imp {
         });
         scope().set_onmessage(Some(onmessage.as_ref().unchecked_ref()));
         onmessage.forget();
-        post(Outgoing::Message(FromWorker::Ready { version: PROTOCOL_VERSION }));
+        // Ready once the lifeline is held, so the page's watch of it cannot come first.
+        let ready = || post(Outgoing::Message(FromWorker::Ready { version: PROTOCOL_VERSION }));
+        if !stokesbed_web::lifeline::hold(&scope().name(), ready) {
+            ready();
+        }
     }
 }
 

@@ -371,6 +371,7 @@ impl Engine {
             samples: std::mem::take(&mut self.samples),
             regime: std::mem::take(&mut self.closed),
             solver: sim.solve_info(),
+            memory: crate::memory::wasm_bytes(),
         };
         self.cohesion_changed = false;
         let kept = Kept { t: sim.time(), pos: sim.positions().to_vec(), vel: sim.velocities().to_vec() };

@@ -29,6 +29,8 @@ pub enum Event {
     WorkerGarbled(String),
     /// The worker's `error` event (a trap, a failed load).
     WorkerFailed(String),
+    /// The worker is gone without being asked to stop (its lifeline, `crate::lifeline`).
+    WorkerLost,
     Play,
     Step,
     Reset,
@@ -225,6 +227,8 @@ pub enum Effect {
     Record(Option<String>),
     /// The clip button's label.
     ShowRecording,
+    /// Start a new main worker in place of one that was lost (messages wait until it is Ready).
+    RestartWorker,
     /// Start and stop run B's worker, post to it.
     StartCompareWorker,
     StopCompareWorker,

@@ -9,6 +9,7 @@ mod events;
 pub mod explore;
 pub mod history;
 pub mod lesson;
+mod recovery;
 pub mod regime;
 mod replay;
 mod share;
@@ -25,6 +26,7 @@ pub use events::{key_event, DisplayChange, Download, Effect, Event};
 use explore::MapPanel;
 use history::History;
 pub use lesson::{Layout, LessonEvent, LessonState, LessonText};
+pub use recovery::MAX_RECOVERIES;
 use regime::RegimeLog;
 use share::SnapshotFor;
 use std::collections::{BTreeSet, VecDeque};
@@ -132,6 +134,8 @@ pub struct Page {
     generation: u64,
     /// Re-read the scene from the worker's echo (after the worker refused a change).
     resync: bool,
+    /// A lost worker's replacements and what they resumed (`recovery`).
+    recovery: recovery::Recovery,
     draw_pending: bool,
     charts_dirty: bool,
     chart_drawn_at: f64,
@@ -202,6 +206,7 @@ impl Page {
             snapshots: VecDeque::new(),
             generation: 0,
             resync: false,
+            recovery: recovery::Recovery::default(),
             draw_pending: false,
             charts_dirty: false,
             chart_drawn_at: f64::NEG_INFINITY,
@@ -247,6 +252,7 @@ impl Page {
             Event::Frame(frame) => self.on_frame(*frame, &mut out),
             Event::Worker(msg) => self.on_worker(msg, &mut out),
             Event::WorkerGarbled(e) => self.fail(e, &mut out),
+            Event::WorkerLost => self.on_worker_lost(&mut out),
             Event::WorkerFailed(e) => {
                 // A trap follows the worker's own panic report; keep the report, it says more.
                 if self.error.is_none() {
@@ -264,7 +270,15 @@ impl Page {
             }
             Event::Step => self.post_both(ToWorker::Step { n: self.steps_per_frame }, &mut out),
             Event::Reset => {
-                self.post_both(ToWorker::Reset { seed: None }, &mut out);
+                if self.recovery.take_resumed() {
+                    // A new worker's own start is the state it resumed; the run's start is ours.
+                    out.push(Effect::Post(self.init()));
+                    if self.running {
+                        out.push(Effect::Post(ToWorker::Run));
+                    }
+                } else {
+                    self.post_both(ToWorker::Reset { seed: None }, &mut out);
+                }
                 if let Some(c) = &mut self.compare {
                     (c.history, c.frame) = (Default::default(), None);
                 }
@@ -323,10 +337,11 @@ impl Page {
         out
     }
 
-    fn on_frame(&mut self, frame: Frame, out: &mut Vec<Effect>) {
+    fn on_frame(&mut self, mut frame: Frame, out: &mut Vec<Effect>) {
         if self.ack_a(&frame, out) {
             out.push(Effect::Post(ToWorker::FrameAck));
         }
+        self.continue_after_recovery(&mut frame, out);
         let started = (self.clock)();
         let previous = self.frame.take().filter(|p| p.header.step != frame.header.step).map(|p| p.positions);
         self.history.record(&frame.header, &frame.positions, &frame.velocities, previous);

@@ -64,16 +64,23 @@ impl Page {
         }
     }
 
-    /// The share link of the run: the page's scene (every applied parameter), with the mobile
-    /// spheres and the clock of the last snapshot of this run when there is one.
-    pub fn fragment(&self) -> String {
+    /// The run as the page last knew it exactly: its scene (every applied parameter) with the
+    /// mobile spheres and the clock of the last snapshot of this run, or its start.
+    pub fn last_good_state(&self) -> Scene {
         let mut scene = self.scene.clone();
-        let compare = self.compare.as_ref().map(|c| c.spec.clone());
-        // A comparison's link holds the configuration both runs start from.
-        if let (Some(state), None) = (&self.resume, &compare) {
+        if let Some(state) = &self.resume {
             scene.mobile = state.mobile.clone();
             scene.time = state.time;
         }
+        scene
+    }
+
+    /// The share link of the run: the page's scene (every applied parameter), with the mobile
+    /// spheres and the clock of the last snapshot of this run when there is one.
+    pub fn fragment(&self) -> String {
+        let compare = self.compare.as_ref().map(|c| c.spec.clone());
+        // A comparison's link holds the configuration both runs start from.
+        let scene = if compare.is_some() { self.scene.clone() } else { self.last_good_state() };
         let state = ShareState::new(scene, !self.running, self.steps_per_frame);
         ShareState { view: self.mode, compare, ..state }.to_fragment()
     }

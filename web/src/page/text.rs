@@ -59,8 +59,18 @@ impl Page {
             }
             None => String::new(),
         };
+        let memory = match (h.memory, crate::memory::wasm_bytes()) {
+            (Some(worker), Some(page)) => {
+                format!(
+                    " · memory: worker {}, page {}",
+                    crate::memory::megabytes(worker),
+                    crate::memory::megabytes(page)
+                )
+            }
+            _ => String::new(),
+        };
         format!(
-            "{:.0} steps/s · {:.3} ms/step (worker) · page stats {:.1} ms/frame · fidelity: {}, {far}, {}, dt {}{solver}",
+            "{:.0} steps/s · {:.3} ms/step (worker) · page stats {:.1} ms/frame · fidelity: {}, {far}, {}, dt {}{solver}{memory}",
             h.steps_per_second,
             h.ms_per_step,
             self.observe_ms,
