@@ -165,6 +165,29 @@ pub const SOLVER_TOLERANCE: Parameter = p(
 /// contact (random beds cross over sooner; docs/BENCHMARKS.md).
 pub const ITERATIVE_FROM: usize = 400;
 
+/// Longest text `Scene::from_json` and `Case::from_json` read (bytes), refused before parsing:
+/// 16 MiB, five times the largest resumed state (a pretty-printed final.json of
+/// [`MAX_SPHERES`] spheres with positions and velocities at full precision, ~3 MB), so a parse
+/// holds at most a few hundred MB (tests/props/scene.rs measures ≤ 64 heap bytes per byte).
+pub const MAX_INPUT_BYTES: usize = 16 << 20;
+/// Most values one sweep axis (`--grid`, `--log-grid`) may hold.
+pub const MAX_GRID_VALUES: usize = 1000;
+/// Most runs (grid points × seeds) one sweep may list: each is a directory and a line of
+/// jobs.txt; counted before any is made.
+pub const MAX_SWEEP_RUNS: usize = 100_000;
+
+/// `text` if it is at most [`MAX_INPUT_BYTES`] long, else the error naming `field`.
+pub fn check_input(field: &str, text: &str) -> Result<()> {
+    if text.len() <= MAX_INPUT_BYTES {
+        Ok(())
+    } else {
+        Err(Error::invalid(
+            field,
+            format!("the text is {} bytes; at most {MAX_INPUT_BYTES} bytes are read", text.len()),
+        ))
+    }
+}
+
 /// Every parameter, in the order `stokesbed params` lists them.
 pub const PARAMETERS: &[Parameter] = &[
     ST,

@@ -4,10 +4,10 @@
 //! commands (GNU parallel), writes the Slurm script, or runs them as local processes; the page
 //! runs each point in a worker of its own through [`point::PointRun`].
 pub mod point;
-use crate::parameters::fmt;
+use crate::parameters::{fmt, MAX_GRID_VALUES, MAX_SWEEP_RUNS};
 use crate::Scene;
 use serde::{Deserialize, Serialize};
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
 
 /// One swept key and its values, as `--set` takes them (strings, applied by `Scene::apply_set`).
@@ -21,6 +21,10 @@ impl Axis {
     /// `--grid KEY=V1,V2,…`.
     pub fn parse_grid(arg: &str) -> Result<Axis, String> {
         let (key, values) = arg.split_once('=').ok_or_else(|| format!("--grid {arg:?}: expected KEY=V1,V2,…"))?;
+        let n = values.split(',').count();
+        if n > MAX_GRID_VALUES {
+            return Err(format!("--grid {arg:?}: {n} values; at most {MAX_GRID_VALUES} per axis"));
+        }
         let values: Vec<String> = values.split(',').map(|v| v.trim().to_string()).collect();
         if values.iter().any(String::is_empty) {
             return Err(format!("--grid {arg:?}: an empty value"));
@@ -39,6 +43,9 @@ impl Axis {
         let n: usize = n.trim().parse().map_err(|_| bad())?;
         if !(lo > 0.0 && hi > lo && hi.is_finite() && n >= 2) {
             return Err(bad());
+        }
+        if n > MAX_GRID_VALUES {
+            return Err(format!("--log-grid {arg:?}: {n} values; at most {MAX_GRID_VALUES} per axis"));
         }
         let values = (0..n).map(|i| fmt(lo * (hi / lo).powf(i as f64 / (n - 1) as f64))).collect();
         Axis::new(key.trim(), values).map_err(|e| format!("--log-grid {arg:?}: {e}"))
@@ -87,7 +94,7 @@ pub fn point_id(params: &[(String, String)], seed: u64) -> String {
 
 /// Every grid point × seed (the last axis varies fastest, the seed fastest of all), seeds
 /// 1 … `seeds`. Refuses two points with the same id (values that differ only in sanitised
-/// characters).
+/// characters) and, before listing any, more than [`MAX_SWEEP_RUNS`] runs.
 pub fn expand(axes: &[Axis], seeds: u64) -> Result<Vec<Point>, String> {
     if seeds == 0 {
         return Err("--seeds must be at least 1".into());
@@ -96,6 +103,14 @@ pub fn expand(axes: &[Axis], seeds: u64) -> Result<Vec<Point>, String> {
         if axes[..i].iter().any(|b| b.key == a.key) {
             return Err(format!("{} is swept twice", a.key));
         }
+    }
+    let runs = axes.iter().try_fold(seeds, |n, a| n.checked_mul(a.values.len() as u64));
+    if runs.is_none_or(|n| n > MAX_SWEEP_RUNS as u64) {
+        let grid: Vec<String> = axes.iter().map(|a| a.values.len().to_string()).collect();
+        return Err(format!(
+            "{} grid points × {seeds} seeds: at most {MAX_SWEEP_RUNS} runs per sweep",
+            if grid.is_empty() { "1".to_string() } else { grid.join(" × ") }
+        ));
     }
     let mut grid: Vec<Vec<(String, String)>> = vec![vec![]];
     for axis in axes {
@@ -111,10 +126,11 @@ pub fn expand(axes: &[Axis], seeds: u64) -> Result<Vec<Point>, String> {
             .collect();
     }
     let mut points: Vec<Point> = Vec::new();
+    let mut ids = BTreeSet::new();
     for params in grid {
         for seed in 1..=seeds {
             let id = point_id(&params, seed);
-            if points.iter().any(|p| p.id == id) {
+            if !ids.insert(id.clone()) {
                 return Err(format!("two points share the directory name {id}"));
             }
             points.push(Point { id, params: params.clone(), seed });
