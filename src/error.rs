@@ -51,3 +51,30 @@ impl fmt::Display for Error {
 impl std::error::Error for Error {}
 
 pub type Result<T> = std::result::Result<T, Error>;
+
+/// A JSON parse error (`serde_path_to_error`) as [`Error::Invalid`] naming the field it reached
+/// (`fidelity.stepper`, `particles[1][1]`; an unknown field as written), or `whole` (`scene`,
+/// `case`) for the text as a whole: malformed JSON, which no field path locates (the message
+/// gives the line and column), or no object at all.
+pub(crate) fn json_error(whole: &str, e: serde_path_to_error::Error<serde_json::Error>) -> Error {
+    use serde_path_to_error::Segment;
+    let mut field = String::new();
+    if e.inner().classify() == serde_json::error::Category::Data {
+        for segment in e.path().iter() {
+            match segment {
+                Segment::Seq { index } if !field.is_empty() => field += &format!("[{index}]"),
+                Segment::Map { key } | Segment::Enum { variant: key } => {
+                    if !field.is_empty() {
+                        field.push('.');
+                    }
+                    field += key;
+                }
+                _ => break,
+            }
+        }
+    }
+    if field.is_empty() {
+        field = whole.to_string();
+    }
+    Error::invalid(field, e.into_inner().to_string())
+}

@@ -316,9 +316,12 @@ impl Scene {
         Scene::from_json(json)
     }
 
-    /// Parses and validates a scene; the error names the offending field.
+    /// Parses and validates a scene; the error names the offending field (`fidelity.stepper`,
+    /// `mobile.positions[3]`; `scene` for the text as a whole: too long, not JSON).
     pub fn from_json(json: &str) -> Result<Scene> {
-        let scene: Scene = serde_json::from_str(json).map_err(|e| Error::invalid("scene", e.to_string()))?;
+        par::check_input("scene", json)?;
+        let de = &mut serde_json::Deserializer::from_str(json);
+        let scene: Scene = serde_path_to_error::deserialize(de).map_err(|e| crate::error::json_error("scene", e))?;
         scene.validate()?;
         Ok(scene)
     }
@@ -443,6 +446,10 @@ impl Scene {
         }
         let mut node = &mut doc;
         let parts: Vec<&str> = key.split('.').collect();
+        if parts.iter().any(|p| p.is_empty()) {
+            let field = if key.is_empty() { "scene" } else { key };
+            return Err(Error::invalid(field, format!("{key:?} is not a dotted path of field names")));
+        }
         for (depth, part) in parts.iter().enumerate() {
             let last = depth + 1 == parts.len();
             // `cell[2]`: element 2 of the array `cell`.

@@ -69,14 +69,12 @@ fn rows(m: Vec<f64>, n: usize) -> Vec<Vec<f64>> {
 }
 
 impl Case {
-    /// Parses and validates; the error names the field (`particles[3]`, `gas.u`, …).
+    /// Parses and validates; the error names the field (`particles[3]`, `gas.u`, …; `case` for
+    /// the text as a whole: too long, not JSON).
     pub fn from_json(json: &str) -> Result<Case> {
+        par::check_input("case", json)?;
         let de = &mut serde_json::Deserializer::from_str(json);
-        let case: Case = serde_path_to_error::deserialize(de).map_err(|e| {
-            let path = e.path().to_string();
-            let field = if path == "." { "case".to_string() } else { path };
-            Error::invalid(field, e.into_inner().to_string())
-        })?;
+        let case: Case = serde_path_to_error::deserialize(de).map_err(|e| crate::error::json_error("case", e))?;
         case.validate()?;
         Ok(case)
     }
