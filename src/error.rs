@@ -54,12 +54,16 @@ pub type Result<T> = std::result::Result<T, Error>;
 
 /// A JSON parse error (`serde_path_to_error`) as [`Error::Invalid`] naming the field it reached
 /// (`fidelity.stepper`, `particles[1][1]`; an unknown field as written), or `whole` (`scene`,
-/// `case`) for the text as a whole: malformed JSON, which no field path locates (the message
-/// gives the line and column), or no object at all.
+/// `case`) for the text as a whole: malformed JSON, which no field path locates (a half-read key
+/// would be named; the message gives the line and column), or no object at all.
 pub(crate) fn json_error(whole: &str, e: serde_path_to_error::Error<serde_json::Error>) -> Error {
     use serde_path_to_error::Segment;
     let mut field = String::new();
-    if e.inner().classify() == serde_json::error::Category::Data {
+    // A number too large for an f64 (1e999) is a syntax error of serde_json's, but its field is
+    // known: the key before it was read whole.
+    let located = e.inner().classify() == serde_json::error::Category::Data
+        || e.inner().to_string().starts_with("number out of range");
+    if located {
         for segment in e.path().iter() {
             match segment {
                 Segment::Seq { index } if !field.is_empty() => field += &format!("[{index}]"),
