@@ -165,10 +165,30 @@ pub const SOLVER_TOLERANCE: Parameter = p(
 /// contact (random beds cross over sooner; docs/BENCHMARKS.md).
 pub const ITERATIVE_FROM: usize = 400;
 
+/// Pair table grid nodes allowed (bounds build time and memory for large cells: ~500 bytes a
+/// node, 126 MB at the limit, and one Ewald sum each, seconds).
+pub const MAX_TABLE_NODES: f64 = 250_000.0;
+
+/// The pair table's grid nodes for cell sides `l` and grid `spacing` (with its padding).
+pub fn table_nodes(l: [f64; 3], spacing: f64) -> f64 {
+    (0.5 * l[0] / spacing + 4.0) * (0.5 * l[2] / spacing + 4.0)
+}
+
+/// The most heap `Simulation::new` may take for any valid scene (bytes): 1 GiB, a quarter of
+/// wasm32's 4 GiB address space, what a browser tab can be expected to grant. Each size a
+/// scene declares is capped on its own so that their sum stays below it: the spheres by
+/// [`MAX_SPHERES`] (kilobytes), the pair table by [`MAX_TABLE_NODES`] (≤ 126 MB, refused in
+/// `Scene::validate`), the spectral Ewald grid by its 2^24 nodes (24 bytes a node, ≤ 403 MB;
+/// 78 MB measured at 1000 × 2 × 1000 and tolerance 1e-10) and the dense 2N × 2N
+/// matrices, made per step, by [`MAX_DENSE_SPHERES`] (128 MB each). tests/props/budget.rs
+/// measures the largest accepted scenes against it.
+pub const MEMORY_BUDGET: usize = 1 << 30;
+
 /// Longest text `Scene::from_json` and `Case::from_json` read (bytes), refused before parsing:
 /// 16 MiB, five times the largest resumed state (a pretty-printed final.json of
 /// [`MAX_SPHERES`] spheres with positions and velocities at full precision, ~3 MB), so a parse
-/// holds at most a few hundred MB (tests/props/scene.rs measures ≤ 64 heap bytes per byte).
+/// stays within [`MEMORY_BUDGET`] (tests/props/scene.rs: at most 25 heap bytes per byte of
+/// text measured, 64 the bound).
 pub const MAX_INPUT_BYTES: usize = 16 << 20;
 /// Most values one sweep axis (`--grid`, `--log-grid`) may hold.
 pub const MAX_GRID_VALUES: usize = 1000;

@@ -386,7 +386,19 @@ impl Scene {
         par::XI_MIN.check(f.xi_min)?;
         par::SOLVER_TOLERANCE.check(f.solver_tolerance)?;
         match f.far_field {
-            FarField::Table { spacing } => par::SPACING.check(spacing)?,
+            FarField::Table { spacing } => {
+                let nodes = par::table_nodes(self.cell, par::SPACING.check(spacing)?);
+                if f.hydrodynamics != Hydrodynamics::FreeDraining && nodes > par::MAX_TABLE_NODES {
+                    return Err(Error::invalid(
+                        "fidelity.far_field.spacing",
+                        format!(
+                            "the pair table would need {nodes:.0} nodes (at most {}) in this cell; use a coarser spacing or the spectral far field",
+                            par::MAX_TABLE_NODES
+                        ),
+                    ));
+                }
+                spacing
+            }
             FarField::Direct { tolerance } => par::TOLERANCE.check(tolerance)?,
             FarField::Spectral { tolerance } => par::SPECTRAL_TOLERANCE.check(tolerance)?,
         };

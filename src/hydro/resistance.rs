@@ -27,8 +27,7 @@ pub use krylov::{SolveInfo, SolverState, MAX_ITERATIONS, RESTART};
 /// Absolute tolerance of the Ewald sums the pair table is built from (its interpolation error,
 /// ~3e-7 at the default spacing, dominates).
 pub const TABLE_EWALD_TOLERANCE: f64 = 1e-10;
-/// Pair table grid nodes allowed (bounds build time and memory for large cells).
-pub const MAX_TABLE_NODES: f64 = 250_000.0;
+pub use crate::parameters::{table_nodes, MAX_TABLE_NODES};
 /// Centre distances below this make M∞ singular (coincident spheres).
 pub const MIN_SEPARATION: f64 = 1e-9;
 
@@ -81,7 +80,7 @@ impl Hydro {
         match config.far_field {
             FarField::Table { spacing } => {
                 par::SPACING.check_as("spacing", spacing)?;
-                let nodes = (0.5 * cell.l[0] / spacing + 4.0) * (0.5 * cell.l[2] / spacing + 4.0);
+                let nodes = table_nodes(cell.l, spacing);
                 if nodes > MAX_TABLE_NODES {
                     return Err(Error::invalid(
                         "spacing",
