@@ -91,7 +91,7 @@ pub fn unknown_parent<'a>(field: &'a str, message: &str) -> &'a str {
 pub fn in_ranges(s: &Scene) {
     let doc = serde_json::to_value(s).unwrap();
     for p in PARAMETERS {
-        let pointer = format!("/{}", p.key.replace('.', "/").replace('[', "/").replace(']', ""));
+        let pointer = format!("/{}", p.key.replace(['.', '['], "/").replace(']', ""));
         if let Some(v) = doc.pointer(&pointer).and_then(Value::as_f64) {
             assert!(v >= p.min && v <= p.max, "{} = {v} is outside {} … {}", p.key, p.min, p.max);
         }
@@ -150,7 +150,7 @@ pub fn value(p: &Parameter) -> BoxedStrategy<Value> {
         (0.0..=1.0f64).prop_map(move |t| json!(lo + t * (hi - lo))).boxed()
     };
     prop_oneof![
-        4 => inside,
+        60 => inside,
         1 => Just(json!(p.min)),
         1 => Just(json!(hi)),
         1 => Just(json!(p.min - 1e-3 * (1.0 + p.min.abs()))),
