@@ -13,9 +13,12 @@ pub const SHARE_VERSION: u32 = 4;
 /// The oldest format that still opens (2: the same fields, not compressed).
 pub const OLDEST_SHARE_VERSION: u32 = 2;
 /// The longest fragment read (characters) and the most its JSON may inflate to (bytes): a link
-/// is refused before it can take more memory than this.
+/// is refused before it can take more memory than this. The largest run a link can hold
+/// (`MAX_SPHERES` spheres with positions and velocities) is about 0.9 MB of JSON and 170 000
+/// characters of `#z=` link; parsed, a JSON document takes up to some 12 times its length at
+/// the peak, so `MAX_JSON` bounds a link's heap to about 50 MB.
 pub const MAX_FRAGMENT: usize = 4 << 20;
-pub const MAX_JSON: usize = 32 << 20;
+pub const MAX_JSON: usize = 4 << 20;
 
 /// What a share link holds.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -74,8 +77,14 @@ impl ShareState {
             return Err("this share link is not one of ours (expected #z=…); opened the defaults".into());
         };
         let text = String::from_utf8(bytes).map_err(|_| damaged("not text"))?;
-        let value: serde_json::Value = serde_json::from_str(&text).map_err(|e| damaged(&e.to_string()))?;
-        match value.get("version").and_then(|v| v.as_u64()) {
+        // The version first, read without building the document: as a `serde_json::Value` every
+        // number of a small deflated link would take 32 bytes (half a gigabyte for `MAX_JSON`).
+        let version = match serde_json::from_str::<Versioned>(&text) {
+            Ok(v) => v.version.and_then(|v| v.0),
+            Err(e) if e.classify() == serde_json::error::Category::Data => None,
+            Err(e) => return Err(damaged(&e.to_string())),
+        };
+        match version {
             Some(v) if (OLDEST_SHARE_VERSION as u64..=SHARE_VERSION as u64).contains(&v) => {}
             Some(v) => {
                 return Err(format!(
@@ -85,7 +94,7 @@ impl ShareState {
             }
             None => return Err("this share link has no version; opened the defaults".into()),
         }
-        let mut state: ShareState = serde_json::from_value(value)
+        let mut state: ShareState = serde_json::from_str(&text)
             .map_err(|e| format!("this share link does not hold a valid run ({e}); opened the defaults"))?;
         state.scene.validate().map_err(|e| format!("the shared scene is invalid ({e}); opened the defaults"))?;
         if state.steps_per_frame == 0 || state.steps_per_frame > crate::protocol::MAX_STEPS_PER_FRAME {
@@ -93,6 +102,56 @@ impl ShareState {
         }
         state.version = SHARE_VERSION;
         Ok(Some(state))
+    }
+}
+
+/// A link's `version` alone; every other field is skipped unread.
+#[derive(Deserialize)]
+struct Versioned {
+    #[serde(default)]
+    version: Option<Version>,
+}
+
+/// A version number, or `None` for a value of another type (skipped without allocating).
+struct Version(Option<u64>);
+
+impl<'de> Deserialize<'de> for Version {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Version, D::Error> {
+        use serde::de::{IgnoredAny, MapAccess, SeqAccess, Visitor};
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = Version;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a version number")
+            }
+            fn visit_u64<E>(self, v: u64) -> Result<Version, E> {
+                Ok(Version(Some(v)))
+            }
+            fn visit_i64<E>(self, _: i64) -> Result<Version, E> {
+                Ok(Version(None))
+            }
+            fn visit_f64<E>(self, _: f64) -> Result<Version, E> {
+                Ok(Version(None))
+            }
+            fn visit_bool<E>(self, _: bool) -> Result<Version, E> {
+                Ok(Version(None))
+            }
+            fn visit_str<E>(self, _: &str) -> Result<Version, E> {
+                Ok(Version(None))
+            }
+            fn visit_unit<E>(self) -> Result<Version, E> {
+                Ok(Version(None))
+            }
+            fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Version, A::Error> {
+                while seq.next_element::<IgnoredAny>()?.is_some() {}
+                Ok(Version(None))
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Version, A::Error> {
+                while map.next_entry::<IgnoredAny, IgnoredAny>()?.is_some() {}
+                Ok(Version(None))
+            }
+        }
+        d.deserialize_any(V)
     }
 }
 

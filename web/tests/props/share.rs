@@ -184,6 +184,37 @@ fn lesson_names() -> Vec<String> {
     lesson::Lesson::all().unwrap().into_iter().map(|l| l.name).collect()
 }
 
+/// Deflate bombs: a few hundred kilobytes of link inflating just past `MAX_JSON` (refused while
+/// inflating) or just under it (parsed, and refused as JSON or by the scene's limits), in the
+/// shapes that cost the most heap per character once parsed.
+#[test]
+fn deflate_bombs_are_refused_within_the_budget() {
+    let state = seeds().last().unwrap();
+    let head = &state[..state.find("\"positions\":[").unwrap() + "\"positions\":[".len()];
+    let under = MAX_JSON - 64;
+    let bombs: Vec<String> = vec![
+        format!("[{}0]", "0,".repeat(under / 2 - 1)),
+        format!("{{\"version\":4,\"x\":[{}0]}}", "0,".repeat(under / 2 - 20)),
+        format!("{head}{}[1,1]]}}}}}}", "[1,1],".repeat((under - head.len()) / 6 - 2)),
+        " ".repeat(MAX_JSON + 1),
+        "[".repeat(MAX_JSON + 1),
+    ];
+    for (k, json) in bombs.iter().enumerate() {
+        let link = pack(json, false);
+        assert!(link.len() < MAX_FRAGMENT / 4, "bomb {k} is {} characters", link.len());
+        let l = link.clone();
+        let (result, peak) = bounded("bomb", move || ShareState::from_fragment(&l));
+        let err = result.expect_err("a bomb never opens");
+        assert!(err.contains("opened the defaults"), "{err}");
+        println!(
+            "bomb {k}: {} characters of link, {} bytes of JSON, peak heap {peak}: {err:.100}",
+            link.len(),
+            json.len()
+        );
+        assert!(peak <= link_budget(link.len()), "bomb {k}: peak heap {peak}");
+    }
+}
+
 /// Over-long fragments are refused by their length before anything is decoded.
 #[test]
 fn over_long_links_are_refused_by_their_length() {
