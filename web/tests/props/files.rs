@@ -2,7 +2,7 @@
 //! a scene file through the page (`Event::Import`, `Scene::from_json` underneath): the shipped
 //! files, then mutated.
 use super::bounded::bounded;
-use super::mutate::{edit, edited, json_edit, json_edited, Edit, JsonEdit};
+use super::mutate::{edit, edited, field_edit, json_edit, json_edited, Edit, JsonEdit};
 use super::{config, now};
 use proptest::prelude::*;
 use std::sync::OnceLock;
@@ -76,9 +76,45 @@ struct File {
     text: Vec<Edit>,
 }
 
+/// The fields of scenes, maps and lessons that carry their sizes and ranges.
+const FILE_FIELDS: &[&str] = &[
+    "/mobile/random/count",
+    "/mobile",
+    "/cell/0",
+    "/cell/2",
+    "/st",
+    "/dt",
+    "/time",
+    "/fixed",
+    "/cohesion",
+    "/cohesion/cohesive",
+    "/gas",
+    "/fidelity/far_field",
+    "/axes",
+    "/axes/0/values",
+    "/axes/0/key",
+    "/axes/1",
+    "/points",
+    "/points/0/params",
+    "/points/0/seeds",
+    "/steps",
+    "/steps/0/preset",
+    "/steps/0/set",
+    "/steps/1/set",
+    "/steps/0/text",
+    "/steps/0/controls",
+    "/steps/0/plots",
+    "/order",
+    "/title",
+];
+
 fn file(n: usize) -> impl Strategy<Value = File> {
-    (0..n, prop::collection::vec(json_edit(), 0..3), prop::collection::vec(edit(), 0..2))
-        .prop_map(|(seed, json, text)| File { seed, json, text })
+    let json = prop_oneof![json_edit(), field_edit(FILE_FIELDS)];
+    (0..n, prop::collection::vec(json, 0..3), prop::collection::vec(edit(), 0..2)).prop_map(|(seed, json, text)| File {
+        seed,
+        json,
+        text,
+    })
 }
 
 fn text_of(seed: &str, f: &File) -> String {

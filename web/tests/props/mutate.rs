@@ -119,6 +119,8 @@ pub fn poison() -> impl Strategy<Value = String> {
 /// A change of one JSON node, or a new field in one object.
 #[derive(Clone, Debug)]
 pub struct JsonEdit {
+    /// The node: a named field (its JSON pointer, created if its object exists), or one of all.
+    field: Option<&'static str>,
     at: Index,
     raw: String,
     /// Insert `"unknown_field": raw` into the object at `at` instead of replacing it.
@@ -126,7 +128,23 @@ pub struct JsonEdit {
 }
 
 pub fn json_edit() -> impl Strategy<Value = JsonEdit> {
-    (any::<Index>(), poison(), prop::bool::weighted(0.15)).prop_map(|(at, raw, unknown)| JsonEdit { at, raw, unknown })
+    (any::<Index>(), poison(), prop::bool::weighted(0.15)).prop_map(|(at, raw, unknown)| JsonEdit {
+        field: None,
+        at,
+        raw,
+        unknown,
+    })
+}
+
+/// An edit of one of `fields` (JSON pointers): the sizes, counts and ranges a parser must check
+/// are a few nodes among thousands, so they are aimed at as well as hit at random.
+pub fn field_edit(fields: &'static [&'static str]) -> impl Strategy<Value = JsonEdit> {
+    (prop::sample::select(fields), any::<Index>(), poison()).prop_map(|(field, at, raw)| JsonEdit {
+        field: Some(field),
+        at,
+        raw,
+        unknown: false,
+    })
 }
 
 const MARK: &str = "\u{1}poison\u{1}";
@@ -148,11 +166,26 @@ pub fn json_edited(json: &str, edits: &[JsonEdit]) -> String {
     let Ok(mut v) = serde_json::from_str::<Value>(json) else { return json.to_string() };
     let mut raws = Vec::new();
     for e in edits {
+        let mark = Value::String(format!("{MARK}{}", raws.len()));
+        raws.push(e.raw.clone());
+        if let Some(field) = e.field {
+            let (parent, name) = field.rsplit_once('/').unwrap_or(("", field));
+            match v.pointer_mut(parent) {
+                Some(Value::Object(o)) => {
+                    o.insert(name.to_string(), mark);
+                }
+                Some(Value::Array(a)) => {
+                    if let Some(slot) = name.parse::<usize>().ok().and_then(|i| a.get_mut(i)) {
+                        *slot = mark;
+                    }
+                }
+                _ => {}
+            }
+            continue;
+        }
         let mut all = Vec::new();
         pointers(&v, String::new(), &mut all);
         let p = &all[e.at.index(all.len())];
-        let mark = Value::String(format!("{MARK}{}", raws.len()));
-        raws.push(e.raw.clone());
         match v.pointer_mut(p) {
             Some(Value::Object(o)) if e.unknown => {
                 o.insert("unknown_field".into(), mark);

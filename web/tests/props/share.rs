@@ -2,7 +2,7 @@
 //! `Page::open` as a whole: valid links of every preset and of a running page's snapshot, then
 //! mutated, re-packed, over-long, of other versions, and deflate bombs.
 use super::bounded::bounded;
-use super::mutate::{edit, edited, json_edit, json_edited, Edit, JsonEdit};
+use super::mutate::{edit, edited, field_edit, json_edit, json_edited, Edit, JsonEdit};
 use super::{config, now};
 use proptest::prelude::*;
 use std::sync::OnceLock;
@@ -94,6 +94,30 @@ enum Link {
     Bytes(Vec<u8>),
 }
 
+/// The fields of a link that carry its sizes and ranges.
+const LINK_FIELDS: &[&str] = &[
+    "/version",
+    "/steps_per_frame",
+    "/paused",
+    "/view",
+    "/compare",
+    "/scene/st",
+    "/scene/dt",
+    "/scene/time",
+    "/scene/seed",
+    "/scene/cell/0",
+    "/scene/cell/2",
+    "/scene/mobile",
+    "/scene/mobile/random/count",
+    "/scene/mobile/positions/positions",
+    "/scene/mobile/positions/velocities",
+    "/scene/fixed",
+    "/scene/gas",
+    "/scene/cohesion",
+    "/scene/fidelity/far_field",
+    "/scene/fidelity/lubrication_cutoff",
+];
+
 fn link() -> impl Strategy<Value = Link> {
     let n = seeds().len();
     prop_oneof![
@@ -102,6 +126,8 @@ fn link() -> impl Strategy<Value = Link> {
             plain,
             edits
         }),
+        (0..n, any::<bool>(), prop::collection::vec(field_edit(LINK_FIELDS), 1..3))
+            .prop_map(|(seed, plain, edits)| Link::Json { seed, plain, edits }),
         (0..n, any::<bool>(), prop::collection::vec(json_edit(), 1..4)).prop_map(|(seed, plain, edits)| Link::Json {
             seed,
             plain,

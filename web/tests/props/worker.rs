@@ -1,7 +1,7 @@
 //! The worker's input (`ToWorker::parse`, `Engine::handle_text`) and the page's side of the
 //! protocol (`FromWorker::parse`, then `Page::update`): every message serialised, then mutated.
 use super::bounded::bounded;
-use super::mutate::{edit, edited, json_edit, json_edited, Edit, JsonEdit};
+use super::mutate::{edit, edited, field_edit, json_edit, json_edited, Edit, JsonEdit};
 use super::{config, now};
 use proptest::prelude::*;
 use std::sync::OnceLock;
@@ -53,6 +53,36 @@ fn to_worker_seeds() -> &'static [String] {
     })
 }
 
+/// The fields of messages that carry counts, sizes and versions (of either direction).
+const MESSAGE_FIELDS: &[&str] = &[
+    "/type",
+    "/version",
+    "/n",
+    "/steps_per_frame",
+    "/repeats",
+    "/steps",
+    "/until",
+    "/step",
+    "/seed",
+    "/key",
+    "/value",
+    "/scene",
+    "/scene/mobile/random/count",
+    "/scene/cell/0",
+    "/preset",
+    "/n_mobile",
+    "/cohesive",
+    "/samples",
+    "/positions",
+    "/cell",
+    "/rows",
+    "/fraction",
+    "/result",
+    "/code",
+    "/message",
+    "/t",
+];
+
 /// A message: a seed edited as text, its JSON edited, or random bytes.
 #[derive(Clone, Debug)]
 enum Message {
@@ -66,6 +96,7 @@ fn message(seeds: fn() -> &'static [String]) -> impl Strategy<Value = String> {
     prop_oneof![
         (0..n, prop::collection::vec(edit(), 1..3)).prop_map(|(k, e)| Message::Text(k, e)),
         (0..n, prop::collection::vec(json_edit(), 1..3)).prop_map(|(k, e)| Message::Json(k, e)),
+        (0..n, prop::collection::vec(field_edit(MESSAGE_FIELDS), 1..3)).prop_map(|(k, e)| Message::Json(k, e)),
         prop::collection::vec(any::<u8>(), 0..256).prop_map(Message::Bytes),
     ]
     .prop_map(move |m| match m {
