@@ -139,7 +139,28 @@ pub fn json_edit() -> impl Strategy<Value = JsonEdit> {
 /// An edit of one of `fields` (JSON pointers): the sizes, counts and ranges a parser must check
 /// are a few nodes among thousands, so they are aimed at as well as hit at random.
 pub fn field_edit(fields: &'static [&'static str]) -> impl Strategy<Value = JsonEdit> {
-    (prop::sample::select(fields), any::<Index>(), poison()).prop_map(|(field, at, raw)| JsonEdit {
+    let bounds = prop::sample::select(vec![
+        "0",
+        "1",
+        "-1",
+        "1000",
+        "1001",
+        "2000",
+        "12000",
+        "12001",
+        "4294967295",
+        "4294967296",
+        "1000000000",
+        "1e9",
+        "0.5",
+        "1e999",
+        "NaN",
+        "null",
+        "\"1\"",
+    ])
+    .prop_map(str::to_string);
+    let raw = prop_oneof![bounds, poison()];
+    (prop::sample::select(fields), any::<Index>(), raw).prop_map(|(field, at, raw)| JsonEdit {
         field: Some(field),
         at,
         raw,

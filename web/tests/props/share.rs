@@ -121,20 +121,20 @@ const LINK_FIELDS: &[&str] = &[
 fn link() -> impl Strategy<Value = Link> {
     let n = seeds().len();
     prop_oneof![
-        (0..n, any::<bool>(), prop::collection::vec(edit(), 0..3)).prop_map(|(seed, plain, edits)| Link::Text {
+        1 => (0..n, any::<bool>(), prop::collection::vec(edit(), 0..3)).prop_map(|(seed, plain, edits)| Link::Text {
             seed,
             plain,
             edits
         }),
-        (0..n, any::<bool>(), prop::collection::vec(field_edit(LINK_FIELDS), 1..3))
+        3 => (0..n, any::<bool>(), prop::collection::vec(field_edit(LINK_FIELDS), 1..3))
             .prop_map(|(seed, plain, edits)| Link::Json { seed, plain, edits }),
-        (0..n, any::<bool>(), prop::collection::vec(json_edit(), 1..4)).prop_map(|(seed, plain, edits)| Link::Json {
+        1 => (0..n, any::<bool>(), prop::collection::vec(json_edit(), 1..4)).prop_map(|(seed, plain, edits)| Link::Json {
             seed,
             plain,
             edits
         }),
-        (0..n, prop_oneof![0..8i64, any::<i64>()]).prop_map(|(seed, version)| Link::Version { seed, version }),
-        prop::collection::vec(any::<u8>(), 0..512).prop_map(Link::Bytes),
+        1 => (0..n, prop_oneof![0..8i64, any::<i64>()]).prop_map(|(seed, version)| Link::Version { seed, version }),
+        1 => prop::collection::vec(any::<u8>(), 0..512).prop_map(Link::Bytes),
     ]
 }
 
@@ -152,7 +152,7 @@ fn fragment_of(l: &Link) -> String {
 }
 
 proptest! {
-    #![proptest_config(config(200))]
+    #![proptest_config(config(400))]
 
     /// Any fragment opens or is refused with a sentence; an opened link is valid and round-trips.
     #[test]
