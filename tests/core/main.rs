@@ -13,6 +13,7 @@ mod neighbors;
 mod parameters;
 mod point_run;
 mod regime;
+mod reproducibility;
 mod resistance;
 mod rng;
 mod scenes;
