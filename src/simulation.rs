@@ -22,6 +22,21 @@ pub const RESTART_KEYS: &[&str] = &["cell", "mobile", "fixed", "seed", "time", "
 /// Speed above which a state counts as blown up (isolated terminal speed is 1).
 const BLOW_UP_SPEED: f64 = 1e4;
 
+/// The clock origin of a run at time `t` after `step` steps with time step `dt`. On the grid of
+/// an unchanged dt from t = 0 (t = k·dt exactly, as a run from 0 computes it), the origin is t = 0
+/// at step `step − k`, so that a run resumed from a saved state (a final.json, a share link, a
+/// replay) counts t = (k + j)·dt as the uninterrupted run does, bit for bit; t + j·dt would differ
+/// from it in the last bit at some steps. Off that grid (a start time of one's own, a change of
+/// dt at a time off the new dt's grid), the origin is (t, step).
+fn clock_origin(t: f64, step: u64, dt: f64) -> (f64, i64) {
+    let k = (t / dt).round();
+    if (0.0..9e15).contains(&k) && k * dt == t {
+        (0.0, step as i64 - k as i64)
+    } else {
+        (t, step as i64)
+    }
+}
+
 /// The one place a scene's fidelity becomes the hydrodynamics' own configuration (the stepper
 /// is the simulation's, not the hydrodynamics').
 impl From<&Fidelity> for HydroConfig {
@@ -54,9 +69,8 @@ pub struct Simulation {
     cell: Cell,
     t: f64,
     step: u64,
-    /// Clock origin: time and step count at the start and at each change of dt, so that
-    /// t = t0 + (step − step0) dt.
-    origin: (f64, u64),
+    /// Clock origin (t0, step0), so that t = t0 + (step − step0) dt: see [`clock_origin`].
+    origin: (f64, i64),
     pos: Vec<[f64; 2]>,
     vel: Vec<[f64; 2]>,
     u0: Vec<[f64; 2]>,
@@ -78,7 +92,7 @@ impl Simulation {
             cell,
             t: scene.time,
             step: 0,
-            origin: (scene.time, 0),
+            origin: clock_origin(scene.time, 0, scene.dt),
             pos,
             vel,
             u0: vec![[0.0; 2]; n],
@@ -159,7 +173,7 @@ impl Simulation {
 
     /// Puts the run back to an earlier state of itself (time, step count, positions and
     /// velocities; a replay's "resume from here"), keeping the current settings. The clock
-    /// continues from `t` (t = t0 + (step − step0) dt with the origin moved there). The
+    /// continues from `t` as the original run's did ([`clock_origin`]). The
     /// iterative solver starts cold, so with it the continuation agrees to its tolerance; the
     /// direct one continues as the original run did from that state.
     pub fn rewind(&mut self, t: f64, step: u64, pos: &[[f64; 2]], vel: &[[f64; 2]]) -> Result<()> {
@@ -172,7 +186,7 @@ impl Simulation {
         if !t.is_finite() || pos.iter().chain(vel).any(|p| !(p[0].is_finite() && p[1].is_finite())) {
             return Err(Error::invalid("positions", "the state to rewind to is not finite"));
         }
-        (self.t, self.step, self.origin) = (t, step, (t, step));
+        (self.t, self.step, self.origin) = (t, step, clock_origin(t, step, self.scene.dt));
         self.pos = pos.to_vec();
         self.vel = vel.to_vec();
         self.solver = SolverState::default();
@@ -214,7 +228,7 @@ impl Simulation {
         let mut next = self.clone();
         next.scene = self.scene.with_set(key, value)?;
         if next.scene.dt != self.scene.dt {
-            next.origin = (self.t, self.step);
+            next.origin = clock_origin(self.t, self.step, next.scene.dt);
         }
         if next.scene.fidelity != self.scene.fidelity {
             next.rebuild_hydro()?;
@@ -316,7 +330,7 @@ impl Simulation {
             });
         }
         self.step += 1;
-        self.t = self.origin.0 + (self.step - self.origin.1) as f64 * self.scene.dt;
+        self.t = self.origin.0 + (self.step as i64 - self.origin.1) as f64 * self.scene.dt;
         Ok(())
     }
 
