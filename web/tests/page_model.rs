@@ -267,6 +267,47 @@ fn a_shared_link_resumes_the_run_where_it_was() {
     assert_eq!(other.page.frame.as_ref().unwrap().header.t, a.time(), "the page shows the shared time");
 }
 
+/// A link refreshed while running resumes the run bit for bit: the opened page's series starts
+/// at the shared time (as `stokesbed run` from a final.json does) and repeats the sharing page's
+/// samples from there, clock included, and its engine reaches the uninterrupted run's state.
+#[test]
+fn a_link_taken_mid_run_continues_the_run_bit_for_bit() {
+    let mut scene = Scene::preset("bubbling").unwrap();
+    scene.mobile = Mobile::Random { count: 20, z_range: Some([3.0, 20.0]) };
+    let mut l = Loop::open(&ShareState::new(scene.clone(), false, 10).to_fragment());
+    l.frame();
+    let before = l.effects.len();
+    advance_clock(stokesbed_web::page::SHARE_REFRESH_MS + 1.0);
+    l.frame();
+    l.frame();
+    let link = url(&l.effects[before..]).expect("the running link is refreshed").clone();
+    let shared = ShareState::from_fragment(&link).unwrap().unwrap();
+    assert!(!shared.paused && shared.scene.time > 0.0, "taken mid-run");
+    let other = &mut Loop::open(&link);
+    (0..4).for_each(|_| other.frame());
+    while l.t() <= other.t() {
+        l.frame();
+    }
+    let bits = |s: &stokesbed::Sample| {
+        [s.t, s.kinetic_energy, s.com_height, s.std_ux, s.std_uz, s.std_speed].map(f64::to_bits)
+    };
+    let theirs: Vec<_> = other.page.history.series.iter().map(bits).collect();
+    assert_eq!(theirs[0][0], shared.scene.time.to_bits(), "the series starts at the shared time");
+    let ours: Vec<_> = l.page.history.series.iter().map(bits).skip_while(|s| s[0] != theirs[0][0]).collect();
+    assert!(theirs.len() > 30 && ours.len() > theirs.len(), "{} samples resumed, {} kept", theirs.len(), ours.len());
+    assert!(ours[..theirs.len()] == theirs[..], "the resumed series repeats the run's");
+    // The uninterrupted run, stepped to the resumed engine's step by the core alone.
+    let resumed = other.engine.simulation().unwrap();
+    let mut whole = stokesbed::Simulation::new(&scene).unwrap();
+    let steps = (shared.scene.time / scene.dt).round() as u64 + resumed.steps();
+    (0..steps).for_each(|_| whole.step().unwrap());
+    let state = |s: &stokesbed::Simulation| {
+        let all = s.positions().iter().chain(s.velocities()).flatten().map(|x| x.to_bits());
+        (s.time().to_bits(), all.collect::<Vec<_>>())
+    };
+    assert!(state(resumed) == state(&whole), "the resumed engine is at the uninterrupted run's state");
+}
+
 #[test]
 fn a_snapshot_asked_for_before_a_restart_does_not_reach_the_link() {
     let mut l = Loop::open("");
