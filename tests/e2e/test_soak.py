@@ -1,12 +1,15 @@
-"""A long session in the browser: a bubbling run with every plot shown, a switch to another
-preset, and the bubbling run again, each for STOKESBED_SOAK_SECONDS / 2 (120 s in the test
-command; `STOKESBED_SOAK_SECONDS=1800` for the documented 30-minute soak, docs/RELIABILITY.md).
-Between the runs the tab is hidden for a while and shown again.
+"""A long session in the browser: a bubbling run with every plot shown (one step per frame, the
+most traffic), the tab hidden and shown again, then twice a switch to another preset and the
+bubbling run again: three bubbling runs of about STOKESBED_SOAK_SECONDS / 3 each (150 s in all
+in the test command; `STOKESBED_SOAK_SECONDS=1800` for the documented 30-minute soak,
+docs/RELIABILITY.md).
 
-Checked: the worker's and the page's wasm memory and the JS heap (after a forced collection) of
-the second bubbling run stay within a small margin of the first's (linear memory only grows, so
-a leak shows as growth beyond the first run's peak); the second run's steps/s are those of the
-first; nothing reaches the console; a hidden tab goes on running and stops drawing (as
+Checked: the worker's and the page's wasm memory stay flat in each run once the kept frames (a
+fixed number) are full, and the third run's peak is within a small margin of the second's
+(linear memory only grows, so a leak shows as growth beyond an earlier run's peak; the first
+switch may raise it once, since the old run is kept until the new one is built); the JS heap
+after a forced collection stays within a margin of the first run's; the third run's steps/s are
+those of the first; nothing reaches the console; a hidden tab goes on running and stops drawing (as
 documented), and the page draws the latest frame as soon as it is shown again.
 
 The figures go to target/e2e/soak.json and the test's notes."""
@@ -19,15 +22,16 @@ import time
 import helpers
 from helpers import share_fragment
 
-SECONDS = float(os.environ.get("STOKESBED_SOAK_SECONDS", "120"))
+SECONDS = float(os.environ.get("STOKESBED_SOAK_SECONDS", "150"))
 SAMPLE_EVERY = 5.0 if SECONDS <= 600 else 30.0
 # Linear memory grows in 64 KiB pages and the allocator keeps freed blocks; the second run may
 # reach a little past the first's peak without a leak, but not by more than this.
 MEMORY_MARGIN_MB = 2.0
 # The JS heap after a full collection: the DOM text and chart canvases churn a little.
 HEAP_MARGIN_MB = 5.0
-# Steps/s of the same run on this shared 2-core machine vary by tens of percent.
-RATE_RATIO_MIN = 0.6
+# Steps/s of the same run on this shared 2-core machine vary by tens of percent; a leak that
+# slows the page (work growing with the frames seen) would halve them and more.
+RATE_RATIO_MIN = 0.5
 
 
 def scene(name):
@@ -36,7 +40,9 @@ def scene(name):
 
 
 def link(name):
-    return share_fragment({"version": 2, "scene": scene(name), "paused": False, "steps_per_frame": 10})
+    """One step per frame: the most frames per second, so the page's and the worker's kept frames
+    (3000, `REPLAY_FRAMES`) fill within the first half of each run."""
+    return share_fragment({"version": 2, "scene": scene(name), "paused": False, "steps_per_frame": 1})
 
 
 def sample(d):
@@ -53,13 +59,32 @@ def sample(d):
     }
 
 
+def kept(d):
+    m = re.search(r"([0-9]+) frames kept", d.text("replay-at"))
+    return int(m.group(1)) if m else 0
+
+
 def soak(d, seconds):
-    """Samples the running page every SAMPLE_EVERY seconds for `seconds`."""
-    rows, end = [], time.time() + seconds
-    while time.time() < end:
-        time.sleep(min(SAMPLE_EVERY, max(0.0, end - time.time())))
+    """Samples the running page every SAMPLE_EVERY seconds for `seconds`; checks that the kept
+    frames fill within the first three quarters of the run and that memory is flat from then on."""
+    rows, start, full = [], time.time(), None
+    while time.time() < start + seconds:
+        time.sleep(min(SAMPLE_EVERY, max(0.0, start + seconds - time.time())))
         rows.append(sample(d))
+        if full is None and kept(d) == 3000:
+            full = len(rows) - 1
+    assert full is not None and full < 0.75 * len(rows), f"the kept frames fill early: {d.text('replay-at')!r}"
+    for k in ["worker_mb", "page_mb"]:
+        assert rows[-1][k] <= rows[full][k] + MEMORY_MARGIN_MB, (k, "flat once the kept frames are full", rows)
     return rows
+
+
+def switch(d, name, seconds):
+    """Another preset from the page's select, run for `seconds`."""
+    d.set_value("preset", name, ["change"])
+    d.confirm_restart()
+    d.wait_for(lambda: d.params().startswith(name + " ") and (d.t() or 0) > 0, 30, f"the {name} run")
+    time.sleep(seconds)
 
 
 def test_a_long_session_stays_flat(fresh_page):
@@ -68,7 +93,8 @@ def test_a_long_session_stays_flat(fresh_page):
     for box in ["show-hist", "show-probe"]:
         if not d.js(f"return document.getElementById('{box}').checked;"):
             d.click(box)
-    first = soak(d, SECONDS / 2)
+    run = SECONDS / 3 - 5
+    first = soak(d, run)
     assert all(r["worker_mb"] for r in first), f"the performance line names the memory: {d.text('perf')!r}"
 
     # Hidden and shown again: the run goes on, drawing stops and starts.
@@ -89,28 +115,31 @@ def test_a_long_session_stays_flat(fresh_page):
     draws = d.js("return window.stokesbedCellDraws;")
     d.wait_for(lambda: d.js("return window.stokesbedCellDraws;") > draws, 2, "a draw once shown")
 
-    # Another preset, then the bubbling run again from its start, in the same page and workers.
-    for name, seconds in [("sedimentation", 10), ("bubbling", 0)]:
-        d.set_value("preset", name, ["change"])
-        d.confirm_restart()
-        d.wait_for(lambda: d.params().startswith(name + " ") and (d.t() or 0) > 0, 30, f"the {name} run")
-        time.sleep(seconds)
-    second = soak(d, SECONDS / 2)
+    # Another preset and the bubbling run again from its start, twice, in the same page and
+    # workers: the first switch may raise the high-water mark once (the old run is kept until
+    # the new one is built), the second must not.
+    switch(d, "sedimentation", 5)
+    switch(d, "bubbling", 0)
+    second = soak(d, run)
+    switch(d, "sedimentation", 5)
+    switch(d, "bubbling", 0)
+    third = soak(d, run)
 
-    figures = {"seconds": SECONDS, "first": first, "second": second, "hidden": seen}
+    figures = {"seconds": SECONDS, "first": first, "second": second, "third": third, "hidden": seen}
     os.makedirs(helpers.OUT, exist_ok=True)
     with open(os.path.join(helpers.OUT, "soak.json"), "w") as f:
         json.dump(figures, f, indent=1)
     peak = lambda rows, k: max(r[k] for r in rows if r[k] is not None)
     last = lambda rows, k: [r[k] for r in rows if r[k] is not None][-1]
     rate = lambda rows: statistics.median(r["steps_per_s"] for r in rows[1:] if r["steps_per_s"])
-    d.note(f"soak {SECONDS:.0f} s: worker {peak(first, 'worker_mb')} → {peak(second, 'worker_mb')} MB, "
-           f"page {peak(first, 'page_mb')} → {peak(second, 'page_mb')} MB, "
-           f"heap {last(first, 'heap_mb'):.1f} → {last(second, 'heap_mb'):.1f} MB, "
-           f"{rate(first):.0f} → {rate(second):.0f} steps/s, t {first[-1]['t']} and {second[-1]['t']}")
+    runs = [first, second, third]
+    row = lambda f: " → ".join(f"{f(r):.1f}" for r in runs)
+    d.note(f"soak {SECONDS:.0f} s, three bubbling runs: worker {row(lambda r: peak(r, 'worker_mb'))} MB, "
+           f"page {row(lambda r: peak(r, 'page_mb'))} MB, heap {row(lambda r: last(r, 'heap_mb'))} MB, "
+           f"{row(rate)} steps/s, t at the end {row(lambda r: r[-1]['t'])}")
     for k in ["worker_mb", "page_mb"]:
-        assert peak(second, k) <= peak(first, k) + MEMORY_MARGIN_MB, (k, figures)
-    assert last(second, "heap_mb") <= last(first, "heap_mb") + HEAP_MARGIN_MB, figures
-    assert rate(second) >= RATE_RATIO_MIN * rate(first), figures
+        assert peak(third, k) <= peak(second, k) + MEMORY_MARGIN_MB, (k, figures)
+    assert last(third, "heap_mb") <= last(first, "heap_mb") + HEAP_MARGIN_MB, figures
+    assert rate(third) >= RATE_RATIO_MIN * rate(first), figures
     severe = [e for e in d.console() if e.get("level") == "SEVERE" and "favicon" not in e.get("message", "")]
     assert not severe, severe

@@ -32,7 +32,7 @@ proptest! {
     #![proptest_config(config(16))]
 
     /// Any valid small bed: refused up front by validation, or built within the budget. The
-    /// thin side stays small: a spectral grid's set-up time grows with L2 (left for later).
+    /// thin side stays small: a spectral set-up grows with L2 (to `MAX_WAVE_TERMS`, seconds).
     #[test]
     fn builds_within_budget(
         l1 in side(par::CELL[0]), l2 in 2.0..8.0f64, l3 in side(par::CELL[2]),
@@ -76,6 +76,16 @@ fn largest_spectral_grid() {
     assert_eq!(r, Ok(()));
     assert!(peak <= MEMORY_BUDGET, "{peak} B");
     eprintln!("largest spectral grid: {:.0} MB", peak as f64 / 1e6);
+}
+
+/// A cell hundreds of radii thick in y would make the spectral set-up sum for minutes: refused
+/// before it starts, saying why.
+#[test]
+fn a_thick_cell_is_refused_by_the_spectral_set_up() {
+    let far = FarField::Spectral { tolerance: 1e-6 };
+    let (r, _) = build(scene([1e3, 1e3, 1e3], far, Hydrodynamics::Full));
+    let Err(Error::Invalid { message, .. }) = r else { panic!("accepted: {r:?}") };
+    assert!(message.contains("too thick"), "{message}");
 }
 
 /// The most spheres, free-draining (no hydrodynamic set-up): the state alone.

@@ -18,10 +18,4 @@ mod sweep;
 #[global_allocator]
 static A: bounded::Counting = bounded::Counting;
 
-use proptest::test_runner::Config;
-
-/// `ci` cases in the test command, `STOKESBED_PROP_CASES` otherwise; no failure files (the
-/// shrunk input is printed).
-pub fn config(ci: u32) -> Config {
-    Config { cases: bounded::cases(ci), failure_persistence: None, ..Config::default() }
-}
+pub use bounded::config;

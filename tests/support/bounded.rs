@@ -1,6 +1,7 @@
 //! The property tests' bounds on one parse: the heap it takes at its peak and the time it runs.
 //! A counting global allocator (per thread, so tests running side by side do not mix) and a
-//! deadline: `bounded` runs the parse on a thread of its own and fails the test if it hangs.
+//! deadline: `bounded` runs the parse on a thread of its own and fails the test if it hangs; and
+//! the properties' configuration (`config`).
 //! Shared by tests/props/ (the core) and web/tests/props.rs (the page) through `#[path]`.
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -65,7 +66,16 @@ pub fn bounded<T: Send + 'static>(what: &str, f: impl FnOnce() -> T + Send + 'st
     }
 }
 
-/// The number of cases of a property: `ci` in the test command, or `STOKESBED_PROP_CASES`.
-pub fn cases(ci: u32) -> u32 {
-    std::env::var("STOKESBED_PROP_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(ci)
+/// A property's proptest configuration: `ci` cases from a fixed seed in the test command (the
+/// same inputs every run, so CI repeats itself), or `STOKESBED_PROP_CASES` cases from a random
+/// seed (to search further); no failure files (the shrunk input is printed).
+pub fn config(ci: u32) -> proptest::test_runner::Config {
+    use proptest::test_runner::{Config, RngSeed};
+    let many = std::env::var("STOKESBED_PROP_CASES").ok().and_then(|v| v.parse().ok());
+    Config {
+        cases: many.unwrap_or(ci),
+        rng_seed: if many.is_some() { RngSeed::Random } else { RngSeed::Fixed(15) },
+        failure_persistence: None,
+        ..Config::default()
+    }
 }

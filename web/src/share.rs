@@ -80,7 +80,7 @@ impl ShareState {
         // The version first, read without building the document: as a `serde_json::Value` every
         // number of a small deflated link would take 32 bytes (half a gigabyte for `MAX_JSON`).
         let version = match serde_json::from_str::<Versioned>(&text) {
-            Ok(v) => v.version.and_then(|v| v.0),
+            Ok(v) => v.version.and_then(|v| v.as_u64()),
             Err(e) if e.classify() == serde_json::error::Category::Data => None,
             Err(e) => return Err(damaged(&e.to_string())),
         };
@@ -109,50 +109,7 @@ impl ShareState {
 #[derive(Deserialize)]
 struct Versioned {
     #[serde(default)]
-    version: Option<Version>,
-}
-
-/// A version number, or `None` for a value of another type (skipped without allocating).
-struct Version(Option<u64>);
-
-impl<'de> Deserialize<'de> for Version {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Version, D::Error> {
-        use serde::de::{IgnoredAny, MapAccess, SeqAccess, Visitor};
-        struct V;
-        impl<'de> Visitor<'de> for V {
-            type Value = Version;
-            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-                f.write_str("a version number")
-            }
-            fn visit_u64<E>(self, v: u64) -> Result<Version, E> {
-                Ok(Version(Some(v)))
-            }
-            fn visit_i64<E>(self, _: i64) -> Result<Version, E> {
-                Ok(Version(None))
-            }
-            fn visit_f64<E>(self, _: f64) -> Result<Version, E> {
-                Ok(Version(None))
-            }
-            fn visit_bool<E>(self, _: bool) -> Result<Version, E> {
-                Ok(Version(None))
-            }
-            fn visit_str<E>(self, _: &str) -> Result<Version, E> {
-                Ok(Version(None))
-            }
-            fn visit_unit<E>(self) -> Result<Version, E> {
-                Ok(Version(None))
-            }
-            fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Version, A::Error> {
-                while seq.next_element::<IgnoredAny>()?.is_some() {}
-                Ok(Version(None))
-            }
-            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Version, A::Error> {
-                while map.next_entry::<IgnoredAny, IgnoredAny>()?.is_some() {}
-                Ok(Version(None))
-            }
-        }
-        d.deserialize_any(V)
-    }
+    version: Option<serde_json::Value>,
 }
 
 const ALPHABET: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789-_";

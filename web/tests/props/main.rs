@@ -16,11 +16,7 @@ mod worker;
 #[global_allocator]
 static A: bounded::Counting = bounded::Counting;
 
-/// `ci` cases in the test command, `STOKESBED_PROP_CASES` otherwise; no regression files (the
-/// counterexamples found are kept as named tests).
-fn config(ci: u32) -> proptest::test_runner::Config {
-    proptest::test_runner::Config { cases: bounded::cases(ci), failure_persistence: None, ..Default::default() }
-}
+use bounded::config;
 
 thread_local! {
     static CLOCK: std::cell::Cell<f64> = const { std::cell::Cell::new(0.0) };

@@ -55,9 +55,15 @@ impl Spectral {
     pub fn new(cell: Cell, tol: f64) -> Result<Spectral, String> {
         check_cell(cell)?;
         check_tol(tol)?;
-        let mut best: Option<(f64, Params)> = None;
+        let (mut best, mut why): (Option<(f64, Params)>, String) = (None, String::new());
         for xi in XI_CANDIDATES {
-            let Ok(p) = Params::new(&cell, tol, xi) else { continue };
+            let p = match Params::new(&cell, tol, xi) {
+                Ok(p) => p,
+                Err(e) => {
+                    why = e;
+                    continue;
+                }
+            };
             let c = p.apply_cost(&cell);
             if best.as_ref().is_none_or(|(bc, _)| c < *bc) {
                 best = Some((c, p));
@@ -65,7 +71,7 @@ impl Spectral {
         }
         match best {
             Some((_, p)) => Ok(Spectral::from_params(cell, p)),
-            None => Err(format!("no spectral Ewald parameters reach tolerance {tol:e} in cell {:?}", cell.l)),
+            None => Err(format!("no spectral Ewald parameters reach tolerance {tol:e} in cell {:?}: {why}", cell.l)),
         }
     }
 

@@ -11,6 +11,10 @@ use std::f64::consts::PI;
 /// Largest grid (nodes) and 1-D Gaussian support accepted: bounds memory and per-apply work.
 const MAX_GRID: usize = 1 << 24;
 const MAX_SUPPORT: usize = 64;
+/// Most terms (grid nodes × y-modes) the y-folded wave multiplier's set-up may sum: about two
+/// seconds. The model's cells are one layer thick in y; a cell hundreds of radii thick would
+/// make the set-up run for minutes.
+const MAX_WAVE_TERMS: f64 = (1u64 << 27) as f64;
 /// Budgets of the three truncations (real-space tail, wave tail, Gaussian truncation and
 /// aliasing) per unit of the requested relative tolerance. The bounds they enter are per
 /// matrix entry and conservative: measured, each budget ε gives a relative error of M∞F of
@@ -92,6 +96,14 @@ impl Params {
             ky *= 1.1;
         }
         let m2max = (ky * l2 / (2.0 * PI)).floor() as usize;
+        let terms = (mx * mz) as f64 * (2 * m2max + 1) as f64;
+        if terms > MAX_WAVE_TERMS {
+            return Err(format!(
+                "the spectral Ewald set-up would sum {mx} × {mz} nodes × {} y-modes, more than {MAX_WAVE_TERMS} \
+                 terms (L2 = {l2} is too thick for tolerance {tol:e}; use a thinner cell or a looser tolerance)",
+                2 * m2max + 1
+            ));
+        }
         Ok(Params { xi, rc, mx, mz, eta, w, px, pz, m2max })
     }
 
