@@ -18,8 +18,10 @@ pub struct Ring<T> {
 }
 
 impl<T> Ring<T> {
+    /// Takes its whole capacity at once: a full ring never grows again, and the memory of a long
+    /// run stays flat (docs/RELIABILITY.md §Long sessions).
     pub fn new(cap: usize) -> Ring<T> {
-        Ring { items: VecDeque::new(), cap }
+        Ring { items: VecDeque::with_capacity(cap), cap }
     }
     pub fn push(&mut self, item: T) {
         if self.items.len() == self.cap {
