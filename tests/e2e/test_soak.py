@@ -1,8 +1,8 @@
 """A long session in the browser: a bubbling run with every plot shown (one step per frame, the
 most traffic), the tab hidden and shown again, then twice a switch to another preset and the
-bubbling run again: three bubbling runs of about STOKESBED_SOAK_SECONDS / 3 each (150 s in all
-in the test command; `STOKESBED_SOAK_SECONDS=1800` for the documented 30-minute soak,
-docs/RELIABILITY.md).
+bubbling run again: three bubbling runs, each sampled for STOKESBED_SOAK_SECONDS / 3 once its kept
+frames are full (90 s of samples, about three minutes in all, in the test command;
+`STOKESBED_SOAK_SECONDS=1800` for the documented 30-minute soak, docs/RELIABILITY.md).
 
 Checked: the worker's and the page's wasm memory stay flat in each run once the kept frames (a
 fixed number) are full, and the third run's peak is within a small margin of the second's
@@ -22,7 +22,10 @@ import time
 import helpers
 from helpers import share_fragment
 
-SECONDS = float(os.environ.get("STOKESBED_SOAK_SECONDS", "150"))
+SECONDS = float(os.environ.get("STOKESBED_SOAK_SECONDS", "90"))
+# The kept frames fill in about 25 s here (one step per frame, ~120 steps/s); a slow machine gets
+# this long.
+FILL_TIMEOUT = 300
 SAMPLE_EVERY = 5.0 if SECONDS <= 600 else 30.0
 # Linear memory grows in 64 KiB pages and the allocator keeps freed blocks; the second run may
 # reach a little past the first's peak without a leak, but not by more than this.
@@ -65,17 +68,16 @@ def kept(d):
 
 
 def soak(d, seconds):
-    """Samples the running page every SAMPLE_EVERY seconds for `seconds`; checks that the kept
-    frames fill within the first three quarters of the run and that memory is flat from then on."""
-    rows, start, full = [], time.time(), None
+    """Runs until the kept frames are full (a fixed number, so the page's and the worker's memory
+    has nothing left to fill), then samples every SAMPLE_EVERY seconds for `seconds`: the memory
+    must stay flat."""
+    d.wait_for(lambda: kept(d) == 3000, FILL_TIMEOUT, lambda: f"the kept frames full ({d.text('replay-at')!r})")
+    rows, start = [sample(d)], time.time()
     while time.time() < start + seconds:
         time.sleep(min(SAMPLE_EVERY, max(0.0, start + seconds - time.time())))
         rows.append(sample(d))
-        if full is None and kept(d) == 3000:
-            full = len(rows) - 1
-    assert full is not None and full < 0.75 * len(rows), f"the kept frames fill early: {d.text('replay-at')!r}"
     for k in ["worker_mb", "page_mb"]:
-        assert rows[-1][k] <= rows[full][k] + MEMORY_MARGIN_MB, (k, "flat once the kept frames are full", rows)
+        assert rows[-1][k] <= rows[0][k] + MEMORY_MARGIN_MB, (k, "flat once the kept frames are full", rows)
     return rows
 
 
@@ -93,7 +95,7 @@ def test_a_long_session_stays_flat(fresh_page):
     for box in ["show-hist", "show-probe"]:
         if not d.js(f"return document.getElementById('{box}').checked;"):
             d.click(box)
-    run = SECONDS / 3 - 5
+    run = SECONDS / 3
     first = soak(d, run)
     assert all(r["worker_mb"] for r in first), f"the performance line names the memory: {d.text('perf')!r}"
 
