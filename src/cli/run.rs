@@ -147,7 +147,8 @@ pub fn run(opts: RunOptions) -> Result<PathBuf, String> {
     failed.extend(write(&dir, "regime.json", &windows_json(&classifier)).err());
     failed.extend(finish(&dir, &sim, &observer, &rows, &classifier, &drag));
     if let Some(first) = failed.first() {
-        let resumable = if dir.join("final.json").exists() && !failed.iter().any(|e| e.contains("final.json")) {
+        // finish() always tries final.json: unless its write failed, it holds the state.
+        let resumable = if !failed.iter().any(|e| e.contains("final.json")) {
             format!("; {} resumes it", dir.join("final.json").display())
         } else {
             String::new()
