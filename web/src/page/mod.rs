@@ -237,12 +237,12 @@ impl Page {
     }
 
     fn init(&self) -> ToWorker {
-        ToWorker::Init {
-            version: PROTOCOL_VERSION,
-            preset: None,
-            scene: Some(Box::new(self.scene.clone())),
-            seed: None,
-        }
+        Page::init_of(self.scene.clone())
+    }
+
+    /// The worker's start on `scene`.
+    fn init_of(scene: Scene) -> ToWorker {
+        ToWorker::Init { version: PROTOCOL_VERSION, preset: None, scene: Some(Box::new(scene)), seed: None }
     }
 
     /// Applies one event; returns what the page must do, in order.

@@ -53,12 +53,7 @@ impl Page {
             self.stop_compare(out);
         }
         out.push(Effect::RestartWorker);
-        out.push(Effect::Post(ToWorker::Init {
-            version: crate::protocol::PROTOCOL_VERSION,
-            preset: None,
-            scene: Some(Box::new(state)),
-            seed: None,
-        }));
+        out.push(Effect::Post(Page::init_of(state)));
         out.push(Effect::Post(ToWorker::SetBudget { steps_per_frame: self.steps_per_frame }));
         if self.running {
             out.push(Effect::Post(ToWorker::Run));
