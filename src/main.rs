@@ -171,6 +171,10 @@ enum Command {
         /// With --large: timed steps per size (after one warm-up step).
         #[arg(long, default_value_t = 10)]
         steps: usize,
+        /// With --large: deflation vectors the iterative solve recycles between steps
+        /// (`fidelity.recycled_vectors`; 0 turns the recycling off).
+        #[arg(long, default_value_t = stokesbed::parameters::RECYCLED_VECTORS.default as usize)]
+        recycled_vectors: usize,
         /// Print the points of the cost-against-N curves (size, bed, solver, far field; one JSON
         /// object per line) and exit: scripts/cost_plot.py times each with --large.
         #[arg(long)]
@@ -298,8 +302,19 @@ fn main() -> ExitCode {
         Command::Classify { dir, windows } => cli::classify::classify(&dir, windows),
         Command::Solve { case, mobility, resistance } => solve(&case, mobility, resistance),
         Command::Bench { curve_plan: true, .. } => cli::bench::curve_plan(),
-        Command::Bench { json, large, solver, bed, tier, far_field, steps, .. } if !large.is_empty() => {
-            let options = cli::bench::LargeOptions { sizes: large, solvers: solver, bed, tier, far_field, steps, json };
+        Command::Bench { json, large, solver, bed, tier, far_field, steps, recycled_vectors, .. }
+            if !large.is_empty() =>
+        {
+            let options = cli::bench::LargeOptions {
+                sizes: large,
+                solvers: solver,
+                bed,
+                tier,
+                far_field,
+                steps,
+                recycled_vectors,
+                json,
+            };
             cli::bench::large(options)
         }
         Command::Bench { json, repeats, seed, .. } => bench(json, repeats, seed),

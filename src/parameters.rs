@@ -160,6 +160,19 @@ pub const SOLVER_TOLERANCE: Parameter = p(
     true,
     "relative residual at which the iterative solve stops",
 );
+/// Deflation vectors the iterative solve recycles from one step to the next (docs/MODEL.md
+/// §Iterative solve, recycling): each is a vector of the system's length (16 bytes a sphere), and
+/// each costs about 4N flops per iteration; 0 turns the recycling off.
+pub const RECYCLED_VECTORS: Parameter = p(
+    "fidelity.recycled_vectors",
+    [0.0, 400.0],
+    160.0,
+    "",
+    Live,
+    true,
+    false,
+    "deflation vectors the iterative solve recycles between steps (0: none)",
+);
 /// From this many spheres (mobile + fixed) the `auto` solver is iterative with the spectral far
 /// field: the measured crossover against the direct solve with the pair table, for beds at
 /// contact (random beds cross over sooner; docs/BENCHMARKS.md).
@@ -224,6 +237,7 @@ pub const PARAMETERS: &[Parameter] = &[
     SPACING,
     TOLERANCE,
     SOLVER_TOLERANCE,
+    RECYCLED_VECTORS,
     COUNT,
     CELL[0],
     CELL[1],

@@ -193,6 +193,8 @@ pub struct Fidelity {
     pub solver: Solver,
     /// Relative residual at which the iterative solve stops.
     pub solver_tolerance: f64,
+    /// Deflation vectors the iterative solve recycles between steps (0: none).
+    pub recycled_vectors: usize,
 }
 
 impl Default for Fidelity {
@@ -206,6 +208,7 @@ impl Default for Fidelity {
             stepper: Stepper::ThesisExponential,
             solver: Solver::Auto,
             solver_tolerance: par::SOLVER_TOLERANCE.default,
+            recycled_vectors: par::RECYCLED_VECTORS.default as usize,
         }
     }
 }
@@ -385,6 +388,7 @@ impl Scene {
         par::LUBRICATION_CUTOFF.check(f.lubrication_cutoff)?;
         par::XI_MIN.check(f.xi_min)?;
         par::SOLVER_TOLERANCE.check(f.solver_tolerance)?;
+        par::RECYCLED_VECTORS.check(f.recycled_vectors as f64)?;
         match f.far_field {
             FarField::Table { spacing } => {
                 let nodes = par::table_nodes(self.cell, par::SPACING.check(spacing)?);

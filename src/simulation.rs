@@ -49,6 +49,7 @@ impl From<&Fidelity> for HydroConfig {
             self_image_lubrication: f.self_image_lubrication,
             solver: f.solver,
             solver_tolerance: f.solver_tolerance,
+            recycled_vectors: f.recycled_vectors,
         }
     }
 }

@@ -90,12 +90,21 @@ pub fn wide_cell(n: usize) -> [f64; 3] {
     [l1, 2.0, (area / l1).ceil()]
 }
 
-/// What a benchmark row runs: the hydrodynamics tier, the solver and the far field.
+/// What a benchmark row runs: the hydrodynamics tier, the solver, the far field and the
+/// iterative solve's recycled deflation vectors.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Method {
     pub tier: Hydrodynamics,
     pub solver: Solver,
     pub far_field: FarField,
+    pub recycled_vectors: usize,
+}
+
+impl Method {
+    /// `tier`, `solver` and `far_field` with the default recycling.
+    pub fn new(tier: Hydrodynamics, solver: Solver, far_field: FarField) -> Method {
+        Method { tier, solver, far_field, recycled_vectors: crate::parameters::RECYCLED_VECTORS.default as usize }
+    }
 }
 
 /// The benchmark scene: the bubbling preset (St 10, u* 0.2) in the wide cell for `n`, a
@@ -119,6 +128,7 @@ pub fn wide_scene(n: usize, bed: Bed, method: Method) -> Result<Scene> {
     scene.fidelity.hydrodynamics = method.tier;
     scene.fidelity.solver = method.solver;
     scene.fidelity.far_field = method.far_field;
+    scene.fidelity.recycled_vectors = method.recycled_vectors;
     scene.validate()?;
     Ok(scene)
 }
@@ -179,7 +189,7 @@ pub fn curve_plan() -> Vec<CurvePoint> {
 pub fn curve_table(now_ms: &dyn Fn() -> f64, progress: &mut dyn FnMut(&str)) -> Result<String> {
     let mut text = format!("{}\n", LargeRow::HEADER);
     for p in curve_plan() {
-        let method = Method { tier: Hydrodynamics::Full, solver: p.solver, far_field: p.far_field };
+        let method = Method::new(Hydrodynamics::Full, p.solver, p.far_field);
         let line = large_row(p.n, p.bed, method, PAGE_STEPS, now_ms)?.line();
         progress(&line);
         text += &line;
@@ -192,7 +202,7 @@ pub fn curve_table(now_ms: &dyn Fn() -> f64, progress: &mut dyn FnMut(&str)) -> 
 pub fn page_table(now_ms: &dyn Fn() -> f64) -> Result<String> {
     let mut text = format!("{}\n", LargeRow::HEADER);
     for n in PAGE_SIZES {
-        let method = Method { tier: Hydrodynamics::Full, solver: Solver::Iterative, far_field: SPECTRAL };
+        let method = Method::new(Hydrodynamics::Full, Solver::Iterative, SPECTRAL);
         text += &large_row(n, Bed::Random, method, PAGE_STEPS, now_ms)?.line();
         text.push('\n');
     }

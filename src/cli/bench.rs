@@ -11,6 +11,8 @@ pub struct LargeOptions {
     pub tier: String,
     pub far_field: String,
     pub steps: usize,
+    /// Deflation vectors the iterative solve recycles (`fidelity.recycled_vectors`).
+    pub recycled_vectors: usize,
     pub json: bool,
 }
 
@@ -39,7 +41,7 @@ pub fn large(o: LargeOptions) -> Result<(), String> {
     }
     for &n in &o.sizes {
         for &solver in &solvers {
-            let method = Method { tier, solver, far_field };
+            let method = Method { recycled_vectors: o.recycled_vectors, ..Method::new(tier, solver, far_field) };
             let row =
                 large_row(n, bed, method, o.steps, &now_ms).map_err(|e| format!("N = {n}, {}: {e}", solver.name()))?;
             let rss = peak_rss_mb();

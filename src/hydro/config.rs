@@ -93,6 +93,8 @@ pub struct HydroConfig {
     pub solver: Solver,
     /// Relative residual at which the iterative solve stops.
     pub solver_tolerance: f64,
+    /// Deflation vectors the iterative solve recycles between steps (0: none).
+    pub recycled_vectors: usize,
 }
 
 impl Default for HydroConfig {
@@ -105,6 +107,7 @@ impl Default for HydroConfig {
             self_image_lubrication: false,
             solver: Solver::default(),
             solver_tolerance: par::SOLVER_TOLERANCE.default,
+            recycled_vectors: par::RECYCLED_VECTORS.default as usize,
         }
     }
 }

@@ -57,6 +57,9 @@ pub struct Hydro {
     spectral: Option<std::sync::Arc<Spectral>>,
     lub: Option<Lubrication>,
     own_image: [[f64; 2]; 2],
+    /// The fixed spheres and the Cholesky factor of their block of M∞, summed once (the
+    /// spectral far field's fixed-sphere block is a dense Ewald sum).
+    fixed_factor: std::sync::OnceLock<(Vec<[f64; 2]>, Vec<f64>)>,
 }
 
 impl Hydro {
@@ -71,8 +74,17 @@ impl Hydro {
         par::LUBRICATION_CUTOFF.check_as("cutoff", config.cutoff)?;
         par::XI_MIN.check_as("xi_min", config.xi_min)?;
         par::SOLVER_TOLERANCE.check_as("solver_tolerance", config.solver_tolerance)?;
-        let mut hydro =
-            Hydro { cell, config, ewald: None, table: None, spectral: None, lub: None, own_image: [[0.0; 2]; 2] };
+        par::RECYCLED_VECTORS.check_as("recycled_vectors", config.recycled_vectors as f64)?;
+        let mut hydro = Hydro {
+            cell,
+            config,
+            ewald: None,
+            table: None,
+            spectral: None,
+            lub: None,
+            own_image: [[0.0; 2]; 2],
+            fixed_factor: Default::default(),
+        };
         if config.tier == Hydrodynamics::FreeDraining {
             return Ok(hydro);
         }

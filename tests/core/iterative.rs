@@ -190,7 +190,15 @@ fn iterative_is_exact_to_its_tolerance_with_images_and_random_beds() {
 fn a_warm_start_from_the_answer_needs_no_arnoldi_step() {
     let (cell, mobile, fixed) = packed(3, 1e-3);
     let forces = vec![[0.0, -1.0]; mobile.len()];
-    let h = hydro(cell, Solver::Iterative, 1e-8, false);
+    // Without recycling, whose re-measurements would count as iterations too.
+    let config = HydroConfig {
+        far_field: FarField::Direct { tolerance: 1e-10 },
+        solver: Solver::Iterative,
+        solver_tolerance: 1e-8,
+        recycled_vectors: 0,
+        ..HydroConfig::default()
+    };
+    let h = Hydro::new(cell, config).unwrap();
     let mut state = SolverState::default();
     let first = h.solve_with_state(&mobile, &fixed, &forces, &Gas::None, &mut state).unwrap();
     let again = h.solve_with_state(&mobile, &fixed, &forces, &Gas::None, &mut state).unwrap();

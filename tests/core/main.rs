@@ -6,6 +6,7 @@ wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_dedicated_worker);
 #[cfg(all(not(target_arch = "wasm32"), feature = "cli"))]
 mod cli_faults;
 mod cohesion;
+mod deflation;
 mod dynamics;
 mod ewald;
 mod fluidization;

@@ -44,6 +44,29 @@ pub fn solve(
     x: &mut [f64],
     settings: Settings,
 ) -> Report {
+    solve_observed(apply, precondition, b, x, settings, &mut |_| {})
+}
+
+/// The first restart cycle's Arnoldi relation A P⁻¹ V_k = V_{k+1} H̄_k: the basis V_k (k vectors
+/// of the system's length, one after another), the k × k Hessenberg H_k (column-major) and
+/// h_{k+1,k}, which bounds how far a Ritz pair is from an eigenpair.
+pub struct Arnoldi<'a> {
+    pub basis: &'a [f64],
+    pub hessenberg: &'a [f64],
+    pub k: usize,
+    pub next: f64,
+}
+
+/// [`solve`], handing the first restart cycle's [`Arnoldi`] relation to `observe` (once, when
+/// that cycle ends), for recycling spectral information into the next solve.
+pub fn solve_observed(
+    apply: &mut dyn FnMut(&[f64], &mut [f64]),
+    precondition: &mut dyn FnMut(&[f64], &mut [f64]),
+    b: &[f64],
+    x: &mut [f64],
+    settings: Settings,
+    observe: &mut dyn FnMut(Arnoldi<'_>),
+) -> Report {
     let n = b.len();
     let m = settings.restart.clamp(1, n.max(1));
     let b_norm = norm(b);
@@ -57,6 +80,8 @@ pub fn solve(
     let mut h = vec![0.0; (m + 1) * m]; // column j at h[j * (m + 1)..]
     let (mut cs, mut sn, mut g) = (vec![0.0; m], vec![0.0; m], vec![0.0; m + 1]);
     let (mut w, mut z) = (vec![0.0; n], vec![0.0; n]);
+    let mut raw = vec![0.0; (m + 1) * m]; // the first cycle's unrotated H̄, column-major
+    let mut first_cycle = true;
     loop {
         // True residual r = b − A x into the first basis vector.
         apply(x, &mut w);
@@ -92,6 +117,9 @@ pub fn solve(
             }
             let h_next = norm(&w);
             col[k + 1] = h_next;
+            if first_cycle {
+                raw[k * (m + 1)..k * (m + 1) + k + 2].copy_from_slice(&col[..k + 2]);
+            }
             if !h_next.is_finite() {
                 report.residual = f64::NAN;
                 return report;
@@ -115,6 +143,15 @@ pub fn solve(
             if g[k].abs() <= settings.tolerance * b_norm || h_next == 0.0 {
                 break;
             }
+        }
+        if first_cycle && k > 0 {
+            first_cycle = false;
+            let mut hk = vec![0.0; k * k];
+            for j in 0..k {
+                hk[j * k..(j + 1) * k].copy_from_slice(&raw[j * (m + 1)..j * (m + 1) + k]);
+            }
+            let next = raw[(k - 1) * (m + 1) + k];
+            observe(Arnoldi { basis: &basis[..k * n], hessenberg: &hk, k, next });
         }
         // y = H⁻¹ g (upper triangular k × k), x += P⁻¹ (V y).
         let mut y = g[..k].to_vec();

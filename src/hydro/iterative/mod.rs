@@ -13,12 +13,16 @@
 //! It is exact: eliminating λ_f gives R_mm (U_m − u∞_m) = F_m + R_mf u∞_f with R = M∞⁻¹ + L.
 //! The unknown is U itself, not U − u∞: a bed held up by the gas has U ≈ 0 while u∞ is not, and
 //! the residual must measure U. The right preconditioner is diag(I + μ L_mm, −M_ff)
-//! ([`near_field::NearField`] and a dense Cholesky of the fixed spheres' block of M∞).
+//! ([`near_field::NearField`] and a dense Cholesky of the fixed spheres' block of M∞), then a
+//! second right preconditioner [`deflation::Deflation`] recycled from earlier solves moves the
+//! far field's long-wave eigenvalues, which μ I does not see, to 1.
+pub mod deflation;
 pub mod gmres;
 pub mod near_field;
 
 use crate::hydro::block_csr::BlockCsr;
 use crate::hydro::dense;
+use deflation::Deflation;
 use near_field::NearField;
 
 /// One solve's data. Vectors interleave x and z per sphere, mobile spheres first, then fixed.
@@ -47,12 +51,15 @@ pub enum Failure {
 }
 
 /// Solves for (U_m, λ_f) in `x` (its content is the initial guess: warm start) with the
-/// near-field preconditioner at self-mobility `mu`. Returns the GMRES report.
+/// near-field preconditioner at self-mobility `mu` and the recycled `deflation`, which learns
+/// from this solve for the next. Returns the GMRES report (its iterations include the
+/// deflation's re-measurements).
 pub fn solve(
     problem: Problem<'_>,
     mu: f64,
     settings: gmres::Settings,
     x: &mut [f64],
+    deflation: &mut Deflation,
 ) -> Result<gmres::Report, Failure> {
     let Problem { mobility, fixed_factor, lubrication, force, gas_mobile, gas_fixed } = problem;
     let nm2 = force.len();
@@ -73,15 +80,32 @@ pub fn solve(
         out[..nm2].iter_mut().zip(&v[..nm2]).for_each(|(o, v)| *o += v);
     };
     let nf2 = gas_fixed.len();
-    let mut precondition = |v: &[f64], out: &mut [f64]| {
-        out.copy_from_slice(v);
+    let near_field = |out: &mut [f64]| {
         near.solve_in_place(&mut out[..nm2]);
         if nf2 > 0 {
             dense::cholesky_solve(fixed_factor, nf2, &mut out[nm2..]);
             out[nm2..].iter_mut().for_each(|v| *v = -*v);
         }
     };
-    let report = gmres::solve(&mut apply, &mut precondition, &b, x, settings);
+    // B u = A P⁻¹ u for the deflation's re-measurements.
+    let mut z = vec![0.0; n];
+    let remeasured = deflation.refresh(&mut |u, out| {
+        z.copy_from_slice(u);
+        near_field(&mut z);
+        apply(&z, out);
+    });
+    let mut learnt = None;
+    let mut precondition = |v: &[f64], out: &mut [f64]| {
+        deflation.apply(v, out);
+        near_field(out);
+    };
+    let mut report = gmres::solve_observed(&mut apply, &mut precondition, &b, x, settings, &mut |a| {
+        learnt = Some(deflation.ritz(a));
+    });
+    if let Some(l) = learnt {
+        deflation.absorb(l);
+    }
+    report.iterations += remeasured;
     if report.converged {
         Ok(report)
     } else {

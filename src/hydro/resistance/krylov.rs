@@ -7,6 +7,7 @@ use crate::hydro::block_csr::{Block, BlockCsr};
 use crate::hydro::config::Solver;
 use crate::hydro::dense;
 use crate::hydro::ewald::SpectralMobility;
+use crate::hydro::iterative::deflation::Deflation;
 use crate::hydro::iterative::{self, gmres, Failure, Problem};
 use crate::hydro::lubrication::Lubrication;
 use crate::parameters as par;
@@ -29,6 +30,7 @@ pub enum SolveInfo {
 #[derive(Clone, Debug, Default)]
 pub struct SolverState {
     guess: Vec<f64>,
+    deflation: Deflation,
     pub last: Option<SolveInfo>,
 }
 
@@ -92,7 +94,8 @@ impl Hydro {
             max_iterations: MAX_ITERATIONS,
         };
         let mut x = if state.guess.len() == n { std::mem::take(&mut state.guess) } else { vec![0.0; n] };
-        let result = iterative::solve(problem, self.self_mobility(), settings, &mut x);
+        state.deflation.set_capacity(self.config.recycled_vectors);
+        let result = iterative::solve(problem, self.self_mobility(), settings, &mut x, &mut state.deflation);
         mark(Stage::Solve);
         match result {
             Ok(report) => {
@@ -149,18 +152,28 @@ impl Hydro {
 
     /// Cholesky factor of the fixed spheres' block of M∞ (the last `fixed.len()` of the
     /// operator's spheres, after `nm` mobile ones): read from the dense matrix, or summed by the
-    /// Ewald sum at the spectral tolerance. `None` if not positive definite.
+    /// Ewald sum at the spectral tolerance, once for the fixed spheres the first solve met.
+    /// `None` if not positive definite.
     pub(super) fn fixed_factor(&self, m: &Mobility<'_>, fixed: &[[f64; 2]], nm: usize) -> Option<Vec<f64>> {
         let nf2 = 2 * fixed.len();
-        let mut mff = match (m, &self.ewald) {
+        let factor = |mut mff: Vec<f64>| (nf2 == 0 || dense::cholesky(&mut mff, nf2)).then_some(mff);
+        match (m, &self.ewald) {
             (Mobility::Dense(m), _) => {
                 let (nm2, n) = (2 * nm, 2 * nm + nf2);
-                (nm2..n).flat_map(|r| m[r * n + nm2..(r + 1) * n].to_vec()).collect()
+                factor((nm2..n).flat_map(|r| m[r * n + nm2..(r + 1) * n].to_vec()).collect())
             }
-            (Mobility::Spectral(_), Some(e)) => e.mobility(fixed),
-            (Mobility::Spectral(_), None) => return None,
-        };
-        (nf2 == 0 || dense::cholesky(&mut mff, nf2)).then_some(mff)
+            (Mobility::Spectral(_), Some(e)) => {
+                if let Some((at, f)) = self.fixed_factor.get() {
+                    if at.as_slice() == fixed {
+                        return Some(f.clone());
+                    }
+                }
+                let f = factor(e.mobility(fixed))?;
+                let _ = self.fixed_factor.set((fixed.to_vec(), f.clone()));
+                Some(f)
+            }
+            (Mobility::Spectral(_), None) => None,
+        }
     }
 
     /// Far-field tier, matrix-free: U = [M∞ (F; 0)]_m − [M∞ (0; λ)]_m with

@@ -1,0 +1,232 @@
+//! Recycled deflation of the iterative solve (docs/MODEL.md §Iterative solve, recycling).
+//!
+//! The near-field preconditioned operator B = A P⁻¹ has its spectrum in about [0.03, 4] but for
+//! the far field's long-wave modes, which μ I does not see: their eigenvalues grow with the
+//! cell, to hundreds in a bed of 1000 spheres, and GMRES needs an iteration for each few of
+//! them. A second right preconditioner Q = I + U (σ Θ⁻¹ − I) Uᵀ moves them to σ = 1
+//! (eigenvalue translation: Kharchenko & Yeremin 1995; Erhel, Burrage & Pohl 1996), U being
+//! orthonormal approximate eigenvectors of B and Θ their eigenvalues, so that B Q u = σ u.
+//!
+//! U and Θ come from earlier solves: the largest converged Ritz pairs of each solve's first
+//! Arnoldi cycle join U (a Ritz vector of B Q orthogonal to U is one of B with the same value),
+//! and every solve re-measures a few of them against its own operator, dropping those that are
+//! no longer near-invariant. Positions move little per time step, so the operator does too.
+//! Any nonsingular Q leaves the answer exact (GMRES checks the true residual); how well U fits
+//! decides only the iteration count.
+use super::gmres::Arnoldi;
+use faer::linalg::matmul::matmul;
+use faer::{Accum, MatMut, MatRef, Par};
+
+/// Ritz values above this are outliers worth deflating (the bulk of B's spectrum is O(1)).
+pub const OUTLIER: f64 = 2.0;
+/// Where the deflated eigenvalues go.
+pub const SIGMA: f64 = 1.0;
+/// Ritz pairs learnt per solve, at most.
+pub const LEARN: usize = 16;
+/// Vectors re-measured per solve (one operator application each).
+pub const REFRESH: usize = 2;
+/// A pair (θ, u) is kept while ‖B u − θ u‖ ≤ RESIDUAL · θ.
+pub const RESIDUAL: f64 = 0.3;
+
+/// The recycled deflation space of one system size.
+#[derive(Clone, Debug, Default)]
+pub struct Deflation {
+    /// Vectors held at most; 0 turns the deflation off.
+    capacity: usize,
+    /// System size the vectors belong to.
+    n: usize,
+    /// Orthonormal vectors u_i, one after another.
+    u: Vec<f64>,
+    /// Their eigenvalue estimates θ_i (> [`OUTLIER`]).
+    theta: Vec<f64>,
+    /// The next vector [`Deflation::refresh`] re-measures.
+    next: usize,
+}
+
+/// Ritz pairs of one solve, orthogonal to the space they were computed against.
+pub struct Learnt {
+    n: usize,
+    u: Vec<f64>,
+    theta: Vec<f64>,
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// out (k × c) = aᵀ v, with a n × k and v n × c (column-major).
+fn project(a: &[f64], n: usize, v: &[f64], out: &mut [f64]) {
+    let (k, c) = (a.len() / n, v.len() / n);
+    matmul(
+        MatMut::from_column_major_slice_mut(out, k, c),
+        Accum::Replace,
+        MatRef::from_column_major_slice(a, n, k).transpose(),
+        MatRef::from_column_major_slice(v, n, c),
+        1.0,
+        Par::Seq,
+    );
+}
+
+/// v (n × c) += scale · a w, with a n × k and w k × c.
+fn combine(a: &[f64], n: usize, w: &[f64], v: &mut [f64], scale: f64) {
+    let (k, c) = (a.len() / n, v.len() / n);
+    matmul(
+        MatMut::from_column_major_slice_mut(v, n, c),
+        Accum::Add,
+        MatRef::from_column_major_slice(a, n, k),
+        MatRef::from_column_major_slice(w, k, c),
+        scale,
+        Par::Seq,
+    );
+}
+
+impl Deflation {
+    /// An empty space holding at most `capacity` vectors.
+    pub fn new(capacity: usize) -> Deflation {
+        Deflation { capacity, ..Deflation::default() }
+    }
+
+    /// Vectors held.
+    pub fn len(&self) -> usize {
+        self.theta.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.theta.is_empty()
+    }
+    /// The eigenvalue estimates held.
+    pub fn values(&self) -> &[f64] {
+        &self.theta
+    }
+
+    /// Holds at most `capacity` vectors from now on (the smallest values go first).
+    pub fn set_capacity(&mut self, capacity: usize) {
+        self.capacity = capacity;
+        self.shrink();
+    }
+
+    /// out = Q v = v + Σ u_i (σ/θ_i − 1)(u_i · v). The identity for a v of another size.
+    pub fn apply(&self, v: &[f64], out: &mut [f64]) {
+        out.copy_from_slice(v);
+        let k = self.theta.len();
+        if self.n != v.len() || k == 0 {
+            return;
+        }
+        let mut c = vec![0.0; k];
+        project(&self.u, self.n, v, &mut c);
+        c.iter_mut().zip(&self.theta).for_each(|(c, t)| *c *= SIGMA / t - 1.0);
+        combine(&self.u, self.n, &c, out, 1.0);
+    }
+
+    /// Re-measures up to [`REFRESH`] vectors in turn against the current operator (`b(u, out)`
+    /// sets out = B u): θ ← u·Bu, and u is dropped when ‖Bu − θu‖ > [`RESIDUAL`]·θ or θ is no
+    /// longer an outlier. Returns the operator applications made.
+    pub fn refresh(&mut self, b: &mut dyn FnMut(&[f64], &mut [f64])) -> usize {
+        let n = self.n;
+        let mut z = vec![0.0; n];
+        let mut applied = 0;
+        while applied < REFRESH.min(self.theta.len()) {
+            let j = self.next % self.theta.len();
+            let u = &self.u[j * n..(j + 1) * n];
+            b(u, &mut z);
+            applied += 1;
+            let t = dot(u, &z);
+            let r = z.iter().zip(u).map(|(z, u)| (z - t * u).powi(2)).sum::<f64>().sqrt();
+            if t.is_finite() && t > OUTLIER && r <= RESIDUAL * t {
+                self.theta[j] = t;
+                self.next = j + 1;
+            } else {
+                self.remove(j);
+                self.next = j;
+            }
+        }
+        applied
+    }
+
+    /// The largest converged outlying Ritz pairs of `a`, an Arnoldi relation of B Q with this
+    /// Q, made orthogonal to U: the candidates [`Deflation::absorb`] adds.
+    pub fn ritz(&self, a: Arnoldi<'_>) -> Learnt {
+        let k = a.k;
+        let n = a.basis.len().checked_div(k).unwrap_or(0);
+        let none = Learnt { n, u: Vec::new(), theta: Vec::new() };
+        if self.capacity == 0 || k < 2 || n == 0 {
+            return none;
+        }
+        let h = faer::Mat::<f64>::from_fn(k, k, |i, j| a.hessenberg[j * k + i]);
+        let Ok(evd) = h.eigen() else { return none };
+        let (s, vecs) = (evd.S(), evd.U());
+        // ‖B Q w − θ w‖ = |h_{k+1,k}| |s_k| for w = V s, ‖s‖ = 1: keep converged outliers.
+        let norm = |i: usize| (0..k).map(|j| vecs[(j, i)].norm_sqr()).sum::<f64>().sqrt();
+        let mut order: Vec<usize> = (0..k)
+            .filter(|&i| {
+                let t = s[i].re;
+                t.is_finite() && t > OUTLIER && a.next.abs() * vecs[(k - 1, i)].norm() <= RESIDUAL * t * norm(i)
+            })
+            .collect();
+        order.sort_by(|&i, &j| s[j].re.total_cmp(&s[i].re));
+        // A complex pair gives one real vector (the real part).
+        order.dedup_by(|i, j| (s[*i].re - s[*j].re).abs() <= 1e-12 * s[*j].re);
+        order.truncate(LEARN);
+        let c = order.len();
+        if c == 0 {
+            return none;
+        }
+        let coef: Vec<f64> = order.iter().flat_map(|&i| (0..k).map(move |j| vecs[(j, i)].re)).collect();
+        let mut w = vec![0.0; n * c];
+        combine(a.basis, n, &coef, &mut w, 1.0);
+        let held = if self.n == n { self.theta.len() } else { 0 };
+        if held > 0 {
+            // Twice against U (block Gram–Schmidt), then among themselves.
+            let mut proj = vec![0.0; held * c];
+            for _ in 0..2 {
+                project(&self.u, n, &w, &mut proj);
+                combine(&self.u, n, &proj, &mut w, -1.0);
+            }
+        }
+        let mut learnt = none;
+        for (col, &i) in order.iter().enumerate() {
+            let before = (0..k).map(|j| vecs[(j, i)].re.powi(2)).sum::<f64>().sqrt();
+            let mut v = w[col * n..(col + 1) * n].to_vec();
+            for _ in 0..2 {
+                for u in learnt.u.chunks_exact(n) {
+                    let d = dot(u, &v);
+                    v.iter_mut().zip(u).for_each(|(v, u)| *v -= d * u);
+                }
+            }
+            let after = dot(&v, &v).sqrt();
+            // Mostly inside the space already (or not finite): nothing new.
+            if after.is_nan() || after <= 0.5 * before {
+                continue;
+            }
+            v.iter_mut().for_each(|v| *v /= after);
+            learnt.u.extend_from_slice(&v);
+            learnt.theta.push(s[i].re);
+        }
+        learnt
+    }
+
+    /// Adds `learnt` (from [`Deflation::ritz`] on this space), then drops the smallest values
+    /// beyond the capacity. A system of another size starts the space afresh.
+    pub fn absorb(&mut self, learnt: Learnt) {
+        if learnt.n == 0 {
+            return;
+        }
+        if learnt.n != self.n {
+            *self = Deflation { n: learnt.n, ..Deflation::new(self.capacity) };
+        }
+        self.u.extend_from_slice(&learnt.u);
+        self.theta.extend_from_slice(&learnt.theta);
+        self.shrink();
+    }
+
+    fn shrink(&mut self) {
+        while self.theta.len() > self.capacity {
+            let smallest = (0..self.theta.len()).min_by(|&a, &b| self.theta[a].total_cmp(&self.theta[b]));
+            self.remove(smallest.unwrap_or(0));
+        }
+    }
+
+    fn remove(&mut self, j: usize) {
+        self.theta.remove(j);
+        self.u.drain(j * self.n..(j + 1) * self.n);
+    }
+}
