@@ -4,6 +4,7 @@
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
+use crate::iterative::{lattice, rel_2norm};
 use crate::rng::Rng;
 use stokesbed::cell::Cell;
 use stokesbed::hydro::iterative::deflation::{Deflation, RESIDUAL, SIGMA};
@@ -72,20 +73,6 @@ fn deflation_learns_known_outliers_and_moves_them_to_sigma() {
     assert!(4 * counts[3] <= 3 * counts[0], "iterations per solve: {counts:?}");
 }
 
-/// A triangular lattice of `cols` × `rows` spheres at `gap`, on a distributor.
-fn packed(cols: usize, rows: usize, gap: f64) -> (Cell, Vec<[f64; 2]>, Vec<[f64; 2]>) {
-    let d = 2.0 + gap;
-    let h = d * 3f64.sqrt() / 2.0;
-    let mobile = (0..rows * cols)
-        .map(|k| {
-            let (r, c) = (k / cols, k % cols);
-            [(c as f64 + 0.5 * (r % 2) as f64) * d, 3.0 + gap + r as f64 * h]
-        })
-        .collect();
-    let fixed = (0..cols / 2).map(|i| [(2 * i) as f64 * d, 1.0]).collect();
-    (Cell::new([cols as f64 * d, 2.0, 3.0 + rows as f64 * h + 20.0]).unwrap(), mobile, fixed)
-}
-
 fn hydro(far_field: FarField, solver: Solver, recycled_vectors: usize) -> impl Fn(Cell) -> Hydro {
     move |cell| {
         let config = HydroConfig { far_field, solver, recycled_vectors, ..HydroConfig::default() };
@@ -93,16 +80,10 @@ fn hydro(far_field: FarField, solver: Solver, recycled_vectors: usize) -> impl F
     }
 }
 
-fn rel_2norm(a: &[[f64; 2]], b: &[[f64; 2]]) -> f64 {
-    let d: f64 = a.iter().zip(b).map(|(a, b)| (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sum();
-    let n: f64 = b.iter().map(|b| b[0] * b[0] + b[1] * b[1]).sum();
-    (d / n).sqrt()
-}
-
 #[test]
 fn recycling_cuts_iterations_on_a_packed_bed_and_u0_stays_the_direct_solves() {
     // Eight "steps": the lattice at contact jiggled by 1e-5 each time, as a bed at rest moves.
-    let (cell, mut mobile, fixed) = packed(24, 8, 2e-4);
+    let (cell, mut mobile, fixed) = lattice(24, 8, 2e-4);
     let forces = vec![[0.0, -1.0]; mobile.len()];
     let gas = Gas::Uniform { u: 0.2 };
     let spectral = FarField::Spectral { tolerance: 1e-6 };

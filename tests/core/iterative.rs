@@ -96,16 +96,22 @@ const L1_PER_ROW: usize = 8;
 
 /// A triangular lattice of `rows` rows of 8 spheres at gap `gap`, resting on a distributor.
 fn packed(rows: usize, gap: f64) -> (Cell, Vec<[f64; 2]>, Vec<[f64; 2]>) {
+    lattice(L1_PER_ROW, rows, gap)
+}
+
+/// A triangular lattice of `rows` rows of `cols` spheres at gap `gap`, resting on a
+/// distributor of `cols / 2`.
+pub(crate) fn lattice(cols: usize, rows: usize, gap: f64) -> (Cell, Vec<[f64; 2]>, Vec<[f64; 2]>) {
     let d = 2.0 + gap;
-    let l1 = L1_PER_ROW as f64 * d;
+    let l1 = cols as f64 * d;
     let h = d * 3f64.sqrt() / 2.0;
-    let mobile: Vec<[f64; 2]> = (0..rows * L1_PER_ROW)
+    let mobile: Vec<[f64; 2]> = (0..rows * cols)
         .map(|k| {
-            let (r, c) = (k / L1_PER_ROW, k % L1_PER_ROW);
+            let (r, c) = (k / cols, k % cols);
             [(c as f64 + 0.5 * (r % 2) as f64) * d, 3.0 + gap + r as f64 * h]
         })
         .collect();
-    let fixed: Vec<[f64; 2]> = (0..4).map(|i| [(2 * i) as f64 * d, 1.0]).collect();
+    let fixed: Vec<[f64; 2]> = (0..cols / 2).map(|i| [(2 * i) as f64 * d, 1.0]).collect();
     (Cell::new([l1, 2.0, 3.0 + rows as f64 * h + 30.0]).unwrap(), mobile, fixed)
 }
 
@@ -124,7 +130,7 @@ fn hydro_with(cell: Cell, far_field: FarField, solver: Solver, tolerance: f64, s
     Hydro::new(cell, config).unwrap()
 }
 
-fn rel_2norm(a: &[[f64; 2]], b: &[[f64; 2]]) -> f64 {
+pub(crate) fn rel_2norm(a: &[[f64; 2]], b: &[[f64; 2]]) -> f64 {
     let d: f64 = a.iter().zip(b).map(|(a, b)| (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sum();
     let n: f64 = b.iter().map(|b| b[0] * b[0] + b[1] * b[1]).sum();
     (d / n).sqrt()
