@@ -33,17 +33,21 @@ pub(super) struct Wave {
     scratch_len: usize,
 }
 
-/// The spreading stencil of a set of positions: per centre px x-nodes (as grid-row offsets
-/// ix·mz) and pz z-nodes with their 1-D Gaussian weights.
+/// The spreading stencil of a set of positions: per centre px x-nodes (as row offsets ix·(mz +
+/// pz − 1) of the padded grid) with their 1-D Gaussian weights, and the first of its pz
+/// consecutive z-nodes (in [0, mz); the padded rows run on past mz) with theirs.
 pub(super) struct Stencil {
     rows: Vec<u32>,
-    cols: Vec<u32>,
+    col: Vec<u32>,
     wx: Vec<f64>,
     wz: Vec<f64>,
 }
 
 /// Grid-sized work arrays of one operator (allocated once, in `prepare`).
 pub(super) struct Scratch {
+    /// The grid with each row extended by pz − 1 nodes that stand for its first ones, so every
+    /// stencil is pz consecutive nodes of a row (folded back before, copied out after the FFT).
+    padded: Vec<C64>,
     grid: Vec<C64>,
     trans: Vec<C64>,
     fft: Vec<C64>,
@@ -122,53 +126,76 @@ impl Wave {
         let n = wrapped.len();
         let mut st = Stencil {
             rows: Vec::with_capacity(n * px),
-            cols: Vec::with_capacity(n * pz),
+            col: Vec::with_capacity(n),
             wx: Vec::with_capacity(n * px),
             wz: Vec::with_capacity(n * pz),
         };
+        let stride = self.padded_stride();
         for q in wrapped {
-            self.nodes(q[0], self.h[0], self.mx, px, |node, wgt| {
-                st.rows.push((node * self.mz) as u32);
+            self.nodes(q[0], self.h[0], self.mx, px, |_, node, wgt| {
+                st.rows.push((node * stride) as u32);
                 st.wx.push(wgt);
             });
-            self.nodes(q[1], self.h[1], self.mz, pz, |node, wgt| {
-                st.cols.push(node as u32);
+            self.nodes(q[1], self.h[1], self.mz, pz, |j, node, wgt| {
+                if j == 0 {
+                    st.col.push(node as u32);
+                }
                 st.wz.push(wgt);
             });
         }
         st
     }
 
-    /// The `p` nodes from the first one at or after x − w, with weights exp(−α d²).
-    fn nodes(&self, x: f64, h: f64, m: usize, p: usize, mut put: impl FnMut(usize, f64)) {
+    /// The `p` nodes from the first one at or after x − w (`put(j, node mod m, weight)`), with
+    /// weights exp(−α d²).
+    fn nodes(&self, x: f64, h: f64, m: usize, p: usize, mut put: impl FnMut(usize, usize, f64)) {
         let first = ((x - self.w) / h).ceil() as i64;
-        for j in 0..p as i64 {
-            let node = first + j;
+        for j in 0..p {
+            let node = first + j as i64;
             let d = node as f64 * h - x;
-            put(node.rem_euclid(m as i64) as usize, (-self.alpha * d * d).exp());
+            put(j, node.rem_euclid(m as i64) as usize, (-self.alpha * d * d).exp());
         }
+    }
+
+    /// Row length of the padded grid.
+    fn padded_stride(&self) -> usize {
+        self.mz + self.p[1] - 1
     }
 
     pub(super) fn scratch(&self) -> Scratch {
         let g = self.mx * self.mz;
         let zero = C64::new(0.0, 0.0);
-        Scratch { grid: vec![zero; g], trans: vec![zero; g], fft: vec![zero; self.scratch_len] }
+        Scratch {
+            padded: vec![zero; self.mx * self.padded_stride()],
+            grid: vec![zero; g],
+            trans: vec![zero; g],
+            fft: vec![zero; self.scratch_len],
+        }
     }
 
     /// y += (wave-space part of M∞) x for the centres of `st` (x, y ordered x1, z1, x2, …).
     pub(super) fn apply(&self, st: &Stencil, x: &[f64], y: &mut [f64], s: &mut Scratch) {
         let [px, pz] = self.p;
         let (mx, mz) = (self.mx, self.mz);
-        s.grid.fill(C64::new(0.0, 0.0));
+        let stride = self.padded_stride();
+        let zero = C64::new(0.0, 0.0);
+        s.padded.fill(zero);
+        let mut tile = vec![zero; pz];
         for (i, f) in x.chunks_exact(2).enumerate() {
             let f = C64::new(f[0], f[1]);
             let (rows, wx) = (&st.rows[i * px..(i + 1) * px], &st.wx[i * px..(i + 1) * px]);
-            let (cols, wz) = (&st.cols[i * pz..(i + 1) * pz], &st.wz[i * pz..(i + 1) * pz]);
+            tile.iter_mut().zip(&st.wz[i * pz..(i + 1) * pz]).for_each(|(t, &v)| *t = f * v);
+            let c = st.col[i] as usize;
             for (&r, &u) in rows.iter().zip(wx) {
-                let fu = f * u;
-                for (&c, &v) in cols.iter().zip(wz) {
-                    s.grid[r as usize + c as usize] += fu * v;
-                }
+                let start = r as usize + c;
+                s.padded[start..start + pz].iter_mut().zip(&tile).for_each(|(g, &t)| *g += t * u);
+            }
+        }
+        // Fold the padding back: padded column c is grid column c mod mz.
+        for (row, pad) in s.grid.chunks_exact_mut(mz).zip(s.padded.chunks_exact(stride)) {
+            row.copy_from_slice(&pad[..mz]);
+            for (c, &v) in pad.iter().enumerate().skip(mz) {
+                row[c % mz] += v;
             }
         }
         self.fwd_z.process_with_scratch(&mut s.grid, &mut s.fft);
@@ -178,16 +205,20 @@ impl Wave {
         self.inv_x.process_with_scratch(&mut s.trans, &mut s.fft);
         transpose(&s.trans, &mut s.grid, mz, mx);
         self.inv_z.process_with_scratch(&mut s.grid, &mut s.fft);
+        for (row, pad) in s.grid.chunks_exact(mz).zip(s.padded.chunks_exact_mut(stride)) {
+            pad[..mz].copy_from_slice(row);
+            for c in mz..stride {
+                pad[c] = row[c % mz];
+            }
+        }
         for (i, u) in y.chunks_exact_mut(2).enumerate() {
             let (rows, wx) = (&st.rows[i * px..(i + 1) * px], &st.wx[i * px..(i + 1) * px]);
-            let (cols, wz) = (&st.cols[i * pz..(i + 1) * pz], &st.wz[i * pz..(i + 1) * pz]);
-            let mut acc = C64::new(0.0, 0.0);
+            let wz = &st.wz[i * pz..(i + 1) * pz];
+            let c = st.col[i] as usize;
+            let mut acc = zero;
             for (&r, &wu) in rows.iter().zip(wx) {
-                let mut row = C64::new(0.0, 0.0);
-                for (&c, &v) in cols.iter().zip(wz) {
-                    row += s.grid[r as usize + c as usize] * v;
-                }
-                acc += row * wu;
+                let start = r as usize + c;
+                acc += dot_real(&s.padded[start..start + pz], wz) * wu;
             }
             u[0] += acc.re;
             u[1] += acc.im;
@@ -212,6 +243,19 @@ impl Wave {
             }
         }
     }
+}
+
+/// Σ g_k v_k of a complex and a real sequence, in two interleaved partial sums (a shorter
+/// dependency chain).
+fn dot_real(g: &[C64], v: &[f64]) -> C64 {
+    let (mut a, mut b) = (C64::new(0.0, 0.0), C64::new(0.0, 0.0));
+    let (gp, vp) = (g.chunks_exact(2), v.chunks_exact(2));
+    let tail = gp.remainder().iter().zip(vp.remainder()).map(|(g, &v)| g * v).sum::<C64>();
+    for (g, v) in gp.zip(vp) {
+        a += g[0] * v[0];
+        b += g[1] * v[1];
+    }
+    a + b + tail
 }
 
 /// out (cols × rows) = transpose of inp (rows × cols), in tiles for the cache.
