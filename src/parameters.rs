@@ -166,7 +166,7 @@ pub const SOLVER_TOLERANCE: Parameter = p(
 pub const RECYCLED_VECTORS: Parameter = p(
     "fidelity.recycled_vectors",
     [0.0, 400.0],
-    160.0,
+    320.0,
     "",
     Live,
     true,

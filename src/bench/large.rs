@@ -9,9 +9,12 @@ use serde::Serialize;
 
 /// Mobile counts of the large-bed benchmark.
 pub const LARGE_SIZES: [usize; 5] = [100, 400, 1000, 4000, 10_000];
-/// The sizes the page's benchmark box adds (random beds, iterative solve, spectral far field).
-pub const PAGE_SIZES: [usize; 2] = [1000, 4000];
-/// Timed steps per size in the page.
+/// The beds the page's benchmark box adds (iterative solve, spectral far field) and the steps
+/// each times: random beds briefly, the packed bed long enough for the recycled deflation to
+/// fill (about 10 steps; the median is then a settled step's).
+pub const PAGE_BEDS: [(usize, Bed, usize); 3] =
+    [(1000, Bed::Random, 3), (1000, Bed::Packed, 20), (4000, Bed::Random, 3)];
+/// Timed steps per point of the curves in the page.
 pub const PAGE_STEPS: usize = 3;
 /// Sizes of the cost-against-N curves (docs/cost-vs-n.png: `scripts/cost_plot.py` natively,
 /// the page's benchmark box in wasm).
@@ -198,12 +201,12 @@ pub fn curve_table(now_ms: &dyn Fn() -> f64, progress: &mut dyn FnMut(&str)) -> 
     Ok(text)
 }
 
-/// The page's large-bed table: [`LargeRow::HEADER`] and one line per [`PAGE_SIZES`] size.
+/// The page's large-bed table: [`LargeRow::HEADER`] and one line per [`PAGE_BEDS`] bed.
 pub fn page_table(now_ms: &dyn Fn() -> f64) -> Result<String> {
     let mut text = format!("{}\n", LargeRow::HEADER);
-    for n in PAGE_SIZES {
+    for (n, bed, steps) in PAGE_BEDS {
         let method = Method::new(Hydrodynamics::Full, Solver::Iterative, SPECTRAL);
-        text += &large_row(n, Bed::Random, method, PAGE_STEPS, now_ms)?.line();
+        text += &large_row(n, bed, method, steps, now_ms)?.line();
         text.push('\n');
     }
     Ok(text)

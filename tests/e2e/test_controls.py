@@ -121,6 +121,6 @@ def test_bench_in_worker(page):
     d.note(f"N = 100 + 5 total (1 repeat): {rows[2][6]} ms")
     # The large beds: whole steps by the iterative solve with the spectral far field.
     beds = [line.split() for line in large.splitlines() if "+" in line]
-    assert [b[0].split("+")[0] for b in beds] == ["1000", "4000"], large
+    assert [(b[0].split("+")[0], b[1]) for b in beds] == [("1000", "random"), ("1000", "packed"), ("4000", "random")], large
     assert all(b[3] == "iterative" and float(b[7]) > 0 for b in beds), large
     d.note("large beds (wasm, steps/s): " + ", ".join(f"N = {b[0]}: {b[8]}" for b in beds))

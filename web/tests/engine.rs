@@ -446,7 +446,7 @@ fn the_bench_box_adds_the_large_beds() {
     let Some(Outgoing::Message(FromWorker::Bench { text })) = out.first() else { panic!("{out:?}") };
     let large = text.split_once(stokesbed::bench::large::LargeRow::HEADER).map(|(_, rows)| rows).unwrap_or("");
     let sizes: Vec<&str> = large.lines().filter_map(|l| l.split_whitespace().next()).collect();
-    assert_eq!(sizes.len(), stokesbed::bench::large::PAGE_SIZES.len(), "{text}");
+    assert_eq!(sizes.len(), stokesbed::bench::large::PAGE_BEDS.len(), "{text}");
     assert!(large.lines().skip(1).all(|l| l.contains("iterative") && l.contains("spectral")), "{text}");
 }
 

@@ -22,7 +22,7 @@ pub const OUTLIER: f64 = 2.0;
 /// Where the deflated eigenvalues go.
 pub const SIGMA: f64 = 1.0;
 /// Ritz pairs learnt per solve, at most.
-pub const LEARN: usize = 16;
+pub const LEARN: usize = 32;
 /// Vectors re-measured per solve (one operator application each).
 pub const REFRESH: usize = 2;
 /// A pair (θ, u) is kept while ‖B u − θ u‖ ≤ RESIDUAL · θ.
