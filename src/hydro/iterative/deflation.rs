@@ -12,7 +12,9 @@
 //! and every solve re-measures a few of them against its own operator, dropping those that are
 //! no longer near-invariant. Positions move little per time step, so the operator does too.
 //! Any nonsingular Q leaves the answer exact (GMRES checks the true residual); how well U fits
-//! decides only the iteration count.
+//! decides only the iteration count. So U is held in single precision: applying Q streams it
+//! twice an iteration, and half the bytes is nearly half the time at large N, while a U
+//! orthonormal to 1e-7 moves the outliers to σ within 1e-7 θ.
 use super::gmres::Arnoldi;
 use faer::linalg::matmul::matmul;
 use faer::{Accum, MatMut, MatRef, Par};
@@ -35,8 +37,8 @@ pub struct Deflation {
     capacity: usize,
     /// System size the vectors belong to.
     n: usize,
-    /// Orthonormal vectors u_i, one after another.
-    u: Vec<f64>,
+    /// Orthonormal vectors u_i, one after another (single precision).
+    u: Vec<f32>,
     /// Their eigenvalue estimates θ_i (> [`OUTLIER`]).
     theta: Vec<f64>,
     /// The next vector [`Deflation::refresh`] re-measures.
@@ -54,17 +56,23 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
-/// out (k × c) = aᵀ v, with a n × k and v n × c (column-major).
-fn project(a: &[f64], n: usize, v: &[f64], out: &mut [f64]) {
-    let (k, c) = (a.len() / n, v.len() / n);
-    matmul(
-        MatMut::from_column_major_slice_mut(out, k, c),
-        Accum::Replace,
-        MatRef::from_column_major_slice(a, n, k).transpose(),
-        MatRef::from_column_major_slice(v, n, c),
-        1.0,
-        Par::Seq,
-    );
+/// u · v of a single- and a double-precision vector, in double (four partial sums, so it
+/// vectorises).
+fn dot_mixed(u: &[f32], v: &[f64]) -> f64 {
+    let mut acc = [0.0f64; 4];
+    let (uc, vc) = (u.chunks_exact(4), v.chunks_exact(4));
+    let tail: f64 = uc.remainder().iter().zip(vc.remainder()).map(|(&u, v)| u as f64 * v).sum();
+    for (u, v) in uc.zip(vc) {
+        for l in 0..4 {
+            acc[l] += u[l] as f64 * v[l];
+        }
+    }
+    acc.iter().sum::<f64>() + tail
+}
+
+/// v += a u, u single precision.
+fn axpy_mixed(a: f64, u: &[f32], v: &mut [f64]) {
+    v.iter_mut().zip(u).for_each(|(v, &u)| *v += a * u as f64);
 }
 
 /// v (n × c) += scale · a w, with a n × k and w k × c.
@@ -78,6 +86,46 @@ fn combine(a: &[f64], n: usize, w: &[f64], v: &mut [f64], scale: f64) {
         scale,
         Par::Seq,
     );
+}
+
+/// Rows of U converted to double precision at a time in [`orthogonalise`].
+const BLOCK_ROWS: usize = 2048;
+
+/// w (n × c) −= U (Uᵀ w), U the single-precision n × k columns `u`, in blocks of rows (each
+/// converted to double once per product) so that no double copy of U is held.
+fn orthogonalise(u: &[f32], n: usize, w: &mut [f64]) {
+    let (k, c) = (u.len() / n, w.len() / n);
+    let mut proj = vec![0.0; k * c];
+    let mut block = vec![0.0; BLOCK_ROWS.min(n) * k];
+    let fill = |r0: usize, m: usize, block: &mut [f64]| {
+        for (dst, src) in block.chunks_exact_mut(m).zip(u.chunks_exact(n)) {
+            dst.iter_mut().zip(&src[r0..r0 + m]).for_each(|(d, &s)| *d = s as f64);
+        }
+    };
+    for r0 in (0..n).step_by(BLOCK_ROWS) {
+        let m = BLOCK_ROWS.min(n - r0);
+        fill(r0, m, &mut block[..m * k]);
+        matmul(
+            MatMut::from_column_major_slice_mut(&mut proj, k, c),
+            Accum::Add,
+            MatRef::from_column_major_slice(&block[..m * k], m, k).transpose(),
+            MatRef::from_column_major_slice(w, n, c).subrows(r0, m),
+            1.0,
+            Par::Seq,
+        );
+    }
+    for r0 in (0..n).step_by(BLOCK_ROWS) {
+        let m = BLOCK_ROWS.min(n - r0);
+        fill(r0, m, &mut block[..m * k]);
+        matmul(
+            MatMut::from_column_major_slice_mut(w, n, c).subrows_mut(r0, m),
+            Accum::Add,
+            MatRef::from_column_major_slice(&block[..m * k], m, k),
+            MatRef::from_column_major_slice(&proj, k, c),
+            -1.0,
+            Par::Seq,
+        );
+    }
 }
 
 impl Deflation {
@@ -111,10 +159,10 @@ impl Deflation {
         if self.n != v.len() || k == 0 {
             return;
         }
-        let mut c = vec![0.0; k];
-        project(&self.u, self.n, v, &mut c);
-        c.iter_mut().zip(&self.theta).for_each(|(c, t)| *c *= SIGMA / t - 1.0);
-        combine(&self.u, self.n, &c, out, 1.0);
+        for (u, t) in self.u.chunks_exact(self.n).zip(&self.theta) {
+            let c = dot_mixed(u, v) * (SIGMA / t - 1.0);
+            axpy_mixed(c, u, out);
+        }
     }
 
     /// Re-measures up to [`REFRESH`] vectors in turn against the current operator (`b(u, out)`
@@ -122,11 +170,12 @@ impl Deflation {
     /// longer an outlier. Returns the operator applications made.
     pub fn refresh(&mut self, b: &mut dyn FnMut(&[f64], &mut [f64])) -> usize {
         let n = self.n;
-        let mut z = vec![0.0; n];
+        let (mut z, mut u) = (vec![0.0; n], vec![0.0; n]);
         let mut applied = 0;
         while applied < REFRESH.min(self.theta.len()) {
             let j = self.next % self.theta.len();
-            let u = &self.u[j * n..(j + 1) * n];
+            u.iter_mut().zip(&self.u[j * n..(j + 1) * n]).for_each(|(u, &s)| *u = s as f64);
+            let u = &u;
             b(u, &mut z);
             applied += 1;
             let t = dot(u, &z);
@@ -176,10 +225,8 @@ impl Deflation {
         let held = if self.n == n { self.theta.len() } else { 0 };
         if held > 0 {
             // Twice against U (block Gram–Schmidt), then among themselves.
-            let mut proj = vec![0.0; held * c];
             for _ in 0..2 {
-                project(&self.u, n, &w, &mut proj);
-                combine(&self.u, n, &proj, &mut w, -1.0);
+                orthogonalise(&self.u, n, &mut w);
             }
         }
         let mut learnt = none;
@@ -213,7 +260,7 @@ impl Deflation {
         if learnt.n != self.n {
             *self = Deflation { n: learnt.n, ..Deflation::new(self.capacity) };
         }
-        self.u.extend_from_slice(&learnt.u);
+        self.u.extend(learnt.u.iter().map(|&u| u as f32));
         self.theta.extend_from_slice(&learnt.theta);
         self.shrink();
     }
