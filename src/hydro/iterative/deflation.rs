@@ -13,8 +13,8 @@
 //! no longer near-invariant. Positions move little per time step, so the operator does too.
 //! Any nonsingular Q leaves the answer exact (GMRES checks the true residual); how well U fits
 //! decides only the iteration count. So U is held in single precision: applying Q streams it
-//! twice an iteration, and half the bytes is nearly half the time at large N, while a U
-//! orthonormal to 1e-7 moves the outliers to σ within 1e-7 θ.
+//! twice an iteration, and where U exceeds the cache half the bytes is faster
+//! (docs/BENCHMARKS.md), while a U orthonormal to 1e-7 moves the outliers to σ within 1e-7 θ.
 use super::gmres::Arnoldi;
 use faer::linalg::matmul::matmul;
 use faer::{Accum, MatMut, MatRef, Par};
