@@ -114,8 +114,7 @@ impl Page {
             None => match self.bench_scope {
                 BenchScope::Stages => "running the benchmark in the worker (N = 25 … 400 + 5)…".to_string(),
                 BenchScope::Large => {
-                    "running the benchmark in the worker (N = 25 … 400 + 5, then 1000 random and packed, and 4000)…"
-                        .to_string()
+                    "running the benchmark in the worker (N = 25 … 400 + 5, then 1000 and 4000)…".to_string()
                 }
                 BenchScope::Curves => format!(
                     "timing the cost-against-N curves in the worker ({} points, about a minute)…",
