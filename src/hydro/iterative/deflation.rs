@@ -170,16 +170,15 @@ impl Deflation {
     /// longer an outlier. Returns the operator applications made.
     pub fn refresh(&mut self, b: &mut dyn FnMut(&[f64], &mut [f64])) -> usize {
         let n = self.n;
-        let (mut z, mut u) = (vec![0.0; n], vec![0.0; n]);
+        let (mut z, mut u) = (vec![0.0; n], vec![0.0; n]); // u: the held vector in double
         let mut applied = 0;
         while applied < REFRESH.min(self.theta.len()) {
             let j = self.next % self.theta.len();
             u.iter_mut().zip(&self.u[j * n..(j + 1) * n]).for_each(|(u, &s)| *u = s as f64);
-            let u = &u;
-            b(u, &mut z);
+            b(&u, &mut z);
             applied += 1;
-            let t = dot(u, &z);
-            let r = z.iter().zip(u).map(|(z, u)| (z - t * u).powi(2)).sum::<f64>().sqrt();
+            let t = dot(&u, &z);
+            let r = z.iter().zip(&u).map(|(z, u)| (z - t * u).powi(2)).sum::<f64>().sqrt();
             if t.is_finite() && t > OUTLIER && r <= RESIDUAL * t {
                 self.theta[j] = t;
                 self.next = j + 1;

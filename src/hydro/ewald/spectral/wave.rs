@@ -48,6 +48,8 @@ pub(super) struct Scratch {
     /// The grid with each row extended by pz − 1 nodes that stand for its first ones, so every
     /// stencil is pz consecutive nodes of a row (folded back before, copied out after the FFT).
     padded: Vec<C64>,
+    /// One centre's force times its z-weights (pz values).
+    tile: Vec<C64>,
     grid: Vec<C64>,
     trans: Vec<C64>,
     fft: Vec<C64>,
@@ -167,6 +169,7 @@ impl Wave {
         let zero = C64::new(0.0, 0.0);
         Scratch {
             padded: vec![zero; self.mx * self.padded_stride()],
+            tile: vec![zero; self.p[1]],
             grid: vec![zero; g],
             trans: vec![zero; g],
             fft: vec![zero; self.scratch_len],
@@ -180,15 +183,14 @@ impl Wave {
         let stride = self.padded_stride();
         let zero = C64::new(0.0, 0.0);
         s.padded.fill(zero);
-        let mut tile = vec![zero; pz];
         for (i, f) in x.chunks_exact(2).enumerate() {
             let f = C64::new(f[0], f[1]);
             let (rows, wx) = (&st.rows[i * px..(i + 1) * px], &st.wx[i * px..(i + 1) * px]);
-            tile.iter_mut().zip(&st.wz[i * pz..(i + 1) * pz]).for_each(|(t, &v)| *t = f * v);
+            s.tile.iter_mut().zip(&st.wz[i * pz..(i + 1) * pz]).for_each(|(t, &v)| *t = f * v);
             let c = st.col[i] as usize;
             for (&r, &u) in rows.iter().zip(wx) {
                 let start = r as usize + c;
-                s.padded[start..start + pz].iter_mut().zip(&tile).for_each(|(g, &t)| *g += t * u);
+                s.padded[start..start + pz].iter_mut().zip(&s.tile).for_each(|(g, &t)| *g += t * u);
             }
         }
         // Fold the padding back: padded column c is grid column c mod mz.
