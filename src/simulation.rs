@@ -228,6 +228,7 @@ impl Simulation {
         }
         let mut next = self.clone();
         next.scene = self.scene.with_set(key, value)?;
+        next.solver.forget_trend();
         if next.scene.dt != self.scene.dt {
             next.origin = clock_origin(self.t, self.step, next.scene.dt);
         }

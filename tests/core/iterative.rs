@@ -214,6 +214,45 @@ fn a_warm_start_from_the_answer_needs_no_arnoldi_step() {
 }
 
 #[test]
+fn the_warm_start_follows_the_trend_of_the_last_two_answers() {
+    // A loose lattice sheared at a steady rate: the answers lie on a smooth curve, so the
+    // extrapolated start needs fewer iterations than the last answer alone, and a third solve
+    // at rest still needs only the residual check.
+    let (cell, mobile, fixed) = packed(3, 0.5);
+    let forces = vec![[0.0, -1.0]; mobile.len()];
+    let config = HydroConfig {
+        far_field: FarField::Direct { tolerance: 1e-10 },
+        solver: Solver::Iterative,
+        solver_tolerance: 1e-10,
+        recycled_vectors: 0,
+        ..HydroConfig::default()
+    };
+    let h = Hydro::new(cell, config).unwrap();
+    let at = |s: f64| -> Vec<[f64; 2]> { mobile.iter().map(|p| [p[0] + 0.005 * s * (p[1] - 3.0), p[1]]).collect() };
+    let iterations = |state: &SolverState| match state.last {
+        Some(SolveInfo::Iterative { iterations, .. }) => iterations,
+        other => panic!("{other:?}"),
+    };
+    let mut state = SolverState::default();
+    for s in 0..3 {
+        h.solve_with_state(&at(s as f64), &fixed, &forces, &Gas::None, &mut state).unwrap();
+    }
+    let mut plain = state.clone();
+    plain.forget_trend();
+    let direct = hydro(cell, Solver::Direct, 1e-12, false).solve(&at(3.0), &fixed, &forces, &Gas::None).unwrap();
+    let trend = h.solve_with_state(&at(3.0), &fixed, &forces, &Gas::None, &mut state).unwrap();
+    let last = h.solve_with_state(&at(3.0), &fixed, &forces, &Gas::None, &mut plain).unwrap();
+    assert!(rel_2norm(&trend, &direct) < 1e-8 && rel_2norm(&last, &direct) < 1e-8);
+    let (with, without) = (iterations(&state), iterations(&plain));
+    assert!(with + 2 <= without, "extrapolated start: {with} iterations, last answer: {without}");
+    let mut rest = SolverState::default();
+    for _ in 0..3 {
+        h.solve_with_state(&at(0.0), &fixed, &forces, &Gas::None, &mut rest).unwrap();
+    }
+    assert_eq!(iterations(&rest), 1, "the same system again: only the residual check");
+}
+
+#[test]
 fn auto_picks_the_solver_by_sphere_count_and_failures_name_the_reason() {
     let cell = Cell::new([17.5, 2.0, 40.0]).unwrap();
     let auto = hydro_with(cell, FarField::Spectral { tolerance: 1e-6 }, Solver::Auto, 1e-5, false);

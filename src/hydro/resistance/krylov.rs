@@ -1,6 +1,6 @@
 //! The iterative path of [`Hydro::solve`] for the full tier (docs/MODEL.md §Iterative solve):
 //! the mobility form of thesis eq 52 solved by GMRES (`hydro::iterative`), warm-started from the
-//! previous solve's answer kept in a [`SolverState`]. Sphere order here: mobile, then fixed.
+//! previous solves' answers kept in a [`SolverState`]. Sphere order here: mobile, then fixed.
 use super::{Hydro, Stage};
 use crate::error::{Error, Result};
 use crate::hydro::block_csr::{Block, BlockCsr};
@@ -26,12 +26,39 @@ pub enum SolveInfo {
     Iterative { iterations: usize, residual: f64 },
 }
 
-/// What one solve hands the next: its unknowns (U_m, λ_f) as the next warm start, and how it went.
+/// What one solve hands the next: its unknowns (U_m, λ_f) and the previous solve's, from which
+/// the next warm start is extrapolated, the recycled deflation, and how it went.
 #[derive(Clone, Debug, Default)]
 pub struct SolverState {
     guess: Vec<f64>,
+    before: Vec<f64>,
     deflation: Deflation,
     pub last: Option<SolveInfo>,
+}
+
+impl SolverState {
+    /// Forgets the trend of the answers, not the answers: after a parameter changes mid-run
+    /// the last two solves no longer lie on one curve, so the next starts from the last answer.
+    pub fn forget_trend(&mut self) {
+        self.before.clear();
+    }
+
+    /// The initial guess for a system of size `n`: the linear extrapolation 2 x_k − x_{k−1} of
+    /// the last two answers (the unknowns are smooth in the positions, which move O(dt) a
+    /// step, so this is O(dt²) off where the last answer is O(dt) off), else the last answer,
+    /// else zero.
+    fn initial_guess(&self, n: usize) -> Vec<f64> {
+        match (self.guess.len() == n, self.before.len() == n) {
+            (true, true) => self.guess.iter().zip(&self.before).map(|(x, b)| 2.0 * x - b).collect(),
+            (true, false) => self.guess.clone(),
+            (false, _) => vec![0.0; n],
+        }
+    }
+
+    /// Keeps `x`, the answer of the solve just made, and the one before it.
+    fn keep(&mut self, x: Vec<f64>) {
+        self.before = std::mem::replace(&mut self.guess, x);
+    }
 }
 
 impl Hydro {
@@ -93,7 +120,7 @@ impl Hydro {
             restart: RESTART,
             max_iterations: MAX_ITERATIONS,
         };
-        let mut x = if state.guess.len() == n { std::mem::take(&mut state.guess) } else { vec![0.0; n] };
+        let mut x = state.initial_guess(n);
         state.deflation.set_capacity(self.config.recycled_vectors);
         let result = iterative::solve(problem, self.self_mobility(), settings, &mut x, &mut state.deflation);
         mark(Stage::Solve);
@@ -104,7 +131,7 @@ impl Hydro {
                 if let Some(u) = u_m {
                     v.iter_mut().zip(u).for_each(|(v, u)| *v -= u);
                 }
-                state.guess = x;
+                state.keep(x);
                 Ok(v)
             }
             Err(Failure::Preconditioner) => Err(self.not_pd(mobile, fixed)),

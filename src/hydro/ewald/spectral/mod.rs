@@ -119,7 +119,7 @@ impl Spectral {
             return Err(format!("position {i} is not finite: {:?}", pos[i]));
         }
         let wrapped: Vec<[f64; 2]> = pos.iter().map(|&p| self.cell.wrap(p)).collect();
-        let real = RealBlocks::new(&self.cell, &self.radial, self.par.rc, &wrapped)?;
+        let real = RealBlocks::new(&self.cell, &self.radial, self.par.rc, &wrapped, self.par.single_real)?;
         let stencil = self.wave.stencil(&wrapped);
         Ok(SpectralMobility { spectral: self, n: pos.len(), real, stencil, scratch: self.wave.scratch() })
     }

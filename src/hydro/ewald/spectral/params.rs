@@ -5,6 +5,7 @@
 
 use super::super::real_space::real_cutoff;
 use super::super::reciprocal::recip_envelope;
+use super::real::SINGLE_FROM;
 use crate::cell::Cell;
 use std::f64::consts::PI;
 
@@ -43,6 +44,8 @@ pub(super) struct Params {
     pub(super) pz: usize,
     /// Largest |m2| kept in the y-fold of the wave coefficients.
     pub(super) m2max: usize,
+    /// Whether the real-space blocks are held in single precision (`real::SINGLE_FROM`).
+    pub(super) single_real: bool,
 }
 
 impl Params {
@@ -104,7 +107,7 @@ impl Params {
                 2 * m2max + 1
             ));
         }
-        Ok(Params { xi, rc, mx, mz, eta, w, px, pz, m2max })
+        Ok(Params { xi, rc, mx, mz, eta, w, px, pz, m2max, single_real: tol >= SINGLE_FROM })
     }
 
     /// Estimated cost (ns) of one apply plus 1/20 of a prepare, at an in-plane area fraction of
