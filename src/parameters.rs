@@ -161,8 +161,8 @@ pub const SOLVER_TOLERANCE: Parameter = p(
     "relative residual at which the iterative solve stops",
 );
 /// Deflation vectors the iterative solve recycles from one step to the next (docs/MODEL.md
-/// §Iterative solve, recycling): each is a vector of the system's length (8 bytes a sphere,
-/// single precision), and each costs about 4N flops per iteration; 0 turns the recycling off.
+/// §Iterative solve, recycling): each is a vector of the system's length (4 bytes a sphere,
+/// 16-bit integers), and each costs about 4N flops per iteration; 0 turns the recycling off.
 pub const RECYCLED_VECTORS: Parameter = p(
     "fidelity.recycled_vectors",
     [0.0, 400.0],

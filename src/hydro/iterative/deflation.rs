@@ -12,9 +12,11 @@
 //! and every solve re-measures a few of them against its own operator, dropping those that are
 //! no longer near-invariant. Positions move little per time step, so the operator does too.
 //! Any nonsingular Q leaves the answer exact (GMRES checks the true residual); how well U fits
-//! decides only the iteration count. So U is held in single precision: applying Q streams it
-//! twice an iteration, and where U exceeds the cache half the bytes is faster
-//! (docs/BENCHMARKS.md), while a U orthonormal to 1e-7 moves the outliers to σ within 1e-7 θ.
+//! decides only the iteration count. So each u is held as 16-bit integers times a scale of its
+//! own (its largest entry over 32767): applying Q streams U every iteration, from memory once U
+//! exceeds the cache, and a quarter of the bytes of double precision is that much less to
+//! stream (docs/BENCHMARKS.md), while the rounding (≈ 1e-5 of ‖u‖) moves an outlier θ to σ
+//! within ≈ 1e-5 θ, well inside the bulk of the spectrum.
 use super::gmres::Arnoldi;
 use faer::linalg::matmul::matmul;
 use faer::{Accum, MatMut, MatRef, Par};
@@ -37,8 +39,9 @@ pub struct Deflation {
     capacity: usize,
     /// System size the vectors belong to.
     n: usize,
-    /// Orthonormal vectors u_i, one after another (single precision).
-    u: Vec<f32>,
+    /// Orthonormal vectors u_i, one after another, as 16-bit integers q: u_i = scale_i q_i.
+    u: Vec<i16>,
+    scale: Vec<f64>,
     /// Their eigenvalue estimates θ_i (> [`OUTLIER`]).
     theta: Vec<f64>,
     /// The next vector [`Deflation::refresh`] re-measures.
@@ -56,9 +59,13 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
-/// u · v of a single- and a double-precision vector, in double (four partial sums, so it
-/// vectorises).
-fn dot_mixed(u: &[f32], v: &[f64]) -> f64 {
+/// Largest integer of a held vector.
+const LEVELS: f64 = i16::MAX as f64;
+
+/// q · v of a held vector's integers and a double-precision vector, in double (four partial
+/// sums, so it vectorises).
+#[inline(always)]
+fn dot_mixed(u: &[i16], v: &[f64]) -> f64 {
     let mut acc = [0.0f64; 4];
     let (uc, vc) = (u.chunks_exact(4), v.chunks_exact(4));
     let tail: f64 = uc.remainder().iter().zip(vc.remainder()).map(|(&u, v)| u as f64 * v).sum();
@@ -70,8 +77,9 @@ fn dot_mixed(u: &[f32], v: &[f64]) -> f64 {
     acc.iter().sum::<f64>() + tail
 }
 
-/// v += a u, u single precision.
-fn axpy_mixed(a: f64, u: &[f32], v: &mut [f64]) {
+/// v += a q, q a held vector's integers.
+#[inline(always)]
+fn axpy_mixed(a: f64, u: &[i16], v: &mut [f64]) {
     v.iter_mut().zip(u).for_each(|(v, &u)| *v += a * u as f64);
 }
 
@@ -91,15 +99,15 @@ fn combine(a: &[f64], n: usize, w: &[f64], v: &mut [f64], scale: f64) {
 /// Rows of U converted to double precision at a time in [`orthogonalise`].
 const BLOCK_ROWS: usize = 2048;
 
-/// w (n × c) −= U (Uᵀ w), U the single-precision n × k columns `u`, in blocks of rows (each
+/// w (n × c) −= U (Uᵀ w), U the n × k held columns `u` times `scale`, in blocks of rows (each
 /// converted to double once per product) so that no double copy of U is held.
-fn orthogonalise(u: &[f32], n: usize, w: &mut [f64]) {
+fn orthogonalise(u: &[i16], scale: &[f64], n: usize, w: &mut [f64]) {
     let (k, c) = (u.len() / n, w.len() / n);
     let mut proj = vec![0.0; k * c];
     let mut block = vec![0.0; BLOCK_ROWS.min(n) * k];
     let fill = |r0: usize, m: usize, block: &mut [f64]| {
-        for (dst, src) in block.chunks_exact_mut(m).zip(u.chunks_exact(n)) {
-            dst.iter_mut().zip(&src[r0..r0 + m]).for_each(|(d, &s)| *d = s as f64);
+        for ((dst, src), &sc) in block.chunks_exact_mut(m).zip(u.chunks_exact(n)).zip(scale) {
+            dst.iter_mut().zip(&src[r0..r0 + m]).for_each(|(d, &s)| *d = sc * s as f64);
         }
     };
     for r0 in (0..n).step_by(BLOCK_ROWS) {
@@ -159,10 +167,16 @@ impl Deflation {
         if self.n != v.len() || k == 0 {
             return;
         }
-        for (u, t) in self.u.chunks_exact(self.n).zip(&self.theta) {
-            let c = dot_mixed(u, v) * (SIGMA / t - 1.0);
-            axpy_mixed(c, u, out);
-        }
+        // At the CPU's vector width (pulp: AVX2 where present; the crate targets baseline x86-64).
+        pulp::Arch::new().dispatch(
+            #[inline(always)]
+            || {
+                for ((u, t), s) in self.u.chunks_exact(self.n).zip(&self.theta).zip(&self.scale) {
+                    let c = dot_mixed(u, v) * s * s * (SIGMA / t - 1.0);
+                    axpy_mixed(c, u, out);
+                }
+            },
+        );
     }
 
     /// Re-measures up to [`REFRESH`] vectors in turn against the current operator (`b(u, out)`
@@ -174,7 +188,8 @@ impl Deflation {
         let mut applied = 0;
         while applied < REFRESH.min(self.theta.len()) {
             let j = self.next % self.theta.len();
-            u.iter_mut().zip(&self.u[j * n..(j + 1) * n]).for_each(|(u, &s)| *u = s as f64);
+            let sc = self.scale[j];
+            u.iter_mut().zip(&self.u[j * n..(j + 1) * n]).for_each(|(u, &s)| *u = sc * s as f64);
             b(&u, &mut z);
             applied += 1;
             let t = dot(&u, &z);
@@ -225,7 +240,7 @@ impl Deflation {
         if held > 0 {
             // Twice against U (block Gram–Schmidt), then among themselves.
             for _ in 0..2 {
-                orthogonalise(&self.u, n, &mut w);
+                orthogonalise(&self.u, &self.scale, n, &mut w);
             }
         }
         let mut learnt = none;
@@ -259,7 +274,12 @@ impl Deflation {
         if learnt.n != self.n {
             *self = Deflation { n: learnt.n, ..Deflation::new(self.capacity) };
         }
-        self.u.extend(learnt.u.iter().map(|&u| u as f32));
+        for v in learnt.u.chunks_exact(learnt.n) {
+            let top = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            let sc = if top > 0.0 { top / LEVELS } else { 1.0 };
+            self.u.extend(v.iter().map(|x| (x / sc).round() as i16));
+            self.scale.push(sc);
+        }
         self.theta.extend_from_slice(&learnt.theta);
         self.shrink();
     }
@@ -274,5 +294,6 @@ impl Deflation {
     fn remove(&mut self, j: usize) {
         self.theta.remove(j);
         self.u.drain(j * self.n..(j + 1) * self.n);
+        self.scale.remove(j);
     }
 }

@@ -25,10 +25,21 @@ pub struct Report {
     pub converged: bool,
 }
 
+/// a · b in four partial sums (so that it vectorises).
+#[inline(always)]
 fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
+    let mut acc = [0.0f64; 4];
+    let (ac, bc) = (a.chunks_exact(4), b.chunks_exact(4));
+    let tail: f64 = ac.remainder().iter().zip(bc.remainder()).map(|(x, y)| x * y).sum();
+    for (x, y) in ac.zip(bc) {
+        for l in 0..4 {
+            acc[l] += x[l] * y[l];
+        }
+    }
+    acc.iter().sum::<f64>() + tail
 }
 
+#[inline(always)]
 fn norm(a: &[f64]) -> f64 {
     dot(a, a).sqrt()
 }
@@ -82,6 +93,7 @@ pub fn solve_observed(
     let (mut w, mut z) = (vec![0.0; n], vec![0.0; n]);
     let mut raw = vec![0.0; (m + 1) * m]; // the first cycle's unrotated H̄, column-major
     let mut first_cycle = true;
+    let arch = pulp::Arch::new();
     loop {
         // True residual r = b − A x into the first basis vector.
         apply(x, &mut w);
@@ -110,12 +122,18 @@ pub fn solve_observed(
             apply(&z, &mut w);
             report.iterations += 1;
             let col = &mut h[k * (m + 1)..(k + 1) * (m + 1)];
-            for (i, hi) in col.iter_mut().enumerate().take(k + 1) {
-                let vi = &basis[i * n..(i + 1) * n];
-                *hi = dot(&w, vi);
-                w.iter_mut().zip(vi).for_each(|(w, v)| *w -= *hi * v);
-            }
-            let h_next = norm(&w);
+            // At the CPU's vector width (pulp: AVX2 where present).
+            let h_next = arch.dispatch(
+                #[inline(always)]
+                || {
+                    for (i, hi) in col.iter_mut().enumerate().take(k + 1) {
+                        let vi = &basis[i * n..(i + 1) * n];
+                        *hi = dot(&w, vi);
+                        w.iter_mut().zip(vi).for_each(|(w, v)| *w -= *hi * v);
+                    }
+                    norm(&w)
+                },
+            );
             col[k + 1] = h_next;
             if first_cycle {
                 raw[k * (m + 1)..k * (m + 1) + k + 2].copy_from_slice(&col[..k + 2]);

@@ -77,12 +77,17 @@ impl RealBlocks {
 
     /// y += R x (both triangles).
     pub(super) fn apply(&self, x: &[f64], y: &mut [f64]) {
-        match &self.blocks {
-            Blocks::Single(b) => self.apply_rows(b, x, y),
-            Blocks::Double(b) => self.apply_rows(b, x, y),
-        }
+        // At the CPU's vector width (pulp: AVX2 where present).
+        pulp::Arch::new().dispatch(
+            #[inline(always)]
+            || match &self.blocks {
+                Blocks::Single(b) => self.apply_rows(b, x, y),
+                Blocks::Double(b) => self.apply_rows(b, x, y),
+            },
+        );
     }
 
+    #[inline(always)]
     fn apply_rows<T: Copy + Into<f64>>(&self, blocks: &[[T; 3]], x: &[f64], y: &mut [f64]) {
         for (i, row) in self.start.windows(2).enumerate() {
             let range = row[0] as usize..row[1] as usize;

@@ -181,18 +181,12 @@ impl Wave {
         let [px, pz] = self.p;
         let (mx, mz) = (self.mx, self.mz);
         let stride = self.padded_stride();
-        let zero = C64::new(0.0, 0.0);
-        s.padded.fill(zero);
-        for (i, f) in x.chunks_exact(2).enumerate() {
-            let f = C64::new(f[0], f[1]);
-            let (rows, wx) = (&st.rows[i * px..(i + 1) * px], &st.wx[i * px..(i + 1) * px]);
-            s.tile.iter_mut().zip(&st.wz[i * pz..(i + 1) * pz]).for_each(|(t, &v)| *t = f * v);
-            let c = st.col[i] as usize;
-            for (&r, &u) in rows.iter().zip(wx) {
-                let start = r as usize + c;
-                s.padded[start..start + pz].iter_mut().zip(&s.tile).for_each(|(g, &t)| *g += t * u);
-            }
-        }
+        // Spreading and gathering at the CPU's vector width (pulp: AVX2 where present).
+        let arch = pulp::Arch::new();
+        arch.dispatch(
+            #[inline(always)]
+            || Self::spread(st, [px, pz], x, s),
+        );
         // Fold the padding back: padded column c is grid column c mod mz.
         for (row, pad) in s.grid.chunks_exact_mut(mz).zip(s.padded.chunks_exact(stride)) {
             row.copy_from_slice(&pad[..mz]);
@@ -213,14 +207,39 @@ impl Wave {
                 pad[c] = row[c % mz];
             }
         }
+        arch.dispatch(
+            #[inline(always)]
+            || Self::gather(st, [px, pz], &s.padded, y),
+        );
+    }
+
+    /// The padded grid ← Σ_i F_i g(x − x_i) over the stencils (x and z packed as re and im).
+    #[inline(always)]
+    fn spread(st: &Stencil, [px, pz]: [usize; 2], x: &[f64], s: &mut Scratch) {
+        s.padded.fill(C64::new(0.0, 0.0));
+        for (i, f) in x.chunks_exact(2).enumerate() {
+            let f = C64::new(f[0], f[1]);
+            let (rows, wx) = (&st.rows[i * px..(i + 1) * px], &st.wx[i * px..(i + 1) * px]);
+            s.tile.iter_mut().zip(&st.wz[i * pz..(i + 1) * pz]).for_each(|(t, &v)| *t = f * v);
+            let c = st.col[i] as usize;
+            for (&r, &u) in rows.iter().zip(wx) {
+                let start = r as usize + c;
+                s.padded[start..start + pz].iter_mut().zip(&s.tile).for_each(|(g, &t)| *g += t * u);
+            }
+        }
+    }
+
+    /// y += the padded grid interpolated at each stencil's centre with the same weights.
+    #[inline(always)]
+    fn gather(st: &Stencil, [px, pz]: [usize; 2], padded: &[C64], y: &mut [f64]) {
         for (i, u) in y.chunks_exact_mut(2).enumerate() {
             let (rows, wx) = (&st.rows[i * px..(i + 1) * px], &st.wx[i * px..(i + 1) * px]);
             let wz = &st.wz[i * pz..(i + 1) * pz];
             let c = st.col[i] as usize;
-            let mut acc = zero;
+            let mut acc = C64::new(0.0, 0.0);
             for (&r, &wu) in rows.iter().zip(wx) {
                 let start = r as usize + c;
-                acc += dot_real(&s.padded[start..start + pz], wz) * wu;
+                acc += dot_real(&padded[start..start + pz], wz) * wu;
             }
             u[0] += acc.re;
             u[1] += acc.im;
@@ -249,6 +268,7 @@ impl Wave {
 
 /// Σ g_k v_k of a complex and a real sequence, in two interleaved partial sums (a shorter
 /// dependency chain).
+#[inline(always)]
 fn dot_real(g: &[C64], v: &[f64]) -> C64 {
     let (mut a, mut b) = (C64::new(0.0, 0.0), C64::new(0.0, 0.0));
     let (gp, vp) = (g.chunks_exact(2), v.chunks_exact(2));
