@@ -56,7 +56,20 @@ pub fn pairs_in_plane(cell: &Cell, pos: &[[f64; 2]], cutoff: f64) -> Result<Vec<
     pairs(cell, pos, cutoff, false)
 }
 
+/// [`pairs_in_plane`] handed to `visit` one at a time instead of collected, in the same order:
+/// by increasing i (so a caller can build rows as they come).
+pub fn visit_pairs_in_plane(cell: &Cell, pos: &[[f64; 2]], cutoff: f64, visit: impl FnMut(Pair)) -> Result<()> {
+    search(cell, pos, cutoff, false, visit)
+}
+
 fn pairs(cell: &Cell, pos: &[[f64; 2]], cutoff: f64, y_images: bool) -> Result<Vec<Pair>> {
+    let mut out = Vec::new();
+    search(cell, pos, cutoff, y_images, |p| out.push(p))?;
+    Ok(out)
+}
+
+/// The pairs within `cutoff`, to `visit` by increasing i (the outer loop runs over the spheres).
+fn search(cell: &Cell, pos: &[[f64; 2]], cutoff: f64, y_images: bool, mut visit: impl FnMut(Pair)) -> Result<()> {
     if !(cutoff.is_finite() && cutoff > 0.0) {
         return Err(Error::invalid("cutoff", format!("must be a positive finite distance, got {cutoff}")));
     }
@@ -94,14 +107,13 @@ fn pairs(cell: &Cell, pos: &[[f64; 2]], cutoff: f64, y_images: bool) -> Result<V
     let c2 = cutoff * cutoff;
     // Wide cells (the usual case): only the minimum image can be within the cutoff in x and z.
     let wide = l1 > 2.0 * cutoff && l3 > 2.0 * cutoff;
-    let mut out = Vec::new();
     let mut push = |i: usize, j: usize, dx: f64, dz: f64| {
         let rho2 = dx * dx + dz * dz;
         if rho2 < c2 {
             for m2 in -ny..=ny {
                 let dy = m2 as f64 * l2;
                 if rho2 + dy * dy < c2 {
-                    out.push(Pair { i, j, d: [dx, dy, dz] });
+                    visit(Pair { i, j, d: [dx, dy, dz] });
                 }
             }
         }
@@ -129,7 +141,7 @@ fn pairs(cell: &Cell, pos: &[[f64; 2]], cutoff: f64, y_images: bool) -> Result<V
             }
         }
     }
-    Ok(out)
+    Ok(())
 }
 
 /// The closest pair (i < j) by minimum-image in-plane distance, brute force O(N²); `None` for

@@ -7,7 +7,7 @@
 
 use super::table::RadialTable;
 use crate::cell::Cell;
-use crate::neighbors::pairs_in_plane;
+use crate::neighbors::{visit_pairs_in_plane, Pair};
 
 /// The finest spectral tolerance whose real-space blocks are held in single
 /// precision (their rounding, ≤ 6e-8 of each block, is then ≤ 0.06 of the tolerance).
@@ -37,41 +37,42 @@ impl RealBlocks {
         pos: &[[f64; 2]],
         single: bool,
     ) -> Result<RealBlocks, String> {
-        let found = pairs_in_plane(cell, pos, rc).map_err(|e| e.to_string())?;
-        if u32::try_from(pos.len().max(found.len())).is_err() {
-            return Err(format!(
-                "{} spheres and {} pairs exceed the spectral Ewald index range",
-                pos.len(),
-                found.len()
-            ));
+        if u32::try_from(pos.len()).is_err() {
+            return Err(format!("{} spheres exceed the spectral Ewald index range", pos.len()));
         }
-        // Rows by counting sort (`pairs_in_plane` already lists them by i, but need not).
-        let mut start = vec![0u32; pos.len() + 1];
-        for p in &found {
-            start[p.i + 1] += 1;
-        }
-        for i in 0..pos.len() {
-            start[i + 1] += start[i];
-        }
-        let mut next = start.clone();
-        let mut cols = vec![0u32; found.len()];
-        let mut blocks = vec![[0.0f64; 3]; found.len()];
-        for p in &found {
+        let block = |p: &Pair| {
             let [dx, _, dz] = p.d;
             let rho2 = dx * dx + dz * dz;
             let (a, b) = table.eval(rho2.sqrt());
             // b(ρ) ρ̂ρ̂ vanishes at ρ = 0 (coincident centres), where ρ̂ is undefined.
             let c = if rho2 > 0.0 { b / rho2 } else { 0.0 };
-            let k = next[p.i] as usize;
-            next[p.i] += 1;
-            cols[k] = p.j as u32;
-            blocks[k] = [a + c * dx * dx, c * dx * dz, a + c * dz * dz];
-        }
-        let blocks = if single {
-            Blocks::Single(blocks.iter().map(|b| b.map(|v| v as f32)).collect())
-        } else {
-            Blocks::Double(blocks)
+            [a + c * dx * dx, c * dx * dz, a + c * dz * dz]
         };
+        // The search hands the pairs over by increasing i: rows fill as they come.
+        let mut start = vec![0u32; pos.len() + 1];
+        let mut cols = Vec::new();
+        let (mut single_blocks, mut double_blocks) = (Vec::new(), Vec::new());
+        let mut overflow = false;
+        visit_pairs_in_plane(cell, pos, rc, |p| {
+            overflow |= cols.len() >= u32::MAX as usize;
+            cols.push(p.j as u32);
+            start[p.i + 1] = cols.len() as u32;
+            let b = block(&p);
+            if single {
+                single_blocks.push(b.map(|v| v as f32));
+            } else {
+                double_blocks.push(b);
+            }
+        })
+        .map_err(|e| e.to_string())?;
+        if overflow {
+            return Err(format!("{} real-space pairs exceed the spectral Ewald index range", cols.len()));
+        }
+        // Rows without pairs end where the row before them does.
+        for i in 0..pos.len() {
+            start[i + 1] = start[i + 1].max(start[i]);
+        }
+        let blocks = if single { Blocks::Single(single_blocks) } else { Blocks::Double(double_blocks) };
         Ok(RealBlocks { start, cols, blocks })
     }
 

@@ -10,11 +10,18 @@ use super::super::real_space::y_column;
 const NODES: usize = 12;
 const PIECE: f64 = 0.25;
 
+/// Width of the bins of ρ that index the pieces: each bin's entry is the piece holding its
+/// left edge, so finding a piece is a load and a step or two, not a binary search (whose
+/// unpredictable branches were most of an evaluation's cost).
+const BIN: f64 = PIECE / 2.0;
+
 /// Chebyshev pieces of (a(ρ), b(ρ)) on [0, rc].
 pub(super) struct RadialTable {
     starts: Vec<f64>,
     ends: Vec<f64>,
     coef: Vec<[[f64; 2]; NODES]>,
+    /// Per bin [k BIN, (k + 1) BIN): the last piece starting at or before k BIN.
+    first: Vec<u32>,
 }
 
 impl RadialTable {
@@ -29,7 +36,7 @@ impl RadialTable {
             n2 += 1.0;
         }
         breaks.sort_by(f64::total_cmp);
-        let mut table = RadialTable { starts: Vec::new(), ends: Vec::new(), coef: Vec::new() };
+        let mut table = RadialTable { starts: Vec::new(), ends: Vec::new(), coef: Vec::new(), first: Vec::new() };
         for w in breaks.windows(2) {
             let pieces = ((w[1] - w[0]) / PIECE).ceil().max(1.0) as usize;
             let len = (w[1] - w[0]) / pieces as f64;
@@ -41,7 +48,18 @@ impl RadialTable {
                 });
             }
         }
+        let bins = (rc / BIN).ceil() as usize + 1;
+        table.first = (0..bins).map(|k| table.piece_from(0, k as f64 * BIN) as u32).collect();
         table
+    }
+
+    /// The last piece from `i` on that starts at or before ρ (`i` if none does).
+    #[inline]
+    fn piece_from(&self, mut i: usize, rho: f64) -> usize {
+        while i + 1 < self.starts.len() && self.starts[i + 1] <= rho {
+            i += 1;
+        }
+        i
     }
 
     /// Chebyshev coefficients of f on [a, b] from its values at the first-kind nodes.
@@ -68,7 +86,8 @@ impl RadialTable {
     /// (a(ρ), b(ρ)) for 0 ≤ ρ ≤ rc (clamped to the table outside).
     #[inline]
     pub(super) fn eval(&self, rho: f64) -> (f64, f64) {
-        let i = self.starts.partition_point(|&s| s <= rho).saturating_sub(1);
+        let bin = ((rho / BIN) as usize).min(self.first.len() - 1);
+        let i = self.piece_from(self.first[bin] as usize, rho);
         let (a, b) = (self.starts[i], self.ends[i]);
         let t = ((2.0 * rho - a - b) / (b - a)).clamp(-1.0, 1.0);
         // Clenshaw recurrence for both series.
