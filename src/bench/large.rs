@@ -56,6 +56,11 @@ pub struct LargeRow {
     pub steps: usize,
     /// Median wall time of one whole step (forces, solve, update, collisions).
     pub ms_per_step: f64,
+    /// The same over the last third of the timed steps (at least one): a settled step's, once
+    /// a packed bed has relaxed and the recycled deflation has filled.
+    pub settled_ms_per_step: f64,
+    /// Mean iterations over those steps.
+    pub settled_iterations: f64,
     /// Iterations of the iterative solve per step: mean and largest (0 for the direct solve).
     pub iterations_mean: f64,
     pub iterations_max: usize,
@@ -83,6 +88,23 @@ impl LargeRow {
             self.iterations_max
         )
     }
+
+    /// The settled steps in words (the CLI prints it under the row).
+    pub fn settled_line(&self) -> String {
+        format!(
+            "{:>10} settled (median of the last {} steps): {:.2} ms/step, {:.2} steps/s, {:.1} iterations",
+            "",
+            settled_count(self.steps),
+            self.settled_ms_per_step,
+            1e3 / self.settled_ms_per_step,
+            self.settled_iterations
+        )
+    }
+}
+
+/// Timed steps that count as settled: the last third.
+fn settled_count(steps: usize) -> usize {
+    steps.div_ceil(3).max(1)
 }
 
 /// The wide cell for `n` spheres at the bubbling preset's area fraction (0.36) and aspect 0.7.
@@ -229,6 +251,9 @@ pub fn large_row(n: usize, bed: Bed, method: Method, steps: usize, now_ms: &dyn 
             _ => 0,
         });
     }
+    let tail = times.len() - settled_count(times.len()).min(times.len());
+    let settled_iterations = iterations[tail..].iter().sum::<usize>() as f64 / (iterations.len() - tail) as f64;
+    let settled_ms_per_step = super::median(times[tail..].to_vec());
     Ok(LargeRow {
         mobile: n,
         fixed: scene.fixed.len(),
@@ -240,6 +265,8 @@ pub fn large_row(n: usize, bed: Bed, method: Method, steps: usize, now_ms: &dyn 
         setup_ms,
         steps: times.len(),
         ms_per_step: super::median(times),
+        settled_ms_per_step,
+        settled_iterations,
         iterations_mean: iterations.iter().sum::<usize>() as f64 / iterations.len() as f64,
         iterations_max: iterations.iter().copied().max().unwrap_or(0),
     })

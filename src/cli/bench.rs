@@ -51,6 +51,7 @@ pub fn large(o: LargeOptions) -> Result<(), String> {
                 println!("{v}");
             } else {
                 println!("{}   {}", row.line(), rss.map_or("-".into(), |m| format!("{m:.0}")));
+                println!("{}", row.settled_line());
             }
         }
     }

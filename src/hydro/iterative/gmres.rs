@@ -1,8 +1,10 @@
-//! Restarted, right-preconditioned GMRES(m) (Saad & Schultz 1986; Saad, *Iterative Methods for
-//! Sparse Linear Systems*, 2nd ed., Algorithm 9.5): modified Gram–Schmidt Arnoldi, Givens
-//! rotations for the small least-squares problem, the true residual ‖b − A x‖ checked at every
-//! restart. The operator and the preconditioner are closures, so the same code serves the dense
-//! and the matrix-free far field.
+//! Restarted, right-preconditioned flexible GMRES(m) (Saad & Schultz 1986; Saad 1993; Saad,
+//! *Iterative Methods for Sparse Linear Systems*, 2nd ed., Algorithm 9.6): modified Gram–Schmidt
+//! Arnoldi, Givens rotations for the small least-squares problem, the true residual ‖b − A x‖
+//! checked at every restart. Flexible: the preconditioned vectors z_k = P⁻¹ v_k are kept and the
+//! update is x += Σ y_k z_k, so P⁻¹ need not be exactly linear (the near field is factored in
+//! single precision). The operator and the preconditioner are closures, so the same code serves
+//! the dense and the matrix-free far field.
 
 /// When to stop.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -45,8 +47,8 @@ fn norm(a: &[f64]) -> f64 {
 }
 
 /// Solves A x = b from the initial guess in `x` with right preconditioning: A P⁻¹ y = b,
-/// x = P⁻¹ y. `apply(v, out)` sets out = A v; `precondition(v, out)` sets out = P⁻¹ v.
-/// Memory: (restart + 1) vectors of the system's length. Non-finite values anywhere stop the
+/// x = P⁻¹ y. `apply(v, out)` sets out = A v; `precondition(v, out)` sets out ≈ P⁻¹ v.
+/// Memory: 2 restart + 1 vectors of the system's length. Non-finite values anywhere stop the
 /// solve unconverged with a NaN residual.
 pub fn solve(
     apply: &mut dyn FnMut(&[f64], &mut [f64]),
@@ -90,7 +92,8 @@ pub fn solve_observed(
     let mut basis = vec![0.0; (m + 1) * n];
     let mut h = vec![0.0; (m + 1) * m]; // column j at h[j * (m + 1)..]
     let (mut cs, mut sn, mut g) = (vec![0.0; m], vec![0.0; m], vec![0.0; m + 1]);
-    let (mut w, mut z) = (vec![0.0; n], vec![0.0; n]);
+    let mut zs = vec![0.0; m * n]; // z_k = P⁻¹ v_k of the current cycle
+    let mut w = vec![0.0; n];
     let mut raw = vec![0.0; (m + 1) * m]; // the first cycle's unrotated H̄, column-major
     let mut first_cycle = true;
     let arch = pulp::Arch::new();
@@ -118,8 +121,9 @@ pub fn solve_observed(
         g[0] = beta;
         let mut k = 0; // Arnoldi steps taken in this cycle
         while k < m && report.iterations < settings.max_iterations {
-            precondition(&basis[k * n..(k + 1) * n], &mut z);
-            apply(&z, &mut w);
+            let z = &mut zs[k * n..(k + 1) * n];
+            precondition(&basis[k * n..(k + 1) * n], z);
+            apply(z, &mut w);
             report.iterations += 1;
             let col = &mut h[k * (m + 1)..(k + 1) * (m + 1)];
             // At the CPU's vector width (pulp: AVX2 where present).
@@ -178,11 +182,8 @@ pub fn solve_observed(
             let d = h[i * (m + 1) + i];
             y[i] = if d == 0.0 { 0.0 } else { (y[i] - s) / d };
         }
-        w.iter_mut().for_each(|v| *v = 0.0);
         for (i, yi) in y.iter().enumerate() {
-            w.iter_mut().zip(&basis[i * n..(i + 1) * n]).for_each(|(w, v)| *w += yi * v);
+            x.iter_mut().zip(&zs[i * n..(i + 1) * n]).for_each(|(x, z)| *x += yi * z);
         }
-        precondition(&w, &mut z);
-        x.iter_mut().zip(&z).for_each(|(x, z)| *x += z);
     }
 }

@@ -3,15 +3,20 @@
 //! pairs closer than a pruning distance) and μ the in-plane self-mobility, factored by sparse
 //! Cholesky (faer, fill-reducing ordering). On a squeezed pair P acts as the far field times the
 //! lubrication does, so the preconditioned operator stays well conditioned as gaps close.
+//!
+//! The factor is single precision: its two triangular solves per iteration stream it from
+//! memory, and P only steers the (flexible) GMRES, whose answer the true residual checks. With
+//! I + μ L̃ ≥ I and its largest eigenvalue ≈ μ/ξ_min ≈ 2e4, the rounding leaves P⁻¹ within
+//! ≈ 1e-3 of itself, which moves the iteration count by nothing measurable.
 use crate::hydro::block_csr::BlockCsr;
 use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
 use faer::sparse::{SparseColMat, Triplet};
 use faer::{MatMut, Side};
 
-/// Sparse Cholesky factor of I + μ L̃.
+/// Sparse Cholesky factor of I + μ L̃ (single precision).
 pub struct NearField {
-    llt: Llt<usize, f64>,
+    llt: Llt<usize, f32>,
 }
 
 impl NearField {
@@ -20,7 +25,7 @@ impl NearField {
     /// indefinite) or too large to index.
     pub fn new(l: &BlockCsr, mu: f64) -> Option<NearField> {
         let n = 2 * l.rows();
-        let mut entries: Vec<Triplet<usize, usize, f64>> = (0..n).map(|k| Triplet::new(k, k, 1.0)).collect();
+        let mut entries: Vec<Triplet<usize, usize, f32>> = (0..n).map(|k| Triplet::new(k, k, 1.0)).collect();
         for (i, j, b) in l.blocks() {
             if j > i {
                 continue;
@@ -29,20 +34,25 @@ impl NearField {
                 for (c, v) in row.iter().enumerate() {
                     let (r, col) = (2 * i + a, 2 * j + c);
                     if r >= col && *v != 0.0 {
-                        entries.push(Triplet::new(r, col, mu * v));
+                        entries.push(Triplet::new(r, col, (mu * v) as f32));
                     }
                 }
             }
         }
-        let mat = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &entries).ok()?;
+        if entries.iter().any(|t| !t.val.is_finite()) {
+            return None;
+        }
+        let mat = SparseColMat::<usize, f32>::try_new_from_triplets(n, n, &entries).ok()?;
         let symbolic = SymbolicLlt::try_new(mat.symbolic(), Side::Lower).ok()?;
         let llt = Llt::try_new_with_symbolic(symbolic, mat.as_ref(), Side::Lower).ok()?;
         Some(NearField { llt })
     }
 
-    /// x ← P⁻¹ x.
+    /// x ← P⁻¹ x (in single precision).
     pub fn solve_in_place(&self, x: &mut [f64]) {
         let n = x.len();
-        self.llt.solve_in_place(MatMut::from_column_major_slice_mut(x, n, 1));
+        let mut work: Vec<f32> = x.iter().map(|&v| v as f32).collect();
+        self.llt.solve_in_place(MatMut::from_column_major_slice_mut(&mut work, n, 1));
+        x.iter_mut().zip(&work).for_each(|(v, &w)| *v = w as f64);
     }
 }
