@@ -251,7 +251,7 @@ pub fn large_row(n: usize, bed: Bed, method: Method, steps: usize, now_ms: &dyn 
             _ => 0,
         });
     }
-    let tail = times.len() - settled_count(times.len()).min(times.len());
+    let tail = times.len() - settled_count(times.len());
     let settled_iterations = iterations[tail..].iter().sum::<usize>() as f64 / (iterations.len() - tail) as f64;
     let settled_ms_per_step = super::median(times[tail..].to_vec());
     Ok(LargeRow {

@@ -192,19 +192,23 @@ fn iterative_is_exact_to_its_tolerance_with_images_and_random_beds() {
     assert!(rel_2norm(&it, &direct) < 1e-10);
 }
 
+/// The iterative solve without recycling (whose re-measurements would count as iterations too).
+fn unrecycled(cell: Cell, tolerance: f64) -> Hydro {
+    let config = HydroConfig {
+        far_field: FarField::Direct { tolerance: 1e-10 },
+        solver: Solver::Iterative,
+        solver_tolerance: tolerance,
+        recycled_vectors: 0,
+        ..HydroConfig::default()
+    };
+    Hydro::new(cell, config).unwrap()
+}
+
 #[test]
 fn a_warm_start_from_the_answer_needs_no_arnoldi_step() {
     let (cell, mobile, fixed) = packed(3, 1e-3);
     let forces = vec![[0.0, -1.0]; mobile.len()];
-    // Without recycling, whose re-measurements would count as iterations too.
-    let config = HydroConfig {
-        far_field: FarField::Direct { tolerance: 1e-10 },
-        solver: Solver::Iterative,
-        solver_tolerance: 1e-8,
-        recycled_vectors: 0,
-        ..HydroConfig::default()
-    };
-    let h = Hydro::new(cell, config).unwrap();
+    let h = unrecycled(cell, 1e-8);
     let mut state = SolverState::default();
     let first = h.solve_with_state(&mobile, &fixed, &forces, &Gas::None, &mut state).unwrap();
     let again = h.solve_with_state(&mobile, &fixed, &forces, &Gas::None, &mut state).unwrap();
@@ -220,14 +224,7 @@ fn the_warm_start_follows_the_trend_of_the_last_two_answers() {
     // at rest still needs only the residual check.
     let (cell, mobile, fixed) = packed(3, 0.5);
     let forces = vec![[0.0, -1.0]; mobile.len()];
-    let config = HydroConfig {
-        far_field: FarField::Direct { tolerance: 1e-10 },
-        solver: Solver::Iterative,
-        solver_tolerance: 1e-10,
-        recycled_vectors: 0,
-        ..HydroConfig::default()
-    };
-    let h = Hydro::new(cell, config).unwrap();
+    let h = unrecycled(cell, 1e-10);
     let at = |s: f64| -> Vec<[f64; 2]> { mobile.iter().map(|p| [p[0] + 0.005 * s * (p[1] - 3.0), p[1]]).collect() };
     let iterations = |state: &SolverState| match state.last {
         Some(SolveInfo::Iterative { iterations, .. }) => iterations,

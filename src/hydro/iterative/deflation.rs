@@ -17,7 +17,7 @@
 //! exceeds the cache, and a quarter of the bytes of double precision is that much less to
 //! stream (docs/BENCHMARKS.md), while the rounding (≈ 1e-5 of ‖u‖) moves an outlier θ to σ
 //! within ≈ 1e-5 θ, well inside the bulk of the spectrum.
-use super::gmres::Arnoldi;
+use super::gmres::{dot, Arnoldi};
 use faer::linalg::matmul::matmul;
 use faer::{Accum, MatMut, MatRef, Par};
 
@@ -53,10 +53,6 @@ pub struct Learnt {
     n: usize,
     u: Vec<f64>,
     theta: Vec<f64>,
-}
-
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
 /// Largest integer of a held vector.
