@@ -6,7 +6,9 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use crate::rng::Rng;
 use stokesbed::cell::Cell;
+use stokesbed::hydro::block_csr::BlockCsr;
 use stokesbed::hydro::iterative::gmres::{self, Settings};
+use stokesbed::hydro::iterative::near_field::{NearField, PRUNE_BELOW};
 use stokesbed::hydro::resistance::{Hydro, HydroConfig, SolveInfo, SolverState};
 use stokesbed::hydro::{FarField, Gas, Solver};
 use stokesbed::Error;
@@ -134,6 +136,47 @@ pub(crate) fn rel_2norm(a: &[[f64; 2]], b: &[[f64; 2]]) -> f64 {
     let d: f64 = a.iter().zip(b).map(|(a, b)| (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sum();
     let n: f64 = b.iter().map(|b| b[0] * b[0] + b[1] * b[1]).sum();
     (d / n).sqrt()
+}
+
+#[test]
+fn the_near_field_factor_keeps_strong_pairs_and_folds_weak_ones_into_the_diagonal() {
+    // Spheres 0–1 a close pair (μ L̃ entries ≫ 1), 1–2 a weak one (below PRUNE_BELOW): P must be
+    // I + μ L̃ with the weak off-diagonal blocks dropped and ‖μ B‖_F added to both spheres' diagonals.
+    let mu = 2.5;
+    let strong = [[8.0 / mu, 1.0 / mu], [1.0 / mu, 3.0 / mu]];
+    let weak = [[0.3 * PRUNE_BELOW / mu, 0.4 * PRUNE_BELOW / mu], [0.4 * PRUNE_BELOW / mu, 0.1 * PRUNE_BELOW / mu]];
+    let neg = |b: [[f64; 2]; 2]| b.map(|r| r.map(|v| -v));
+    let l = BlockCsr::new(
+        3,
+        vec![
+            (0, 0, strong),
+            (1, 1, strong),
+            (0, 1, neg(strong)),
+            (1, 0, neg(strong)),
+            (1, 1, weak),
+            (2, 2, weak),
+            (1, 2, neg(weak)),
+            (2, 1, neg(weak)),
+        ],
+    );
+    let mut p = [[0.0; 6]; 6];
+    (0..6).for_each(|k| p[k][k] = 1.0);
+    let mut add = |i: usize, j: usize, b: [[f64; 2]; 2], s: f64| {
+        (0..2).for_each(|a| (0..2).for_each(|c| p[2 * i + a][2 * j + c] += s * mu * b[a][c]))
+    };
+    for (i, j, s) in [(0, 0, 1.0), (1, 1, 1.0), (0, 1, -1.0), (1, 0, -1.0)] {
+        add(i, j, strong, s);
+    }
+    add(1, 1, weak, 1.0);
+    add(2, 2, weak, 1.0);
+    let norm = mu * weak.iter().flatten().map(|v| v * v).sum::<f64>().sqrt();
+    (2..6).for_each(|k| p[k][k] += norm);
+    let x = [0.3, -1.0, 0.7, 0.2, -0.5, 1.1];
+    let b: Vec<f64> = p.iter().map(|row| row.iter().zip(&x).map(|(a, b)| a * b).sum()).collect();
+    let mut solved = b.clone();
+    NearField::new(&l, mu).unwrap().solve_in_place(&mut solved);
+    let err = solved.iter().zip(&x).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    assert!(err < 1e-5, "P⁻¹ P x = {solved:?} against x = {x:?}: {err:e}");
 }
 
 #[test]

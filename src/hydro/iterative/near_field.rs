@@ -1,8 +1,13 @@
 //! The near-field preconditioner of the iterative solve (docs/MODEL.md §Iterative solve):
-//! P = I + μ L̃, with L̃ the lubrication blocks of the mobile spheres (thesis eqs 32–50, the
-//! pairs closer than a pruning distance) and μ the in-plane self-mobility, factored by sparse
-//! Cholesky (faer, fill-reducing ordering). On a squeezed pair P acts as the far field times the
-//! lubrication does, so the preconditioned operator stays well conditioned as gaps close.
+//! P = I + μ L̃, with L̃ the lubrication blocks of the mobile spheres (thesis eqs 32–50) and μ
+//! the in-plane self-mobility, factored by sparse Cholesky (faer, fill-reducing ordering). On a
+//! squeezed pair P acts as the far field times the lubrication does, so the preconditioned
+//! operator stays well conditioned as gaps close.
+//!
+//! Weak pairs are pruned: an off-diagonal block whose entries, times μ, are all below
+//! [`PRUNE_BELOW`] (the identity's scale) is left out, and its norm is added to both spheres'
+//! diagonals, which keeps P ≥ I + μ L̃ > 0. In a packed bed this drops the second shell of
+//! neighbours and halves the factor at the same iteration count (docs/MODEL.md §Iterative solve).
 //!
 //! The factor is single precision: its two triangular solves per iteration stream it from
 //! memory, and P only steers the (flexible) GMRES, whose answer the true residual checks. With
@@ -14,20 +19,31 @@ use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
 use faer::sparse::{SparseColMat, Triplet};
 use faer::{MatMut, Side};
 
+/// Off-diagonal blocks with every |μ L̃ entry| below this are pruned from P (1: the identity's
+/// scale; in a packed bed the first shell's entries exceed 10, the second shell's stay below 0.2).
+pub const PRUNE_BELOW: f64 = 1.0;
+
 /// Sparse Cholesky factor of I + μ L̃ (single precision).
 pub struct NearField {
     llt: Llt<usize, f32>,
 }
 
 impl NearField {
-    /// Factors I + μ L (lower triangle of `l`, 2n × 2n for n block rows). `None` when the matrix
-    /// is not numerically positive definite (NaN input, or lubrication blocks that make it
-    /// indefinite) or too large to index.
+    /// Factors I + μ L (lower triangle of `l`, 2n × 2n for n block rows), weak blocks pruned.
+    /// `None` when the matrix is not numerically positive definite (NaN input, or lubrication
+    /// blocks that make it indefinite) or too large to index.
     pub fn new(l: &BlockCsr, mu: f64) -> Option<NearField> {
         let n = 2 * l.rows();
-        let mut entries: Vec<Triplet<usize, usize, f32>> = (0..n).map(|k| Triplet::new(k, k, 1.0)).collect();
+        let mut diagonal = vec![1.0; n];
+        let mut entries: Vec<Triplet<usize, usize, f32>> = Vec::new();
         for (i, j, b) in l.blocks() {
             if j > i {
+                continue;
+            }
+            if j < i && b.iter().flatten().all(|v| (mu * v).abs() < PRUNE_BELOW) {
+                // [[sI, −B], [−Bᵀ, sI]] ≥ 0 for s ≥ ‖B‖₂ (here the Frobenius norm bounds it).
+                let s = mu * b.iter().flatten().map(|v| v * v).sum::<f64>().sqrt();
+                [2 * i, 2 * i + 1, 2 * j, 2 * j + 1].iter().for_each(|&k| diagonal[k] += s);
                 continue;
             }
             for (a, row) in b.iter().enumerate() {
@@ -39,6 +55,7 @@ impl NearField {
                 }
             }
         }
+        entries.extend(diagonal.iter().enumerate().map(|(k, &d)| Triplet::new(k, k, d as f32)));
         if entries.iter().any(|t| !t.val.is_finite()) {
             return None;
         }
