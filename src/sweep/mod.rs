@@ -349,12 +349,17 @@ pub fn aggregate(params: &[(String, String)], runs: &[RunResult]) -> MapPoint {
     }
 }
 
-/// Reads every finished point of a sweep and aggregates per grid point (in grid order).
+/// Reads every finished point of a sweep and aggregates per grid point (in grid order);
+/// refuses a point whose id is not [`point_id`] of its params and seed.
 pub fn map_points(dir: &Path, sweep: &SweepFile) -> Result<Vec<MapPoint>, String> {
     // (grid point key, its params, its finished runs), in grid order.
     type Group = (String, Vec<(String, String)>, Vec<RunResult>);
     let mut order: Vec<Group> = Vec::new();
     for p in &sweep.points {
+        // A hand-edited id ("../x") would read outside DIR/points: it must be the one expand gives.
+        if p.id != point_id(&p.params, p.seed) {
+            return Err(format!("sweep.json: point {:?} is not the directory name of its params and seed", p.id));
+        }
         let key = p.key();
         let i = match order.iter().position(|o| o.0 == key) {
             Some(i) => i,

@@ -203,5 +203,10 @@ fn map_reads_finished_points_only_and_writes_one_csv_row_per_grid_point() {
         csv,
         "st,label,agreement,seeds,seed_agreement,kinetic_energy,com_height\n1,packed,1,2,1,2,7\n10,packed,1,1,1,2,7\n"
     );
+    // An edited sweep.json whose id leaves DIR/points is refused, naming the id.
+    let mut edited = file.clone();
+    edited.points[0].id = "../../outside".into();
+    let err = sweep::map_points(&dir, &edited).unwrap_err();
+    assert!(err.contains("\"../../outside\""), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
