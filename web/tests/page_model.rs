@@ -117,6 +117,22 @@ fn csv_has_one_row_per_sample_and_the_probe_where_frames_end() {
 }
 
 #[test]
+fn the_series_holds_each_time_once_through_pauses_and_settings() {
+    // A frame without new steps (a pause, a value set while paused) re-sends the last sample.
+    let mut l = Loop::open("");
+    l.frame();
+    l.send(Event::Play);
+    l.frame();
+    l.frame();
+    l.send(Event::Typed { control: Control::St, text: "2.5".into() });
+    l.frame();
+    l.send(Event::Play);
+    l.frame();
+    let t: Vec<f64> = l.page.history.series.iter().map(|s| s.t).collect();
+    assert!(t.len() > 10 && t.windows(2).all(|w| w[1] > w[0]), "sample times {t:?}");
+}
+
+#[test]
 fn a_live_slider_sets_the_value_mid_run_and_updates_the_link() {
     let mut l = Loop::open("");
     let effects = l.send(Event::Typed { control: Control::St, text: "2.5".into() });

@@ -136,8 +136,11 @@ impl History {
                 }
             }
         }
+        // A frame without new steps (paused, a value set) re-sends the last state's sample.
         for s in &h.samples {
-            self.series.push(*s);
+            if self.series.last().is_none_or(|l| l.t < s.t) {
+                self.series.push(*s);
+            }
         }
         if let Some(stats) = self.stats.as_mut() {
             let pos = pairs(positions.get(..2 * h.n_mobile).unwrap_or(&[]));
