@@ -41,6 +41,22 @@ fn run_past_a_snapshot(l: &mut Loop) {
 }
 
 #[test]
+fn a_benchmark_or_cost_measurement_lost_with_the_worker_says_so() {
+    let mut l = Loop::open("");
+    l.deliver(2);
+    // Asked of the worker, which is lost before it answers.
+    l.page.update(Event::Bench { repeats: "1".into(), scope: "stages".into() });
+    l.page.update(Event::MeasureCost);
+    assert!(l.page.bench_text().starts_with("running the benchmark"), "{}", l.page.bench_text());
+    let effects = lose_worker(&mut l);
+    assert!(effects.contains(&Effect::ShowBench) && effects.contains(&Effect::ShowCosts), "{effects:?}");
+    assert_eq!(l.page.bench_text(), "the worker stopped during the benchmark; run it again");
+    assert!(l.page.costs_text().contains("not measured yet"), "{}", l.page.costs_text());
+    let status = l.page.status_text();
+    assert!(status.contains("(the benchmark and the cost measurement stopped with it)"), "{status}");
+}
+
+#[test]
 fn a_lost_worker_is_replaced_by_one_resuming_the_last_good_state() {
     let mut l = Loop::open("");
     run_past_a_snapshot(&mut l);

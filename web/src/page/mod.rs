@@ -110,6 +110,8 @@ pub struct Page {
     pub costs: Vec<Cost>,
     pub costs_done: Option<bool>,
     pub bench: Option<String>,
+    /// A benchmark asked of the worker and not answered yet.
+    pub bench_running: bool,
     /// What the benchmark box last asked the worker to time.
     pub bench_scope: BenchScope,
     /// Mean time the page spends on its statistics per frame (ms).
@@ -194,6 +196,7 @@ impl Page {
             costs: Vec::new(),
             costs_done: None,
             bench: None,
+            bench_running: false,
             bench_scope: BenchScope::default(),
             observe_ms: 0.0,
             lesson: None,
@@ -301,6 +304,7 @@ impl Page {
             Event::Bench { repeats, scope } => {
                 let repeats = repeats.trim().parse::<u32>().unwrap_or(5).clamp(1, MAX_BENCH_REPEATS);
                 self.bench = None;
+                self.bench_running = true;
                 self.bench_scope = BenchScope::parse(&scope);
                 out.push(Effect::ShowBench);
                 out.push(Effect::Post(ToWorker::Bench { repeats, scope: self.bench_scope }));
@@ -400,6 +404,7 @@ impl Page {
             }
             FromWorker::Bench { text } => {
                 self.bench = Some(text);
+                self.bench_running = false;
                 out.push(Effect::ShowBench);
                 self.notice = Some("benchmark done".into());
                 out.push(Effect::ShowStatus);

@@ -63,9 +63,22 @@ impl Page {
         self.stop_scrubbing(out);
         self.history.truncate_after(t);
         self.charts_dirty = true;
+        // Measurements the lost worker was making end with it; the boxes say so.
+        let mut lost = Vec::new();
+        if std::mem::take(&mut self.bench_running) {
+            self.bench = Some("the worker stopped during the benchmark; run it again".into());
+            out.push(Effect::ShowBench);
+            lost.push("the benchmark");
+        }
+        if self.costs_done == Some(false) {
+            (self.costs_done, self.costs) = (None, Vec::new());
+            out.push(Effect::ShowCosts);
+            lost.push("the cost measurement");
+        }
+        let lost = if lost.is_empty() { String::new() } else { format!(" ({} stopped with it)", lost.join(" and ")) };
         self.notify(
             format!(
-                "the worker stopped unexpectedly; a new worker resumed the run from its last good state, t = {}",
+                "the worker stopped unexpectedly; a new worker resumed the run from its last good state, t = {}{lost}",
                 fmt(t)
             ),
             out,
@@ -78,8 +91,9 @@ impl Page {
         if let Some(t) = self.recovery.resuming.filter(|_| frame.header.fresh) {
             self.recovery.resuming = None;
             frame.header.fresh = false;
-            frame.header.samples.retain(|s| s.t > t); // the series holds the sample at t already
-                                                      // Steps count from 0 in the new worker: the kept frames of the old one cannot be resumed.
+            // The series holds the sample at t already; steps count from 0 in the new worker,
+            // so the kept frames of the old one cannot be resumed.
+            frame.header.samples.retain(|s| s.t > t);
             self.replay.clear();
             self.regimes.clear();
             out.push(Effect::ShowReplay);
