@@ -122,7 +122,11 @@ impl Simulation {
                 let n = self.pos.len();
                 let cohesive = match &c.cohesive {
                     Cohesive::All => vec![true; n],
-                    Cohesive::Indices(ix) => (0..n).map(|i| ix.contains(&i)).collect(),
+                    Cohesive::Indices(ix) => {
+                        let mut flags = vec![false; n];
+                        ix.iter().filter(|&&i| i < n).for_each(|&i| flags[i] = true);
+                        flags
+                    }
                     Cohesive::Fraction(f) => {
                         let mut order: Vec<usize> = (0..n).collect();
                         order.shuffle(&mut Pcg64::seed_from_u64(self.scene.seed ^ 0xC0E5_10E5));

@@ -186,6 +186,26 @@ fn cohesion_reaches_the_y_images_only_when_asked() {
     }
 }
 
+#[test]
+fn only_the_listed_spheres_cohere() {
+    // Spheres 0 and 1 listed, 2.5 apart; sphere 2 unlisted, 2.5 beyond sphere 1: free-draining,
+    // so sphere 2 feels gravity only and spheres 0 and 1 pull on each other (the law at S = 0.5).
+    use stokesbed::cohesion::{Cohesion, CohesionParams};
+    use stokesbed::scene::{CohesionSpec, Cohesive};
+    let law = Cohesion::new(CohesionParams { m: 2.0, n: 1.0, s_f0: 0.05, f_max: 5.0 }).unwrap();
+    let mut s = lone_sphere(10.0, 0.1);
+    s.mobile = Mobile::Positions { positions: vec![[5.0, 20.0], [7.5, 20.0], [10.0, 20.0]], velocities: None };
+    let cohesive = Cohesive::Indices(vec![1, 0]);
+    s.cohesion = Some(CohesionSpec { m: 2.0, n: 1.0, s_f0: 0.05, f_max: 5.0, cohesive, y_images: false });
+    let mut sim = Simulation::new(&s).unwrap();
+    assert_eq!(sim.cohesive(), [true, true, false]);
+    sim.step().unwrap();
+    let u0 = sim.terminal_velocities();
+    assert!((u0[0][0] - law.force(0.5)).abs() < 1e-12 * law.force(0.5), "{u0:?}");
+    assert!((u0[1][0] + law.force(0.5)).abs() < 1e-12 * law.force(0.5), "{u0:?}");
+    assert_eq!(u0[2][0], 0.0, "{u0:?}");
+}
+
 /// Resuming from an earlier state of the run (the page's replay): with the direct solve, the
 /// continuation repeats the original run bit for bit, and the clock continues from there.
 #[test]
