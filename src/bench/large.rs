@@ -223,13 +223,14 @@ pub fn curve_table(now_ms: &dyn Fn() -> f64, progress: &mut dyn FnMut(&str)) -> 
     Ok(text)
 }
 
-/// The page's large-bed table: [`LargeRow::HEADER`] and one line per [`PAGE_BEDS`] bed.
+/// The page's large-bed table: [`LargeRow::HEADER`] and one line per [`PAGE_BEDS`] bed, each
+/// with its settled steps under it (as `stokesbed bench` prints them).
 pub fn page_table(now_ms: &dyn Fn() -> f64) -> Result<String> {
     let mut text = format!("{}\n", LargeRow::HEADER);
     for (n, bed, steps) in PAGE_BEDS {
         let method = Method::new(Hydrodynamics::Full, Solver::Iterative, SPECTRAL);
-        text += &large_row(n, bed, method, steps, now_ms)?.line();
-        text.push('\n');
+        let row = large_row(n, bed, method, steps, now_ms)?;
+        text += &format!("{}\n{}\n", row.line(), row.settled_line());
     }
     Ok(text)
 }

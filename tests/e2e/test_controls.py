@@ -114,7 +114,7 @@ def test_bench_in_worker(page):
     d.set_value("bench-repeats", "1", ["input"])
     d.click("bench-run")
     d.wait_for(lambda: "total_ms" in d.text("bench-out"), 180, "the benchmark tables")
-    stages, large = d.text("bench-out").split("steps/s")
+    stages, large = d.text("bench-out").split("steps/s", 1)
     rows = [line.split() for line in stages.splitlines()[1:] if "+" in line and line.split()[0][0].isdigit()]
     assert [r[0] for r in rows] == ["25+5", "50+5", "100+5", "200+5", "400+5"], rows
     assert all(float(r[6]) > 0 for r in rows), rows
@@ -124,3 +124,6 @@ def test_bench_in_worker(page):
     assert [(b[0].split("+")[0], b[1]) for b in beds] == [("1000", "random"), ("1000", "packed"), ("4000", "random")], large
     assert all(b[3] == "iterative" and float(b[7]) > 0 for b in beds), large
     d.note("large beds (wasm, steps/s): " + ", ".join(f"N = {b[0]}: {b[8]}" for b in beds))
+    settled = [line for line in large.splitlines() if "settled" in line]
+    assert len(settled) == len(beds) and all("ms/step" in s for s in settled), large
+    d.note("settled: " + " | ".join(s.strip() for s in settled))

@@ -445,9 +445,13 @@ fn the_bench_box_adds_the_large_beds() {
     let out = Engine::default().send(ToWorker::Bench { repeats: 1, scope: BenchScope::Large });
     let Some(Outgoing::Message(FromWorker::Bench { text })) = out.first() else { panic!("{out:?}") };
     let large = text.split_once(stokesbed::bench::large::LargeRow::HEADER).map(|(_, rows)| rows).unwrap_or("");
-    let sizes: Vec<&str> = large.lines().filter_map(|l| l.split_whitespace().next()).collect();
-    assert_eq!(sizes.len(), stokesbed::bench::large::PAGE_BEDS.len(), "{text}");
-    assert!(large.lines().skip(1).all(|l| l.contains("iterative") && l.contains("spectral")), "{text}");
+    // Each bed's row, then its settled steps.
+    let (rows, settled): (Vec<&str>, Vec<&str>) =
+        large.lines().filter(|l| !l.trim().is_empty()).partition(|l| !l.contains("settled"));
+    assert_eq!(rows.len(), stokesbed::bench::large::PAGE_BEDS.len(), "{text}");
+    assert_eq!(settled.len(), rows.len(), "{text}");
+    assert!(rows.iter().all(|l| l.contains("iterative") && l.contains("spectral")), "{text}");
+    assert!(settled.iter().all(|l| l.contains("ms/step") && l.contains("iterations")), "{text}");
 }
 
 /// The box's cost-against-N curves (the plot's wasm points): every size by the matrix-free
