@@ -30,7 +30,7 @@ def test_compare_runs_two_workers_in_step(tab):
     d.note(f"compare: {d.screenshot('compare.png')}")
     path, wide = d.phone_screenshot("compare-phone.png")
     d.note(f"compare, phone: {path}")
-    assert wide <= 400, f"the phone layout scrolls sideways ({wide}px wide)"
+    assert wide <= 390, f"the phone layout scrolls sideways ({wide}px wide at a 390 px window)"
     d.click("compare-stop")
     d.wait_for(lambda: not d.visible("cell-b"), 5, "run B gone")
     t0 = d.t()

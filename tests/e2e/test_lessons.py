@@ -77,4 +77,4 @@ def test_lesson_screenshots(tab):
     d.note(f"lesson step, Basics: {d.screenshot('lesson-basics.png')}")
     path, wide = d.phone_screenshot("lesson-phone.png")
     d.note(f"lesson step, phone: {path}")
-    assert wide <= 400, f"the phone layout scrolls sideways ({wide}px wide)"
+    assert wide <= 390, f"the phone layout scrolls sideways ({wide}px wide at a 390 px window)"

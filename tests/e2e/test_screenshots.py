@@ -21,4 +21,4 @@ def test_screenshots(tab):
     d.click("large")
     path, wide = d.phone_screenshot("page-phone.png")
     d.note(f"phone: {path}")
-    assert wide <= 400, f"the phone layout scrolls sideways ({wide}px wide)"
+    assert wide <= 390, f"the phone layout scrolls sideways ({wide}px wide at a 390 px window)"
