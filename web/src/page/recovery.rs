@@ -88,12 +88,11 @@ impl Page {
     /// The new worker's first frame continues the series (it is fresh only to the worker); its
     /// first step means the recovery worked.
     pub(super) fn continue_after_recovery(&mut self, frame: &mut Frame, out: &mut Vec<Effect>) {
-        if let Some(t) = self.recovery.resuming.filter(|_| frame.header.fresh) {
+        if self.recovery.resuming.is_some() && frame.header.fresh {
             self.recovery.resuming = None;
             frame.header.fresh = false;
-            // The series holds the sample at t already; steps count from 0 in the new worker,
-            // so the kept frames of the old one cannot be resumed.
-            frame.header.samples.retain(|s| s.t > t);
+            // The series skips the repeated sample at t itself (`History::record`); steps count
+            // from 0 in the new worker, so the kept frames of the old one cannot be resumed.
             self.replay.clear();
             self.regimes.clear();
             out.push(Effect::ShowReplay);
