@@ -195,11 +195,11 @@ impl Wave {
             }
         }
         self.fwd_z.process_with_scratch(&mut s.grid, &mut s.fft);
-        transpose(&s.grid, &mut s.trans, mx, mz);
+        transpose::transpose(&s.grid, &mut s.trans, mz, mx);
         self.fwd_x.process_with_scratch(&mut s.trans, &mut s.fft);
         self.multiply(&mut s.trans);
         self.inv_x.process_with_scratch(&mut s.trans, &mut s.fft);
-        transpose(&s.trans, &mut s.grid, mz, mx);
+        transpose::transpose(&s.trans, &mut s.grid, mx, mz);
         self.inv_z.process_with_scratch(&mut s.grid, &mut s.fft);
         for (row, pad) in s.grid.chunks_exact(mz).zip(s.padded.chunks_exact_mut(stride)) {
             pad[..mz].copy_from_slice(row);
@@ -278,18 +278,4 @@ fn dot_real(g: &[C64], v: &[f64]) -> C64 {
         b += g[1] * v[1];
     }
     a + b + tail
-}
-
-/// out (cols × rows) = transpose of inp (rows × cols), in tiles for the cache.
-fn transpose(inp: &[C64], out: &mut [C64], rows: usize, cols: usize) {
-    const T: usize = 16;
-    for r0 in (0..rows).step_by(T) {
-        for c0 in (0..cols).step_by(T) {
-            for r in r0..(r0 + T).min(rows) {
-                for c in c0..(c0 + T).min(cols) {
-                    out[c * rows + r] = inp[r * cols + c];
-                }
-            }
-        }
-    }
 }
