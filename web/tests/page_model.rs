@@ -7,14 +7,16 @@ wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 use std::cell::RefCell;
 use stokesbed::scene::{Gas, Mobile};
+use stokesbed::stats::regime::Regime;
 use stokesbed::Scene;
 use stokesbed_web::controls::Control;
 use stokesbed_web::engine::Engine;
 use stokesbed_web::ids::{Chart, Choice, Export};
 use stokesbed_web::mailbox::{Mailbox, Outbox};
 use stokesbed_web::page::history::{Ring, TRAIL_FRAMES};
+use stokesbed_web::page::regime::{RegimeLog, FIRST_WINDOW_FALLS};
 use stokesbed_web::page::{key_event, DisplayChange, Download, Effect, Event, Page};
-use stokesbed_web::protocol::{BenchScope, ErrorCode, FromWorker, ToWorker, PROTOCOL_VERSION};
+use stokesbed_web::protocol::{BenchScope, ErrorCode, FromWorker, RegimeWindow, ToWorker, PROTOCOL_VERSION};
 use stokesbed_web::share::ShareState;
 
 mod common;
@@ -558,7 +560,18 @@ fn the_regime_badge_shows_the_last_window_in_words_and_a_reset_clears_it() {
     let w = l.page.regimes.latest().expect("a window by t = 51").clone();
     assert!(l.effects.contains(&Effect::ShowRegime));
     let badge = l.page.regimes.badge();
-    assert!(badge.starts_with(&format!("{}: ", w.label.name())) && badge.ends_with("(t 0–49)"), "{badge}");
+    let when = match w.label {
+        Regime::Settling => format!("(t 0–49: {FIRST_WINDOW_FALLS})"),
+        _ => "(t 0–49)".to_string(),
+    };
+    assert!(badge.starts_with(&format!("{}: ", w.label.name())) && badge.ends_with(&when), "{badge}");
+    // A later window that settles is the regime itself: no note.
+    let later = RegimeWindow { t_start: 50.0, t_end: 99.0, label: Regime::Settling, words: "settling: …".into() };
+    let mut log = RegimeLog::default();
+    log.extend(&[RegimeWindow { t_start: 0.0, t_end: 49.0, ..later.clone() }]);
+    assert_eq!(log.badge(), format!("settling: … (t 0–49: {FIRST_WINDOW_FALLS})"));
+    log.extend(&[later]);
+    assert_eq!(log.badge(), "settling: … (t 50–99)");
     // The strip under h(t): one band per window in the label's colour.
     assert_eq!(l.page.regimes.bands(), vec![(w.t_start, w.t_end, w.label.rgb())]);
     l.send(Event::Reset);

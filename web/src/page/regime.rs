@@ -2,7 +2,11 @@
 //! windows so far, for the strip under h(t), and the badge's words.
 use crate::protocol::RegimeWindow;
 use std::collections::VecDeque;
-use stokesbed::stats::regime::WINDOW;
+use stokesbed::stats::regime::{Regime, WINDOW};
+
+/// Said after a run's first window when it settles, so a student does not read the fall from
+/// the start as the regime of a bubbling or spouted bed.
+pub const FIRST_WINDOW_FALLS: &str = "a run starts from rest at random places, so its bed falls first";
 
 /// Windows kept for the strip: at 50 time units each, 400 cover 20 000 time units.
 pub const REGIME_WINDOWS: usize = 400;
@@ -36,10 +40,14 @@ impl RegimeLog {
         self.windows.back()
     }
 
-    /// The badge: the latest window's label and evidence, and when it was; before the first
-    /// window closes, when it will.
+    /// The badge: the latest window's label and evidence, and when it was (for a first window
+    /// that settles, why); before the first window closes, when it will.
     pub fn badge(&self) -> String {
         match self.latest() {
+            // Windows are WINDOW long, so only the run's first starts before WINDOW / 2.
+            Some(w) if w.t_start < 0.5 * WINDOW && w.label == Regime::Settling => {
+                format!("{} (t {:.0}–{:.0}: {FIRST_WINDOW_FALLS})", w.words, w.t_start, w.t_end)
+            }
             Some(w) => format!("{} (t {:.0}–{:.0})", w.words, w.t_start, w.t_end),
             None => format!("regime: the first label after {WINDOW:.0} time units"),
         }
