@@ -44,11 +44,12 @@ impl RegimeLog {
     /// that settles, why); before the first window closes, when it will.
     pub fn badge(&self) -> String {
         match self.latest() {
-            // Windows are WINDOW long, so only the run's first starts before WINDOW / 2.
-            Some(w) if w.t_start < 0.5 * WINDOW && w.label == Regime::Settling => {
-                format!("{} (t {:.0}–{:.0}: {FIRST_WINDOW_FALLS})", w.words, w.t_start, w.t_end)
+            Some(w) => {
+                // Windows are WINDOW long, so only the run's first starts before WINDOW / 2.
+                let first_falls = w.t_start < 0.5 * WINDOW && w.label == Regime::Settling;
+                let why = if first_falls { format!(": {FIRST_WINDOW_FALLS}") } else { String::new() };
+                format!("{} (t {:.0}–{:.0}{why})", w.words, w.t_start, w.t_end)
             }
-            Some(w) => format!("{} (t {:.0}–{:.0})", w.words, w.t_start, w.t_end),
             None => format!("regime: the first label after {WINDOW:.0} time units"),
         }
     }
