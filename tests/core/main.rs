@@ -7,6 +7,7 @@ wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_dedicated_worker);
 mod cli_faults;
 mod cohesion;
 mod deflation;
+mod dense;
 mod dynamics;
 mod ewald;
 mod fluidization;

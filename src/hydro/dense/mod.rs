@@ -1,10 +1,21 @@
 //! Dense kernels on square matrices stored as `Vec<f64>` in column-major order (for the
 //! symmetric matrices of this crate this is also row-major). Thin wrappers over faer's
-//! single-thread blocked kernels (chosen by measurement, docs/BENCHMARKS.md); none panics for
-//! consistent sizes, and every failure is reported as `false` / `None`.
+//! single-thread blocked kernels (chosen by measurement, docs/BENCHMARKS.md), except that in
+//! wasm the Cholesky and K = I + Cᵀ G of order ≤ `small::SMALL_MAX` run the two-lane kernels
+//! of small.rs; none panics for consistent sizes, and every failure is reported as `false` /
+//! `None`.
+pub mod small;
+mod two_lane;
+
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::matmul::triangular::BlockStructure;
 use faer::{Accum, MatMut, MatRef, Par};
+
+/// Whether order n goes to small.rs: in wasm with SIMD up to `small::SMALL_MAX`, never natively
+/// (faer's AVX2 kernels are ≈ 3× faster there).
+fn runs_small(n: usize) -> bool {
+    cfg!(all(target_arch = "wasm32", target_feature = "simd128")) && n <= small::SMALL_MAX
+}
 
 fn view(a: &[f64], n: usize) -> MatRef<'_, f64> {
     MatRef::from_column_major_slice(a, n, n)
@@ -51,6 +62,9 @@ pub fn cholesky(a: &mut [f64], n: usize) -> bool {
     use faer::linalg::cholesky::llt::factor;
     if a.len() != n * n {
         return false;
+    }
+    if runs_small(n) {
+        return small::cholesky(a, n);
     }
     let mut buf = MemBuffer::new(factor::cholesky_in_place_scratch::<f64>(n, Par::Seq, Default::default()));
     let ok = factor::cholesky_in_place(
@@ -104,6 +118,9 @@ pub fn lower_t_mul(c: Lower<'_>, x: &[f64]) -> Vec<f64> {
 /// Cᵀ G is symmetric. n³/3 flops. The strict upper triangle of `k` is left unspecified.
 pub fn identity_plus_ct_g(c: Lower<'_>, g: &[f64], k: &mut [f64]) {
     let n = c.n;
+    if runs_small(n) {
+        return small::identity_plus_ct_g(c, g, k);
+    }
     faer::linalg::matmul::triangular::matmul(
         view_mut(k, n),
         BlockStructure::TriangularLower,
