@@ -4,7 +4,8 @@ wasm in headless Chromium) on the release page in dist/ and prints the table it 
 --cost, the fidelity panel's "Measure cost here" (stokesbed::study::cost, as `stokesbed study
 --cost` natively) instead; with --curves, the box's "cost against N" (stokesbed::bench::large::
 curve_table, the wasm curves of scripts/cost_plot.py: save the output and pass it as --wasm).
-Usage: python3 scripts/page_bench.py [repeats] | --cost | --curves   (build first: trunk build --release)"""
+--stages times the stages only (N = 25 … 400, no large beds).
+Usage: python3 scripts/page_bench.py [repeats] [--stages] | --cost | --curves   (build first: trunk build --release)"""
 import os
 import sys
 import time
@@ -36,6 +37,8 @@ def main():
                 return 0
             if curves:
                 d.set_value("bench-scope", "curves")
+            elif "--stages" in sys.argv[1:]:
+                d.set_value("bench-scope", "stages")
             d.set_value("bench-repeats", str(repeats))
             d.click("bench-run")
             done = "steps/s" if curves else "total_ms"
