@@ -182,6 +182,28 @@ fn ending_a_lesson_keeps_the_run_and_gives_back_the_share_link() {
 }
 
 #[test]
+fn another_preset_leaves_the_lesson_once_confirmed() {
+    let (mut page, _) = Page::open("#lesson=spouted-bed", now).unwrap();
+    page.update(Event::Preset("bubbling".into()));
+    page.update(Event::Confirm(false));
+    assert!(page.lesson.is_some(), "cancelled: the lesson and its run go on");
+    page.update(Event::Preset("bubbling".into()));
+    let confirmed = page.update(Event::Confirm(true));
+    assert!(restarted(&confirmed) && page.scene.name == "bubbling");
+    assert!(
+        page.lesson.is_none() && page.lesson_text().is_none(),
+        "the spouted-bed text would describe a bubbling run"
+    );
+    assert!(confirmed.contains(&Effect::ShowLesson) && page.address().starts_with("#z="), "{}", page.address());
+    // The lesson's own preset restarts it within the lesson (e.g. to start the step afresh).
+    let (mut page, _) = Page::open("#lesson=spouted-bed", now).unwrap();
+    let own = page.scene.name.clone();
+    page.update(Event::Preset(own));
+    assert!(restarted(&page.update(Event::Confirm(true))));
+    assert!(page.lesson.is_some());
+}
+
+#[test]
 fn basics_shows_st_u_and_two_plots_and_full_brings_back_the_users_plots() {
     let (mut page, _) = Page::open("", now).unwrap();
     assert_eq!(page.mode, ViewMode::Full);

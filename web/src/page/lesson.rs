@@ -143,8 +143,13 @@ impl Page {
     }
 
     fn exit_lesson(&mut self, out: &mut Vec<Effect>) {
+        self.leave_lesson("left the lesson: the run goes on", out);
+    }
+
+    /// Ends the lesson, if one is open, saying `why`; back to the view's own plots and link.
+    pub(super) fn leave_lesson(&mut self, why: &str, out: &mut Vec<Effect>) {
         if self.lesson.take().is_some() {
-            self.notify("left the lesson: the run goes on", out);
+            self.notify(why, out);
         }
         self.show_mode_charts(out);
         out.extend([Effect::ShowLesson, Effect::ShowLayout, Effect::SetUrl(self.address())]);
