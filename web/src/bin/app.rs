@@ -85,11 +85,17 @@ mod imp {
                 }
             }
             Effect::DrawCell => {
+                let start = now();
                 view::show(&app.page, effect);
-                // Benchmark hook: cells drawn so far (scripts/map_bench.py takes frames per second).
+                // Benchmark hooks: cells drawn so far and their total time on the main thread
+                // (scripts/map_bench.py takes frames per second, scripts/draw_bench.py the time).
                 if let Some(w) = web_sys::window() {
-                    let n = Reflect::get(&w, &"stokesbedCellDraws".into()).ok().and_then(|v| v.as_f64()).unwrap_or(0.0);
-                    let _ = Reflect::set(&w, &"stokesbedCellDraws".into(), &(n + 1.0).into());
+                    let add = |key: &str, by: f64| {
+                        let n = Reflect::get(&w, &key.into()).ok().and_then(|v| v.as_f64()).unwrap_or(0.0);
+                        let _ = Reflect::set(&w, &key.into(), &(n + by).into());
+                    };
+                    add("stokesbedCellDrawMs", now() - start);
+                    add("stokesbedCellDraws", 1.0);
                 }
             }
             Effect::SetUrl(fragment) => set_url(fragment),
