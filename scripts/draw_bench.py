@@ -36,13 +36,7 @@ def main():
     ap.add_argument("--count", type=int, default=10000)
     ap.add_argument("--draws", type=int, default=60)
     args = ap.parse_args()
-    if not os.path.exists(os.path.join(helpers.DIST, "index.html")):
-        sys.exit(f"no {helpers.DIST}/index.html: run trunk build --release first")
-    server = helpers.serve(helpers.DIST)
-    driver = helpers.chromium()
-    try:
-        p = helpers.Page(driver, f"http://127.0.0.1:{server.server_address[1]}/")
-        p.size(1280, 1100)
+    with helpers.release_page(1280, 1100) as p:
         p.fresh()
         p.wait_running(60)
         p.set_value("in-count", str(args.count), ["change"])
@@ -53,14 +47,11 @@ def main():
         if p.text("play").strip().lower().startswith("pause"):
             p.click("play")
         print(p.params())
-        driver.set_script_timeout(600)
-        draws, ms, wall = driver.execute_async_script(REDRAW, args.draws)
+        p.driver.set_script_timeout(600)
+        draws, ms, wall = p.driver.execute_async_script(REDRAW, args.draws)
         print(f"{args.count} spheres: {draws} draws, {ms / max(draws, 1):.2f} ms a draw on the main thread, "
               f"{1000 * draws / wall:.1f} redraws a second (one asked per animation frame)")
         print("console:", p.console())
-    finally:
-        helpers.quit_chromium(driver)
-        server.shutdown()
 
 
 if __name__ == "__main__":

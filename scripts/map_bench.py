@@ -47,13 +47,7 @@ def main():
     ap.add_argument("--workers", default=None)
     ap.add_argument("--shots", action="store_true")
     args = ap.parse_args()
-    if not os.path.exists(os.path.join(helpers.DIST, "index.html")):
-        sys.exit(f"no {helpers.DIST}/index.html: run trunk build --release first")
-    server = helpers.serve(helpers.DIST)
-    driver = helpers.chromium()
-    try:
-        p = helpers.Page(driver, f"http://127.0.0.1:{server.server_address[1]}/")
-        p.size(1280, 1000)
+    with helpers.release_page(1280, 1000) as p:
         print("| main run | sweep | main steps/s | cells drawn/s |")
         print("|---|---|---|---|")
         for tier in ["full", "free-draining"]:
@@ -91,9 +85,6 @@ def main():
                           clientX: r.left + (x0 + 4.5 * pw / 8) * s, clientY: r.top + (y0 + ph - 3.5 * ph / 8) * s}));""")
                 print(panel_shot(p, os.path.join(ROOT, "docs", "map-panel.png")))
             p.click("explore-cancel")
-    finally:
-        helpers.quit_chromium(driver)
-        server.shutdown()
 
 
 if __name__ == "__main__":

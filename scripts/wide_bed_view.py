@@ -25,15 +25,9 @@ def main():
     ap.add_argument("--until", type=float, default=250)
     ap.add_argument("--every", type=float, default=50)
     args = ap.parse_args()
-    if not os.path.exists(os.path.join(helpers.DIST, "index.html")):
-        sys.exit(f"no {helpers.DIST}/index.html: run trunk build --release first")
-    server = helpers.serve(helpers.DIST)
-    driver = helpers.chromium()
     out = os.path.join(ROOT, "target", "e2e")
     os.makedirs(out, exist_ok=True)
-    try:
-        p = helpers.Page(driver, f"http://127.0.0.1:{server.server_address[1]}/")
-        p.size(1280, 1100)
+    with helpers.release_page(1280, 1100) as p:
         p.fresh()
         p.wait_running(60)
         p.set_value("preset", args.preset, ["change"])
@@ -53,17 +47,14 @@ def main():
                   flush=True)
             if t >= shot:
                 last = os.path.join(out, f"{args.preset}-t{int(shot)}.png")
-                driver.find_element("css selector", "#cell").screenshot(last)
+                p.driver.find_element("css selector", "#cell").screenshot(last)
                 print("saved", last, flush=True)
                 shot += args.every
         if last:
             final = os.path.join(ROOT, "docs", f"{args.preset}.png")
-            driver.find_element("css selector", "#cell").screenshot(final)
+            p.driver.find_element("css selector", "#cell").screenshot(final)
             print("saved", final)
         print("console:", p.console())
-    finally:
-        helpers.quit_chromium(driver)
-        server.shutdown()
 
 
 if __name__ == "__main__":

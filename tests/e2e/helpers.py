@@ -2,12 +2,14 @@
 small wrapper (`Page`) over a selenium session with what the tests need (js, status, params,
 set_value, click, key, wait_for, screenshot)."""
 import base64
+import contextlib
 import functools
 import http.server
 import json
 import os
 import shutil
 import socket
+import sys
 import tempfile
 import threading
 import time
@@ -79,6 +81,23 @@ def quit_chromium(driver):
         driver.quit()
     finally:
         shutil.rmtree(driver.stokesbed_profile, ignore_errors=True)
+
+
+@contextlib.contextmanager
+def release_page(width, height):
+    """For scripts/: the release build in DIST served and open in a new headless Chromium at
+    width × height (a `Page`, not yet loaded); exits naming the build step if DIST has no page."""
+    if not os.path.exists(os.path.join(DIST, "index.html")):
+        sys.exit(f"no {DIST}/index.html: run trunk build --release first")
+    server = serve(DIST)
+    driver = chromium()
+    try:
+        page = Page(driver, f"http://127.0.0.1:{server.server_address[1]}/")
+        page.size(width, height)
+        yield page
+    finally:
+        quit_chromium(driver)
+        server.shutdown()
 
 
 def share_fragment(obj):

@@ -49,10 +49,9 @@ pub fn cholesky(a: &mut [f64], n: usize) -> bool {
     let ld = n;
     for j0 in (0..n).step_by(4) {
         let jb = 4.min(n - j0);
-        // Columns j0 .. j0+jb, rows j0 .. n: subtract the factor's first j0 columns.
+        // Columns j0 .. j0+jb, rows j0 .. n: subtract the factor's first j0 columns (none at j0 = 0).
         for i0 in (j0..n).step_by(4) {
             match (4.min(n - i0), jb) {
-                _ if j0 == 0 => {}
                 (4, 4) => subtract_tile::<2, 4>(a, ld, i0, j0, j0),
                 (2, 4) => subtract_tile::<1, 4>(a, ld, i0, j0, j0),
                 (4, 2) => subtract_tile::<2, 2>(a, ld, i0, j0, j0),

@@ -75,9 +75,10 @@ impl Page {
             // A lesson's text is about its step's scene: another preset leaves it.
             let leaves = self.lesson.is_some() && name != self.scene.name;
             self.restart(scene, out);
-            match leaves {
-                true => self.leave_lesson(&format!("restarted: {name}, outside the lesson"), out),
-                false => self.notify(format!("restarted: {name}"), out),
+            if leaves {
+                self.leave_lesson(&format!("restarted: {name}, outside the lesson"), out);
+            } else {
+                self.notify(format!("restarted: {name}"), out);
             }
         } else {
             self.values = controls::values_of(&self.scene, &self.values, self.steps_per_frame);
