@@ -175,6 +175,9 @@ enum Command {
         /// (`fidelity.recycled_vectors`; 0 turns the recycling off).
         #[arg(long, default_value_t = stokesbed::parameters::RECYCLED_VECTORS.default as usize)]
         recycled_vectors: usize,
+        /// With --large: the stepper (thesis-exponential, backward-euler; the default's when absent).
+        #[arg(long)]
+        stepper: Option<String>,
         /// Print the points of the cost-against-N curves (size, bed, solver, far field; one JSON
         /// object per line) and exit: scripts/cost_plot.py times each with --large.
         #[arg(long)]
@@ -302,7 +305,7 @@ fn main() -> ExitCode {
         Command::Classify { dir, windows } => cli::classify::classify(&dir, windows),
         Command::Solve { case, mobility, resistance } => solve(&case, mobility, resistance),
         Command::Bench { curve_plan: true, .. } => cli::bench::curve_plan(),
-        Command::Bench { json, large, solver, bed, tier, far_field, steps, recycled_vectors, .. }
+        Command::Bench { json, large, solver, bed, tier, far_field, steps, recycled_vectors, stepper, .. }
             if !large.is_empty() =>
         {
             let options = cli::bench::LargeOptions {
@@ -313,6 +316,7 @@ fn main() -> ExitCode {
                 far_field,
                 steps,
                 recycled_vectors,
+                stepper,
                 json,
             };
             cli::bench::large(options)

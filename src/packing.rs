@@ -1,6 +1,7 @@
 //! How densely random placement may pack the mobile spheres, and a scene resized to stay below
 //! that when the sphere count grows (the page's count control, the large-bed benchmark).
 use crate::error::{Error, Result};
+use crate::hydro::config::LARGE_BED_FAR_FIELD;
 use crate::hydro::FarField;
 use crate::parameters as par;
 use crate::scene::{Mobile, Scene};
@@ -8,9 +9,6 @@ use crate::scene::{Mobile, Scene};
 /// In-plane area fraction N π / (L1 h) of the band h the spheres start in, above which the cell
 /// grows: the presets' 0.36, well below random sequential adsorption's jamming at 0.547.
 pub const MAX_AREA_FRACTION: f64 = 0.36;
-
-/// The far field a bed beyond the dense limit gets (`parameters::MAX_DENSE_SPHERES`).
-pub const LARGE_BED_FAR_FIELD: FarField = FarField::Spectral { tolerance: 1e-6 };
 
 impl Scene {
     /// This scene with `n` mobile spheres placed at random in its band. Where they would pack

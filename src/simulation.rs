@@ -5,7 +5,7 @@ use crate::cell::Cell;
 use crate::cohesion::{self, Cohesion, CohesionParams};
 use crate::collisions;
 use crate::error::{Error, Result};
-use crate::hydro::resistance::{Hydro, HydroConfig, SolveInfo, SolverState};
+use crate::hydro::resistance::{Hydro, HydroConfig, Inertia, SolveInfo, SolverState};
 use crate::integrate;
 use crate::neighbors;
 use crate::parameters;
@@ -80,6 +80,32 @@ pub struct Simulation {
     /// The iterative solver's warm start and its last report.
     solver: SolverState,
     cohesion: Option<CohesionState>,
+    /// The vertical forces on the bed over the last step ([`BedForces`]).
+    forces: BedForces,
+}
+
+/// The far field and solver a run's hydrodynamics uses (summary.json `solver`).
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct HydroChoice {
+    /// `FarField::label`: "table 0.25", "spectral 1e-6", …
+    pub far_field: String,
+    /// "direct" or "iterative".
+    pub solver: &'static str,
+}
+
+/// The mean vertical forces per mobile sphere over one step, in the dynamics integrated
+/// (docs/MODEL.md §Fluidization curve), in units of one sphere's weight: `St ΔU/h` of the
+/// stepper is `hydrodynamic + applied`, and the collision pass's `St ΔU/h` is `contact`. So, per
+/// step, hydrodynamic + applied + contact = St ΔU_z/h of the bed's mean velocity: the momentum
+/// balance whose window means give the pressure drop.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct BedForces {
+    /// The gas's (hydrodynamic) force on the moving spheres: St ΔU/h − F of the stepper.
+    pub hydrodynamic: f64,
+    /// The direct forces F: gravity (−1 a sphere) and cohesion (which sums to 0).
+    pub applied: f64,
+    /// What the collisions and the fixed spheres exert: St ΔU/h of the collision pass.
+    pub contact: f64,
 }
 
 impl Simulation {
@@ -100,6 +126,7 @@ impl Simulation {
             solver: SolverState::default(),
             hydro: None,
             cohesion: None,
+            forces: BedForces::default(),
         };
         sim.rebuild_hydro()?;
         sim.rebuild_cohesion()?;
@@ -109,7 +136,11 @@ impl Simulation {
     fn rebuild_hydro(&mut self) -> Result<()> {
         self.hydro = match self.scene.fidelity.hydrodynamics {
             Hydrodynamics::FreeDraining => None,
-            _ => Some(Arc::new(Hydro::new(self.cell, HydroConfig::from(&self.scene.fidelity))?)),
+            _ => {
+                let spheres = self.pos.len() + self.scene.fixed.len();
+                let config = HydroConfig::from(&self.scene.fidelity).for_size(spheres);
+                Some(Arc::new(Hydro::new(self.cell, config)?))
+            }
         };
         Ok(())
     }
@@ -171,7 +202,9 @@ impl Simulation {
     pub fn cohesive(&self) -> &[bool] {
         self.cohesion.as_ref().map_or(&[], |c| &c.cohesive)
     }
-    /// Terminal velocities of the last step.
+    /// What the last step's hydrodynamic solve gave: the terminal velocities U0 (thesis eq 52)
+    /// that the thesis, exponential and RK4 steppers relax toward; under backward Euler, which
+    /// solves for the new velocities in the same solve, those velocities.
     pub fn terminal_velocities(&self) -> &[[f64; 2]] {
         &self.u0
     }
@@ -276,12 +309,58 @@ impl Simulation {
         })
     }
 
+    /// The backward-Euler velocities U' of (St I + h R_mm) U' = St U + h R_mm U0 with c = St/h
+    /// (docs/MODEL.md §Time integration): one solve of eq 52 with the drag c added
+    /// (`Hydro::solve_implicit`), by the direct or the iterative path, at any size.
+    fn backward_euler_velocities(&mut self, c: f64) -> Result<Vec<[f64; 2]>> {
+        let forces = self.forces()?;
+        self.forces.applied = mean_z(&forces);
+        match &self.hydro {
+            Some(h) => {
+                let inertia = Inertia { coefficient: c, velocities: &self.vel };
+                h.solve_implicit(&self.pos, &self.scene.fixed, &forces, &self.scene.gas, inertia, &mut self.solver)
+            }
+            None => {
+                let (gas, cell) = (self.scene.gas, self.cell);
+                Ok(forces
+                    .iter()
+                    .zip(&self.pos)
+                    .zip(&self.vel)
+                    .map(|((f, p), u)| {
+                        let g = gas.velocity(p[0], &cell);
+                        [(f[0] + c * u[0]) / (1.0 + c), g + (f[1] + c * (u[1] - g)) / (1.0 + c)]
+                    })
+                    .collect())
+            }
+        }
+    }
+
     fn update_terminal_velocities(&mut self) -> Result<()> {
         let mut state = std::mem::take(&mut self.solver);
-        let u0 = self.terminal(&self.forces()?, &mut state);
+        let forces = self.forces()?;
+        self.forces.applied = mean_z(&forces);
+        let u0 = self.terminal(&forces, &mut state);
         self.solver = state;
         self.u0 = u0?;
         Ok(())
+    }
+
+    /// What the hydrodynamics runs: the far field (`auto` may have chosen it by the bed's size,
+    /// `HydroConfig::for_size`) and the solver of the last solve; `None` when free-draining.
+    pub fn hydro_choice(&self) -> Option<HydroChoice> {
+        self.hydro.as_ref().map(|h| HydroChoice {
+            far_field: h.config().far_field.label(),
+            solver: match self.solver.last {
+                Some(SolveInfo::Iterative { .. }) => "iterative",
+                _ if h.is_iterative(self.pos.len() + self.scene.fixed.len()) => "iterative",
+                _ => "direct",
+            },
+        })
+    }
+
+    /// The mean vertical forces per sphere over the last step (zero before the first).
+    pub fn bed_forces(&self) -> BedForces {
+        self.forces
     }
 
     /// Which solver gave the last terminal velocities and, when iterative, its iterations
@@ -310,7 +389,7 @@ impl Simulation {
         Ok(lift / self.pos.len().max(1) as f64)
     }
 
-    /// R_mm for the full-R steppers (identity when free-draining).
+    /// R_mm for the exponential and RK4 steppers (identity when free-draining).
     fn mobile_resistance(&self) -> Result<Vec<f64>> {
         crate::hydro::resistance::dense_fits(self.pos.len() + self.scene.fixed.len())?;
         let nm = 2 * self.pos.len();
@@ -327,9 +406,10 @@ impl Simulation {
     /// Advances one time step; on any error the state is left as it was before the step.
     pub fn step(&mut self) -> Result<()> {
         let (pos0, vel0, u00, solver0) = (self.pos.clone(), self.vel.clone(), self.u0.clone(), self.solver.clone());
+        let forces0 = self.forces;
         let result = self.try_step(&pos0);
         if let Err(e) = result {
-            (self.pos, self.vel, self.u0, self.solver) = (pos0, vel0, u00, solver0);
+            (self.pos, self.vel, self.u0, self.solver, self.forces) = (pos0, vel0, u00, solver0, forces0);
             return Err(match e {
                 Error::BlowUp { message, .. } => Error::BlowUp { step: self.step, message },
                 other => other,
@@ -341,21 +421,32 @@ impl Simulation {
     }
 
     fn try_step(&mut self, before: &[[f64; 2]]) -> Result<()> {
-        self.update_terminal_velocities()?;
         let (h, st) = (self.scene.dt, self.scene.st);
+        let start = mean_z(&self.vel);
         match self.scene.fidelity.stepper {
-            Stepper::ThesisExponential => integrate::thesis_exponential(&mut self.pos, &mut self.vel, &self.u0, h, st),
+            Stepper::ThesisExponential => {
+                self.update_terminal_velocities()?;
+                integrate::thesis_exponential(&mut self.pos, &mut self.vel, &self.u0, h, st)
+            }
+            Stepper::BackwardEuler => {
+                self.u0 = self.backward_euler_velocities(st / h)?;
+                self.vel.clone_from(&self.u0);
+                for (x, u) in self.pos.iter_mut().zip(&self.vel) {
+                    x[0] += h * u[0];
+                    x[1] += h * u[1];
+                }
+            }
             stepper => {
+                self.update_terminal_velocities()?;
                 let r = self.mobile_resistance()?;
-                let f = match stepper {
-                    Stepper::BackwardEuler => integrate::backward_euler,
-                    Stepper::Exponential => integrate::exponential,
-                    _ => integrate::rk4,
-                };
+                let f = if stepper == Stepper::Exponential { integrate::exponential } else { integrate::rk4 };
                 f(&mut self.pos, &mut self.vel, &self.u0, &r, h, st)?;
             }
         }
+        let stepped = mean_z(&self.vel);
         collisions::resolve(&self.cell, &mut self.pos, &mut self.vel, &self.scene.fixed, before);
+        self.forces.hydrodynamic = st * (stepped - start) / h - self.forces.applied;
+        self.forces.contact = st * (mean_z(&self.vel) - stepped) / h;
         if let Some(i) = self.vel.iter().zip(&self.pos).position(|(v, p)| {
             !(v[0].is_finite() && v[1].is_finite() && p[0].is_finite() && p[1].is_finite())
                 || v[0].hypot(v[1]) > BLOW_UP_SPEED
@@ -374,4 +465,9 @@ impl Simulation {
         }
         Ok(())
     }
+}
+
+/// The mean vertical component of per-sphere vectors (0 for none).
+fn mean_z(v: &[[f64; 2]]) -> f64 {
+    v.iter().map(|a| a[1]).sum::<f64>() / v.len().max(1) as f64
 }

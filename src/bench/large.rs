@@ -3,7 +3,7 @@
 //! and the page's benchmark box. The clock is a callback, as in the stage benchmark.
 use crate::error::{Error, Result};
 use crate::hydro::resistance::SolveInfo;
-use crate::scene::{FarField, Gas, Hydrodynamics, Mobile, Scene, Solver};
+use crate::scene::{FarField, Gas, Hydrodynamics, Mobile, Scene, Solver, Stepper};
 use crate::Simulation;
 use serde::Serialize;
 
@@ -22,7 +22,7 @@ pub const CURVE_SIZES: [usize; 4] = [100, 400, 1000, 4000];
 /// Largest N of the curves' methods that hold M∞ as a matrix.
 pub const CURVE_DENSE_MAX: usize = 1000;
 /// The spectral far field of the large-bed runs (the wide presets').
-pub const SPECTRAL: FarField = crate::packing::LARGE_BED_FAR_FIELD;
+pub const SPECTRAL: FarField = crate::hydro::config::LARGE_BED_FAR_FIELD;
 /// Width over height of the wide cells (the wide bubbling preset's 70 × 100).
 pub const WIDE_ASPECT: f64 = 0.7;
 /// Distributor pitch along x (the thesis's 3.5 radii).
@@ -51,6 +51,7 @@ pub struct LargeRow {
     pub tier: Hydrodynamics,
     pub solver: Solver,
     pub far_field: String,
+    pub stepper: Stepper,
     /// Building the simulation (far-field table or sums, placement).
     pub setup_ms: f64,
     pub steps: usize,
@@ -68,11 +69,11 @@ pub struct LargeRow {
 
 impl LargeRow {
     pub const HEADER: &'static str =
-        "      N+Nf  bed     tier       solver     far field        setup_ms   ms/step  steps/s  iters(mean/max)";
+        "      N+Nf  bed     tier       solver     far field        setup_ms   ms/step  steps/s  iters(mean/max)  stepper";
 
     pub fn line(&self) -> String {
         format!(
-            "{:>10} {:<7} {:<10} {:<10} {:<15} {:>9.0} {:>9.2} {:>8.2}  {:>6.1} / {}",
+            "{:>10} {:<7} {:<10} {:<10} {:<15} {:>9.0} {:>9.2} {:>8.2}  {:>6.1} / {:<4}  {}",
             format!("{}+{}", self.mobile, self.fixed),
             match self.bed {
                 Bed::Random => "random",
@@ -85,7 +86,8 @@ impl LargeRow {
             self.ms_per_step,
             1e3 / self.ms_per_step,
             self.iterations_mean,
-            self.iterations_max
+            self.iterations_max,
+            self.stepper.name()
         )
     }
 
@@ -123,12 +125,19 @@ pub struct Method {
     pub solver: Solver,
     pub far_field: FarField,
     pub recycled_vectors: usize,
+    pub stepper: Stepper,
 }
 
 impl Method {
-    /// `tier`, `solver` and `far_field` with the default recycling.
+    /// `tier`, `solver` and `far_field` with the default recycling and stepper.
     pub fn new(tier: Hydrodynamics, solver: Solver, far_field: FarField) -> Method {
-        Method { tier, solver, far_field, recycled_vectors: crate::parameters::RECYCLED_VECTORS.default as usize }
+        Method {
+            tier,
+            solver,
+            far_field,
+            recycled_vectors: crate::parameters::RECYCLED_VECTORS.default as usize,
+            stepper: Stepper::default(),
+        }
     }
 }
 
@@ -154,6 +163,7 @@ pub fn wide_scene(n: usize, bed: Bed, method: Method) -> Result<Scene> {
     scene.fidelity.solver = method.solver;
     scene.fidelity.far_field = method.far_field;
     scene.fidelity.recycled_vectors = method.recycled_vectors;
+    scene.fidelity.stepper = method.stepper;
     scene.validate()?;
     Ok(scene)
 }
@@ -263,6 +273,7 @@ pub fn large_row(n: usize, bed: Bed, method: Method, steps: usize, now_ms: &dyn 
         tier: method.tier,
         solver: method.solver,
         far_field: method.far_field.label(),
+        stepper: method.stepper,
         setup_ms,
         steps: times.len(),
         ms_per_step: super::median(times),

@@ -1,7 +1,7 @@
 //! `stokesbed bench --large`: whole steps of wide beds by size and solver
 //! (`stokesbed::bench::large`), with the process's peak resident memory after each size.
 use stokesbed::bench::large::{large_row, Bed, LargeRow, Method};
-use stokesbed::scene::{FarField, Hydrodynamics, Solver};
+use stokesbed::scene::{FarField, Hydrodynamics, Solver, Stepper};
 
 /// What `--large` was asked for.
 pub struct LargeOptions {
@@ -13,6 +13,8 @@ pub struct LargeOptions {
     pub steps: usize,
     /// Deflation vectors the iterative solve recycles (`fidelity.recycled_vectors`).
     pub recycled_vectors: usize,
+    /// The stepper (`fidelity.stepper`), the default's when `None`.
+    pub stepper: Option<String>,
     pub json: bool,
 }
 
@@ -34,6 +36,7 @@ pub fn large(o: LargeOptions) -> Result<(), String> {
     let tier = Hydrodynamics::parse(&o.tier).map_err(|e| e.to_string())?;
     let solvers: Vec<Solver> =
         o.solvers.iter().map(|s| Solver::parse(s)).collect::<Result<_, _>>().map_err(|e| e.to_string())?;
+    let stepper = o.stepper.as_deref().map(Stepper::parse).transpose().map_err(|e| e.to_string())?.unwrap_or_default();
     let t0 = std::time::Instant::now();
     let now_ms = move || t0.elapsed().as_secs_f64() * 1e3;
     if !o.json {
@@ -41,7 +44,8 @@ pub fn large(o: LargeOptions) -> Result<(), String> {
     }
     for &n in &o.sizes {
         for &solver in &solvers {
-            let method = Method { recycled_vectors: o.recycled_vectors, ..Method::new(tier, solver, far_field) };
+            let method =
+                Method { recycled_vectors: o.recycled_vectors, stepper, ..Method::new(tier, solver, far_field) };
             let row =
                 large_row(n, bed, method, o.steps, &now_ms).map_err(|e| format!("N = {n}, {}: {e}", solver.name()))?;
             let rss = peak_rss_mb();

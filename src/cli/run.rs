@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use stokesbed::stats::regime::{self, RegimeClassifier, WindowLabel};
-use stokesbed::stats::{Observer, ObserverConfig, Row};
+use stokesbed::stats::{Observer, ObserverConfig, PressureDrop, Row};
 use stokesbed::sweep::point::LateDrag;
 use stokesbed::{Scene, Simulation};
 
@@ -99,6 +99,8 @@ pub fn run(opts: RunOptions) -> Result<PathBuf, String> {
     let mut outcome = Ok(());
     // The gas drag over weight, sampled in the second half (as a map point's late means).
     let mut drag = LateDrag::from(0.5 * (scene.time + opts.until));
+    // The pressure drop of the moving bed over its weight, averaged over the same half.
+    let mut pressure = PressureDrop::from(0.5 * (scene.time + opts.until));
     let row = observer.record(sim.time(), sim.positions(), sim.velocities());
     classifier.record(&observer, sim.positions(), sim.velocities());
     pending.push(row.to_csv_line());
@@ -115,6 +117,8 @@ pub fn run(opts: RunOptions) -> Result<PathBuf, String> {
             break;
         }
         let row = observer.record(sim.time(), sim.positions(), sim.velocities());
+        let forces = sim.bed_forces();
+        pressure.push(sim.time(), scene.dt, forces.hydrodynamic, forces.contact);
         if let Err(e) = drag.after_step(&sim) {
             outcome = Err(e.to_string());
             break;
@@ -145,7 +149,7 @@ pub fn run(opts: RunOptions) -> Result<PathBuf, String> {
     // Every file is tried even after one failed: final.json is what a stopped run resumes from.
     let mut failed: Vec<String> = written.err().into_iter().collect();
     failed.extend(write(&dir, "regime.json", &windows_json(&classifier)).err());
-    failed.extend(finish(&dir, &sim, &observer, &rows, &classifier, &drag));
+    failed.extend(finish(&dir, &sim, &observer, &rows, &classifier, (&drag, &pressure)));
     if let Some(first) = failed.first() {
         // finish() always tries final.json: unless its write failed, it holds the state.
         let resumable = if !failed.iter().any(|e| e.contains("final.json")) {
@@ -185,7 +189,7 @@ fn finish(
     obs: &Observer,
     rows: &[Row],
     regimes: &RegimeClassifier,
-    drag: &LateDrag,
+    (drag, pressure): (&LateDrag, &PressureDrop),
 ) -> Vec<String> {
     // Each file is tried even when one before it failed; the errors come back in order.
     let mut failed = Vec::new();
@@ -210,6 +214,8 @@ fn finish(
         "bubble_rise_velocity": {"mean": obs.bubbles().rise_velocity().mean(), "count": obs.bubbles().rise_velocity().count()},
         "regime": regime::summarize(regimes.windows(), regimes.window()),
         "gas_drag": {"late_mean": drag.mean(), "samples": drag.samples()},
+        "pressure_drop": pressure.summary(),
+        "solver": sim.hydro_choice(),
     });
     keep(write(dir, "summary.json", &serde_json::to_string_pretty(&summary).expect("json")));
     let col = |f: fn(&Row) -> f64| rows.iter().map(|r| (r.sample.t, f(r))).collect::<Vec<_>>();

@@ -97,6 +97,28 @@ pub struct HydroConfig {
     pub recycled_vectors: usize,
 }
 
+/// The far field `auto` gives a bed of [`par::ITERATIVE_FROM`] spheres or more in place of the pair
+/// table: the spectral Ewald sum at relative tolerance 1e-6 (U0 within ~1e-6 of the table's, whose
+/// own interpolation error is ~3e-7; docs/ACCURACY.md).
+pub const LARGE_BED_FAR_FIELD: FarField = FarField::Spectral { tolerance: 1e-6 };
+
+impl HydroConfig {
+    /// What the `auto` solver runs for a bed of `spheres` spheres (mobile + fixed): from
+    /// [`par::ITERATIVE_FROM`] on, the measured crossover, a tabulated far field becomes
+    /// [`LARGE_BED_FAR_FIELD`], which the iterative solve applies matrix-free; below it, and under
+    /// an explicit solver, the configuration as given.
+    pub fn for_size(mut self, spheres: usize) -> HydroConfig {
+        if self.solver == Solver::Auto
+            && spheres >= par::ITERATIVE_FROM
+            && matches!(self.far_field, FarField::Table { .. })
+            && self.tier != Hydrodynamics::FreeDraining
+        {
+            self.far_field = LARGE_BED_FAR_FIELD;
+        }
+        self
+    }
+}
+
 impl Default for HydroConfig {
     fn default() -> Self {
         HydroConfig {

@@ -24,6 +24,14 @@ mod krylov;
 
 pub use krylov::{SolveInfo, SolverState, MAX_ITERATIONS, RESTART};
 
+/// The implicit step's inertia (thesis eq 57 under backward Euler): the coefficient c = St/h and
+/// the mobile spheres' velocities U at the start of the step.
+#[derive(Clone, Copy, Debug)]
+pub struct Inertia<'a> {
+    pub coefficient: f64,
+    pub velocities: &'a [[f64; 2]],
+}
+
 /// Absolute tolerance of the Ewald sums the pair table is built from (its interpolation error,
 /// ~3e-7 at the default spacing, dominates).
 pub const TABLE_EWALD_TOLERANCE: f64 = 1e-10;
@@ -169,6 +177,47 @@ impl Hydro {
         state: &mut SolverState,
         mark: &mut dyn FnMut(Stage),
     ) -> Result<Vec<[f64; 2]>> {
+        self.solve_general(mobile, fixed, forces, gas, None, state, mark)
+    }
+
+    /// One backward-Euler step of St dU/dt = −R_mm (U − U0) on the full R (thesis eq 57,
+    /// docs/MODEL.md §Time integration): the velocities U' of (St I + h R_mm) U' = St U + h R_mm U0,
+    /// with U0 of eq 52, solved as eq 52 itself with `inertia.coefficient` c = St/h added to every
+    /// mobile sphere's diagonal block and c (U − u∞_m) to its force. One solve, the cost of one
+    /// terminal-velocity solve, by the direct or the iterative path.
+    pub fn solve_implicit(
+        &self,
+        mobile: &[[f64; 2]],
+        fixed: &[[f64; 2]],
+        forces: &[[f64; 2]],
+        gas: &Gas,
+        inertia: Inertia<'_>,
+        state: &mut SolverState,
+    ) -> Result<Vec<[f64; 2]>> {
+        if !(inertia.coefficient.is_finite() && inertia.coefficient > 0.0) {
+            return Err(Error::invalid("inertia", "St/h must be positive and finite"));
+        }
+        if inertia.velocities.len() != mobile.len() {
+            return Err(Error::invalid("velocities", "needs one velocity per mobile sphere"));
+        }
+        if let Some(i) = inertia.velocities.iter().position(|u| !(u[0].is_finite() && u[1].is_finite())) {
+            return Err(Error::invalid(format!("velocities[{i}]"), "must be finite"));
+        }
+        self.solve_general(mobile, fixed, forces, gas, Some(inertia), state, &mut |_| {})
+    }
+
+    /// Eq 52, with the implicit step's added drag when `inertia` is given.
+    #[allow(clippy::too_many_arguments)] // solve_timed's arguments plus the implicit step's
+    fn solve_general(
+        &self,
+        mobile: &[[f64; 2]],
+        fixed: &[[f64; 2]],
+        forces: &[[f64; 2]],
+        gas: &Gas,
+        inertia: Option<Inertia<'_>>,
+        state: &mut SolverState,
+        mark: &mut dyn FnMut(Stage),
+    ) -> Result<Vec<[f64; 2]>> {
         self.check(mobile, fixed, gas)?;
         if forces.len() != mobile.len() {
             return Err(Error::invalid("forces", "needs one force per mobile sphere"));
@@ -176,20 +225,28 @@ impl Hydro {
         if let Some(i) = forces.iter().position(|f| !(f[0].is_finite() && f[1].is_finite())) {
             return Err(Error::invalid(format!("forces[{i}]"), "must be finite"));
         }
-        let f: Vec<f64> = forces.iter().flatten().copied().collect();
+        let mut f: Vec<f64> = forces.iter().flatten().copied().collect();
         let u_f = self.gas_field(fixed, gas);
         let u_m = self.gas_field(mobile, gas);
         if mobile.is_empty() {
             return Ok(Vec::new());
         }
-        let mut u = match (self.config.tier, &self.lub) {
-            (Hydrodynamics::FreeDraining, _) => f,
-            (Hydrodynamics::Full, Some(lub)) if self.is_iterative(mobile.len() + fixed.len()) => {
-                self.full_velocity_iterative(lub, mobile, fixed, f, (u_m.as_deref(), u_f.as_deref()), state, mark)?
+        // The implicit step: force F + c (U − u∞_m), drag c on each mobile diagonal.
+        let drag = inertia.map_or(0.0, |i| i.coefficient);
+        if let Some(i) = inertia {
+            for (k, (fk, u)) in f.iter_mut().zip(i.velocities.iter().flatten()).enumerate() {
+                *fk += drag * (u - u_m.as_ref().map_or(0.0, |g| g[k]));
             }
-            (Hydrodynamics::Full, Some(lub)) => {
+        }
+        let near_field = self.config.tier == Hydrodynamics::Full || drag > 0.0;
+        let mut u = match self.config.tier {
+            Hydrodynamics::FreeDraining => f.into_iter().map(|v| v / (1.0 + drag)).collect(),
+            _ if near_field && self.is_iterative(mobile.len() + fixed.len()) => {
+                self.full_velocity_iterative(mobile, fixed, f, (u_m.as_deref(), u_f.as_deref()), drag, state, mark)?
+            }
+            _ if near_field => {
                 state.last = Some(SolveInfo::Direct);
-                self.full_velocity(lub, mobile, fixed, f, u_f.as_deref(), mark)?
+                self.full_velocity(mobile, fixed, f, u_f.as_deref(), drag, mark)?
             }
             _ if self.is_iterative(mobile.len() + fixed.len()) => {
                 state.last = None;
@@ -246,9 +303,24 @@ impl Hydro {
         })
     }
 
+    /// The near-field blocks over pairs with at least one `active` sphere: lubrication (full
+    /// tier; DBB: R2B − R2B∞ per pair image, s < cutoff, gap clamped at ξ_min) and the own-image
+    /// block of each active sphere, plus `drag` I on each active sphere's diagonal (the implicit
+    /// step's St/h; 0 otherwise).
+    fn near_field_blocks(&self, pos: &[[f64; 2]], active: impl Fn(usize) -> bool, drag: f64) -> Result<Vec<Block>> {
+        let mut out = match &self.lub {
+            Some(lub) => self.lubrication(lub, pos, &active)?,
+            None => Vec::new(),
+        };
+        if drag > 0.0 {
+            out.extend((0..pos.len()).filter(|&k| active(k)).map(|k| (k, k, [[drag, 0.0], [0.0, drag]])));
+        }
+        Ok(out)
+    }
+
     /// Lubrication blocks (DBB: R2B − R2B∞ per pair image, s < cutoff, gap clamped at ξ_min)
     /// over pairs with at least one `active` sphere, plus the own-image block of each active one.
-    fn lubrication(&self, lub: &Lubrication, pos: &[[f64; 2]], active: impl Fn(usize) -> bool) -> Result<Vec<Block>> {
+    fn lubrication(&self, lub: &Lubrication, pos: &[[f64; 2]], active: &impl Fn(usize) -> bool) -> Result<Vec<Block>> {
         let pairs = neighbors::pairs_within(&self.cell, pos, self.config.cutoff)?;
         let s_min = 2.0 + self.config.xi_min;
         let mut out = Vec::with_capacity(4 * pairs.len() + pos.len());
@@ -291,7 +363,7 @@ impl Hydro {
         }
         let mut r = dense::spd_inverse(&self.far_field(&pos)?, n).ok_or_else(|| self.not_pd(mobile, fixed))?;
         if let Some(lub) = &self.lub {
-            for (i, j, b) in self.lubrication(lub, &pos, |_| true)? {
+            for (i, j, b) in self.lubrication(lub, &pos, &|_| true)? {
                 for (a, row) in b.iter().enumerate() {
                     for (c, v) in row.iter().enumerate() {
                         r[(2 * i + a) * n + 2 * j + c] += v;

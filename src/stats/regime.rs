@@ -33,7 +33,8 @@ pub const TRANSPORT_SURFACE: f64 = 0.5;
 /// flux, which a bed with a surface cannot carry on average (gas above the terminal velocity).
 pub const TRANSPORT_VELOCITY: f64 = 0.1;
 /// Settling: mean vertical velocity of the mobile spheres below −this (u_t) over the window
-/// (with a floor): the bed is still falling onto the distributor.
+/// (with a floor), in a fall that has gone on since the first window: the bed is still falling
+/// onto the distributor.
 pub const SETTLING_VELOCITY: f64 = 0.02;
 /// Packed: mean kinetic energy per sphere E = ⟨|U|²⟩ below this (u_t²), an rms speed of 0.03 u_t:
 /// at rest on the distributor (the ΔP–u* curve below its plateau: the gas is not carrying the bed).
@@ -377,7 +378,7 @@ impl RegimeClassifier {
         let slug = a.slug as f64 / s;
         let label = if e.surface < TRANSPORT_SURFACE || e.mean_uz > TRANSPORT_VELOCITY {
             Regime::Transport
-        } else if self.floor.is_some() && e.mean_uz < -SETTLING_VELOCITY {
+        } else if self.floor.is_some() && e.mean_uz < -SETTLING_VELOCITY && self.still_settling() {
             Regime::Settling
         } else if e.kinetic_energy < PACKED_KINETIC_ENERGY {
             Regime::Packed
@@ -395,6 +396,13 @@ impl RegimeClassifier {
             Regime::Homogeneous
         };
         (label, e)
+    }
+
+    /// Settling is the transient of a start (or a change of settings, which starts the windows
+    /// again): a fall that goes on from the first window. A falling window after any other label
+    /// is one phase of a steady bed's cycle (a bubble's wake, a slug's collapse), not settling.
+    fn still_settling(&self) -> bool {
+        self.windows.last().is_none_or(|w| w.label == Regime::Settling)
     }
 
     fn packed_height(&self, n: f64) -> f64 {

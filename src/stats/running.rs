@@ -44,3 +44,12 @@ impl Welford {
         self.variance().sqrt()
     }
 }
+
+/// The two-sided 95 % Student-t quantile for `df` degrees of freedom (1.96 beyond 10; NaN at 0).
+pub fn t95(df: usize) -> f64 {
+    const T95: [f64; 10] = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228];
+    match df {
+        0 => f64::NAN,
+        d => T95.get(d - 1).copied().unwrap_or(1.96),
+    }
+}

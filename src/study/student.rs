@@ -23,9 +23,7 @@ impl Estimate {
         if n < 2 {
             return Estimate { mean: w.mean(), ci95: f64::NAN };
         }
-        // Two-sided 95 % Student t for n − 1 degrees of freedom.
-        const T95: [f64; 10] = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228];
-        let t = T95.get(n - 2).copied().unwrap_or(1.96);
+        let t = crate::stats::running::t95(n - 1);
         let sample_std = (w.variance() * n as f64 / (n - 1) as f64).sqrt();
         Estimate { mean: w.mean(), ci95: t * sample_std / (n as f64).sqrt() }
     }

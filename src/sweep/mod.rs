@@ -245,6 +245,14 @@ pub struct RunResult {
     /// summaries written before it was measured.
     #[serde(default)]
     pub gas_drag: Option<f64>,
+    /// Late-time pressure drop of the moving bed over its weight (summary.json
+    /// `pressure_drop.late_mean`, docs/MODEL.md §Fluidization curve); `None` in older summaries.
+    #[serde(default)]
+    pub pressure_drop: Option<f64>,
+    /// Late-time mean of the contact force over weight (`pressure_drop.contact`): negative where
+    /// the distributor's periodic image holds the bed from above.
+    #[serde(default)]
+    pub contact: Option<f64>,
 }
 
 /// The label and late-time means of one run from its summary.json and series.csv (the second
@@ -261,7 +269,16 @@ pub fn run_result(summary: &str, series: Option<&str>) -> Result<RunResult, Stri
         (ke, com) = late;
     }
     let gas_drag = field("gas_drag", "late_mean");
-    Ok(RunResult { label: label.to_string(), agreement, kinetic_energy: ke, com_height: com, gas_drag })
+    let (pressure_drop, contact) = (field("pressure_drop", "late_mean"), field("pressure_drop", "contact"));
+    Ok(RunResult {
+        label: label.to_string(),
+        agreement,
+        kinetic_energy: ke,
+        com_height: com,
+        gas_drag,
+        pressure_drop,
+        contact,
+    })
 }
 
 /// Means of `kinetic_energy` and `com_height` over the rows of series.csv in the second half
@@ -306,6 +323,13 @@ pub struct MapPoint {
     /// maps made before it was).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub gas_drag: Option<f64>,
+    /// Late-time pressure drop of the moving bed over its weight, averaged over the seeds that
+    /// measured it (absent from maps made before it was).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pressure_drop: Option<f64>,
+    /// Late-time contact force over weight, averaged likewise (negative: held from above).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub contact: Option<f64>,
 }
 
 /// A value as JSON: a number when it parses as one, else the string.
@@ -346,6 +370,8 @@ pub fn aggregate(params: &[(String, String)], runs: &[RunResult]) -> MapPoint {
         kinetic_energy: mean(|r| r.kinetic_energy),
         com_height: mean(|r| r.com_height),
         gas_drag: mean(|r| r.gas_drag.unwrap_or(f64::NAN)),
+        pressure_drop: mean(|r| r.pressure_drop.unwrap_or(f64::NAN)),
+        contact: mean(|r| r.contact.unwrap_or(f64::NAN)),
     }
 }
 

@@ -1,13 +1,14 @@
 //! One map point run in-process, as the page's sweep workers run it: the scene stepped to
 //! `until` without frames, its windows labelled as `stokesbed run` labels them, and the
 //! [`RunResult`] a finished run contributes to a map (label and agreement of the run's second
-//! half, late-time means of E, h and the gas drag over weight).
+//! half, late-time means of E, h, the frozen-bed gas drag and the moving bed's pressure drop over
+//! weight).
 use super::RunResult;
 use crate::error::Result;
 use crate::parameters::{Apply, Parameter};
 use crate::stats::regime::summarize;
 use crate::stats::regime_run::SampledRegime;
-use crate::stats::Welford;
+use crate::stats::{PressureDrop, Welford};
 use crate::{Scene, Simulation};
 
 /// The gas drag (`Simulation::gas_drag`, one resistance matrix) is sampled this often in the
@@ -86,6 +87,7 @@ pub struct PointRun {
     kinetic_energy: Welford,
     com_height: Welford,
     gas_drag: LateDrag,
+    pressure_drop: PressureDrop,
 }
 
 impl PointRun {
@@ -103,6 +105,7 @@ impl PointRun {
             kinetic_energy: Welford::new(),
             com_height: Welford::new(),
             gas_drag: LateDrag::from(late_from),
+            pressure_drop: PressureDrop::from(late_from),
         };
         run.regime.after_step(&run.sim);
         Ok(run)
@@ -130,6 +133,8 @@ impl PointRun {
             }
             self.sim.step()?;
             self.regime.after_step(&self.sim);
+            let forces = self.sim.bed_forces();
+            self.pressure_drop.push(self.sim.time(), self.sim.scene().dt, forces.hydrodynamic, forces.contact);
             if self.sim.time() >= self.late_from {
                 let s = self.sim.sample();
                 self.kinetic_energy.push(s.kinetic_energy);
@@ -153,6 +158,8 @@ impl PointRun {
             kinetic_energy: late(&self.kinetic_energy),
             com_height: late(&self.com_height),
             gas_drag: self.gas_drag.mean(),
+            pressure_drop: self.pressure_drop.summary().map(|p| p.late_mean),
+            contact: self.pressure_drop.summary().map(|p| p.contact),
         }
     }
 }

@@ -169,6 +169,36 @@ fn falling_spheres_settle_and_a_dilute_suspension_is_transport() {
 }
 
 #[test]
+fn a_fall_is_settling_only_while_it_goes_on_from_the_start() {
+    // Windows of 21: a falling bed, falling again, then a bubbling bed, then the same fall: the
+    // first two are the start's settling, the last is a phase of a steady bed's cycle.
+    let s = scene(Gas::Uniform { u: 0.2 });
+    let dense = bed(25.0, |_, _| false);
+    let holed = spaced_bed(28.0, 2.6, |x, z| (x - 8.75).powi(2) + (z - 14.0).powi(2) < 16.0);
+    let falling = vec![[0.0, -0.5]; dense.len()];
+    let mut obs = Observer::new(ObserverConfig::default(), s.cell, &s.fixed);
+    let mut c = RegimeClassifier::with_window(&s, 21.0);
+    let mut t = 0.0;
+    let mut feed = |pos: &[[f64; 2]], vel: &[[f64; 2]]| {
+        for _ in 0..21 {
+            obs.record(t, pos, vel);
+            c.record(&obs, pos, vel);
+            t += 1.0;
+        }
+    };
+    feed(&dense, &falling);
+    feed(&dense, &falling);
+    feed(&holed, &jiggle(holed.len(), 0.2, 4));
+    feed(&dense, &falling);
+    c.finish();
+    let labels: Vec<Regime> = c.windows().iter().map(|w| w.label).collect();
+    assert_eq!(labels.len(), 4, "{labels:?}");
+    assert_eq!(&labels[..2], &[Regime::Settling, Regime::Settling], "{labels:?}");
+    assert_ne!(labels[2], Regime::Settling, "{labels:?}");
+    assert_ne!(labels[3], Regime::Settling, "a fall after a steady window is not settling: {labels:?}");
+}
+
+#[test]
 fn the_run_label_is_the_second_half_majority() {
     let w = |index: usize, label: Regime| WindowLabel {
         index,

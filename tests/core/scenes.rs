@@ -94,8 +94,32 @@ fn bad_scenes_name_the_field() {
 }
 
 #[test]
+fn the_auto_solver_takes_the_fast_far_field_from_the_crossover() {
+    // A preset's pair table stays below `ITERATIVE_FROM` spheres; from it on, under `auto`, the
+    // run takes the spectral far field and the iterative solve, and says so; an explicit solver
+    // keeps the table.
+    use stokesbed::hydro::config::LARGE_BED_FAR_FIELD;
+    use stokesbed::parameters::ITERATIVE_FROM;
+    let small = stokesbed::Simulation::new(&Scene::preset("bubbling").unwrap()).unwrap();
+    let choice = small.hydro_choice().unwrap();
+    assert_eq!((choice.far_field.as_str(), choice.solver), ("table 0.25", "direct"));
+    let mut big = Scene::preset("sedimentation").unwrap();
+    big = big.with_set("cell", "[120, 2, 150]").unwrap();
+    big = big.with_set("mobile.random.z_range", "[3, 150]").unwrap();
+    big = big.with_set("mobile.random.count", &ITERATIVE_FROM.to_string()).unwrap();
+    let mut sim = stokesbed::Simulation::new(&big).unwrap();
+    sim.step().unwrap();
+    let choice = sim.hydro_choice().unwrap();
+    assert_eq!((choice.far_field, choice.solver), (LARGE_BED_FAR_FIELD.label(), "iterative"));
+    let direct = big.with_set("fidelity.solver", "\"direct\"").unwrap();
+    let choice = stokesbed::Simulation::new(&direct).unwrap().hydro_choice().unwrap();
+    assert_eq!((choice.far_field.as_str(), choice.solver), ("table 0.25", "direct"));
+}
+
+#[test]
 fn a_larger_count_grows_the_cell_below_jamming_and_turns_spectral_past_the_dense_limit() {
-    use stokesbed::packing::{LARGE_BED_FAR_FIELD, MAX_AREA_FRACTION};
+    use stokesbed::hydro::config::LARGE_BED_FAR_FIELD;
+    use stokesbed::packing::MAX_AREA_FRACTION;
     use stokesbed::scene::Mobile;
     let bubbling = Scene::preset("bubbling").unwrap(); // 17.5 × 50, band [3, 50], 5 fixed
     let same = bubbling.with_count(50).unwrap();

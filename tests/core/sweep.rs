@@ -146,7 +146,9 @@ fn late_means_average_the_second_half_of_the_series() {
             agreement: Some(0.75),
             kinetic_energy: 2.0,
             com_height: 6.0,
-            gas_drag: None
+            gas_drag: None,
+            pressure_drop: None,
+            contact: None
         }
     );
     let with_drag = summary(3.0, None).replacen('{', "{\"gas_drag\": {\"late_mean\": 0.75, \"samples\": 2}, ", 1);
@@ -156,7 +158,15 @@ fn late_means_average_the_second_half_of_the_series() {
 }
 
 fn result(label: &str, agreement: Option<f64>, ke: f64) -> RunResult {
-    RunResult { label: label.into(), agreement, kinetic_energy: ke, com_height: 1.0, gas_drag: None }
+    RunResult {
+        label: label.into(),
+        agreement,
+        kinetic_energy: ke,
+        com_height: 1.0,
+        gas_drag: None,
+        pressure_drop: None,
+        contact: None,
+    }
 }
 
 #[test]

@@ -155,7 +155,8 @@ fn legend(ctx: &CanvasRenderingContext2d, map: &RegimeMap, w: f64, y0: f64) {
     }
 }
 
-/// Bed expansion and gas drag over weight against u*, the weight line and u_mf.
+/// Bed expansion, the moving bed's pressure drop and the frozen-bed drag over weight against u*,
+/// the weight line and u_mf; points where the bed is held from above are ringed.
 fn draw_fluidization(page: &Page) -> Result<(), String> {
     let backend = CanvasBackend::new(ids::FLUIDIZATION).ok_or("no fluidization canvas")?;
     let root = backend.into_drawing_area();
@@ -169,9 +170,9 @@ fn draw_fluidization(page: &Page) -> Result<(), String> {
     };
     let pts =
         |ys: &[Option<f64>]| -> Vec<(f64, f64)> { c.u.iter().zip(ys).filter_map(|(&u, y)| Some((u, (*y)?))).collect() };
-    let (expansion, drag) = (pts(&c.expansion), pts(&c.drag));
+    let (expansion, pressure, drag) = (pts(&c.expansion), pts(&c.pressure), pts(&c.drag));
     // Headroom above the data for the legend.
-    let y_max = expansion.iter().chain(&drag).map(|p| p.1).fold(1.2f64, f64::max) * 1.4;
+    let y_max = expansion.iter().chain(&pressure).chain(&drag).map(|p| p.1).fold(1.2f64, f64::max) * 1.4;
     let x_max = c.u.iter().copied().fold(0.1f64, f64::max);
     let row = c.row.as_ref().map_or(String::new(), |(k, v)| format!(" at {} {v}", short_key(k)));
     let mut chart = ChartBuilder::on(&root)
@@ -195,7 +196,11 @@ fn draw_fluidization(page: &Page) -> Result<(), String> {
     chart
         .draw_series(std::iter::once(Text::new("weight", (0.86 * x_max, 1.0 + 0.015 * y_max), ("sans-serif", 11))))
         .map_err(e)?;
-    let series = [("bed expansion h/h(0)", &expansion, LINE_COLOURS[1]), ("gas drag / weight", &drag, LINE_COLOURS[0])];
+    let series = [
+        ("bed expansion h/h(0)", &expansion, LINE_COLOURS[1]),
+        ("pressure drop / weight", &pressure, LINE_COLOURS[0]),
+        ("frozen-bed drag / weight", &drag, LINE_COLOURS[3]),
+    ];
     for (name, points, colour) in series {
         if points.is_empty() {
             continue;
@@ -217,10 +222,27 @@ fn draw_fluidization(page: &Page) -> Result<(), String> {
             )))
             .map_err(e)?;
     }
-    if drag.is_empty() {
+    let held: Vec<(f64, f64)> =
+        c.u.iter()
+            .zip(&c.pressure)
+            .zip(&c.held)
+            .filter(|(_, h)| **h)
+            .filter_map(|((&u, p), _)| Some((u, (*p)?)))
+            .collect();
+    if !held.is_empty() {
+        chart.draw_series(held.iter().map(|&p| Circle::new(p, 7, BLACK.stroke_width(1)))).map_err(e)?;
         chart
             .draw_series(std::iter::once(Text::new(
-                "drag: press Fluidization curve".to_string(),
+                "ringed: held from above by the distributor's periodic image".to_string(),
+                (0.02 * x_max, 0.16 * y_max),
+                ("sans-serif", 11),
+            )))
+            .map_err(e)?;
+    }
+    if pressure.is_empty() && drag.is_empty() {
+        chart
+            .draw_series(std::iter::once(Text::new(
+                "pressure drop: press Fluidization curve".to_string(),
                 (0.02 * x_max, 0.08 * y_max),
                 ("sans-serif", 11),
             )))

@@ -8,8 +8,8 @@ use stokesbed::{Sample, Scene};
 
 /// Bumped whenever a message changes shape (3: far field and cutoff in `Params`, `Cost`; 4: the
 /// regime windows in frames, `Sweep`; 5: the solver in `Params` and its report in frames; 6:
-/// `Rewind`, the bench's scope; 7: the worker's memory in frames).
-pub const PROTOCOL_VERSION: u32 = 7;
+/// `Rewind`, the bench's scope; 7: the worker's memory in frames; 8: the far field run in frames).
+pub const PROTOCOL_VERSION: u32 = 8;
 
 /// Page → worker.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -296,6 +296,10 @@ pub struct FrameHeader {
     /// Which solver gave the last step's terminal velocities, and its iterations.
     #[serde(default)]
     pub solver: Option<SolveInfo>,
+    /// The far field the run uses (`FarField::label`), which the `auto` solver may have chosen by
+    /// the bed's size in place of the scene's (`HydroConfig::for_size`); none when free-draining.
+    #[serde(default)]
+    pub far_field_used: Option<String>,
     /// The worker's wasm linear memory in bytes (`crate::memory`; none natively).
     #[serde(default)]
     pub memory: Option<u64>,

@@ -22,28 +22,32 @@ pub const FAMILIES: [Family; 4] = [
     Family {
         name: "bubbling",
         preset: "bubbling",
-        sets: &[("fidelity.hydrodynamics", "full")],
+        sets: &[("fidelity.hydrodynamics", "full"), ("fidelity.stepper", "thesis-exponential")],
         presets: &["bubbling", "channeling", "sedimentation"],
         json: include_str!("../../assets/maps/bubbling/map.json"),
     },
     Family {
         name: "slugging",
         preset: "slugging",
-        sets: &[("fidelity.hydrodynamics", "full")],
+        sets: &[("fidelity.hydrodynamics", "full"), ("fidelity.stepper", "thesis-exponential")],
         presets: &["slugging"],
         json: include_str!("../../assets/maps/slugging/map.json"),
     },
     Family {
         name: "spout",
         preset: "spouted-bed",
-        sets: &[("fidelity.hydrodynamics", "full")],
+        sets: &[("fidelity.hydrodynamics", "full"), ("fidelity.stepper", "thesis-exponential")],
         presets: &["spouted-bed"],
         json: include_str!("../../assets/maps/spout/map.json"),
     },
     Family {
         name: "cohesion",
         preset: "mixed-cohesive",
-        sets: &[("cohesion.cohesive.fraction", "1"), ("fidelity.hydrodynamics", "full")],
+        sets: &[
+            ("cohesion.cohesive.fraction", "1"),
+            ("fidelity.hydrodynamics", "full"),
+            ("fidelity.stepper", "thesis-exponential"),
+        ],
         presets: &["mixed-cohesive", "cohesive-sedimentation"],
         json: include_str!("../../assets/maps/cohesion/map.json"),
     },
@@ -200,8 +204,14 @@ impl RegimeMap {
         if let Some(e) = p.kinetic_energy {
             words += &format!(", E {e:.2e}");
         }
+        if let Some(d) = p.pressure_drop {
+            words += &format!(", pressure drop/weight {d:.2}");
+        }
         if let Some(d) = p.gas_drag {
-            words += &format!(", drag/weight {d:.2}");
+            words += &format!(", frozen-bed drag/weight {d:.2}");
+        }
+        if p.contact.is_some_and(|c| c < HELD_FROM_ABOVE) {
+            words += " (held from above by the distributor's periodic image)";
         }
         words
     }
@@ -300,13 +310,20 @@ pub fn local_axis(map_axis: &Axis, v: f64, size: usize) -> Axis {
 }
 
 /// The fluidization curve read from a map with a `gas.u` axis: at the other axis's value
-/// nearest `scene`'s (on the map's scale), per u*: bed expansion (h over h at the smallest u*, when that is 0) and
-/// the gas drag over weight where the map has it; u_mf by docs/MODEL.md §Fluidization curve.
+/// nearest `scene`'s (on the map's scale), per u*: bed expansion (h over h at the smallest u*,
+/// when that is 0), the moving bed's pressure drop and the frozen-bed gas drag over weight where
+/// the map has them; u_mf by docs/MODEL.md §Fluidization curve.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Curve {
     pub u: Vec<f64>,
     pub expansion: Vec<Option<f64>>,
+    /// The pressure drop of the moving bed over its weight (maps from summary.json `pressure_drop`).
+    pub pressure: Vec<Option<f64>>,
+    /// The frozen-bed gas drag over weight (a diagnostic).
     pub drag: Vec<Option<f64>>,
+    /// Whether the distributor's periodic image holds the bed from above at this u*.
+    pub held: Vec<bool>,
+    /// From the pressure drop where the map has it, else from the frozen-bed drag.
     pub u_mf: Option<f64>,
     /// The other axis and the value of the row read.
     pub row: Option<(String, String)>,
@@ -314,6 +331,10 @@ pub struct Curve {
 
 /// Drag over weight below which a point counts as packed in the u_mf construction.
 pub const PACKED_DRAG: f64 = 0.8;
+
+/// Contact force over weight below which the bed is held from above (by the distributor's
+/// periodic image): a push of 2 % of the weight.
+pub const HELD_FROM_ABOVE: f64 = -0.02;
 
 pub fn fluidization_curve(map: &RegimeMap, scene: &Scene) -> Option<Curve> {
     let ku = map.axes.iter().position(|a| a.key == "gas.u")?;
@@ -341,8 +362,44 @@ pub fn fluidization_curve(map: &RegimeMap, scene: &Scene) -> Option<Curve> {
     let u: Vec<f64> = rows.iter().map(|r| r.0).collect();
     let expansion = rows.iter().map(|r| Some(r.1.com_height? / h0?)).collect();
     let drag: Vec<Option<f64>> = rows.iter().map(|r| r.1.gas_drag).collect();
-    let u_mf = minimum_fluidization(&u, &drag);
-    Some(Curve { u, expansion, drag, u_mf, row })
+    let pressure: Vec<Option<f64>> = rows.iter().map(|r| r.1.pressure_drop).collect();
+    let held = rows.iter().map(|r| r.1.contact.is_some_and(|c| c < HELD_FROM_ABOVE)).collect();
+    let u_mf = if pressure.iter().any(Option::is_some) {
+        minimum_fluidization_of_pressure(&u, &pressure)
+    } else {
+        minimum_fluidization(&u, &drag)
+    };
+    Some(Curve { u, expansion, pressure, drag, held, u_mf, row })
+}
+
+/// u_mf from the moving bed's pressure drop: where the least-squares line a + b u* through the
+/// packed points (below [`PACKED_DRAG`], u* = 0 included: a bed at rest keeps part of its weight
+/// on its lubrication films, so the line need not pass through the origin) reaches 1; with fewer
+/// than two packed points, where the curve first crosses 1.
+pub fn minimum_fluidization_of_pressure(u: &[f64], pressure: &[Option<f64>]) -> Option<f64> {
+    let pts: Vec<(f64, f64)> = u.iter().zip(pressure).filter_map(|(&u, d)| Some((u, (*d)?))).collect();
+    if pts.iter().all(|p| p.1 < 1.0 - 0.05) {
+        return None;
+    }
+    let packed: Vec<&(f64, f64)> = pts.iter().filter(|(_, d)| *d < PACKED_DRAG).collect();
+    if packed.len() >= 2 {
+        let n = packed.len() as f64;
+        let (mu, md) = (packed.iter().map(|p| p.0).sum::<f64>() / n, packed.iter().map(|p| p.1).sum::<f64>() / n);
+        let sxx: f64 = packed.iter().map(|p| (p.0 - mu).powi(2)).sum();
+        let b = packed.iter().map(|p| (p.0 - mu) * (p.1 - md)).sum::<f64>() / sxx;
+        if sxx > 0.0 && b > 0.0 {
+            return Some(mu + (1.0 - md) / b);
+        }
+    }
+    crossing(&pts)
+}
+
+/// Where piecewise-linear points first cross 1.
+fn crossing(pts: &[(f64, f64)]) -> Option<f64> {
+    pts.windows(2).find(|w| w[0].1 < 1.0 && w[1].1 >= 1.0).map(|w| {
+        let (a, b) = (w[0], w[1]);
+        a.0 + (1.0 - a.1) * (b.0 - a.0) / (b.1 - a.1)
+    })
 }
 
 /// u_mf: where the line through the origin fitted to the packed points (u > 0, drag below
@@ -357,10 +414,7 @@ pub fn minimum_fluidization(u: &[f64], drag: &[Option<f64>]) -> Option<f64> {
         let slope = packed.iter().map(|(u, d)| u * d).sum::<f64>() / packed.iter().map(|(u, _)| u * u).sum::<f64>();
         return (slope > 0.0).then(|| 1.0 / slope);
     }
-    pts.windows(2).find(|w| w[0].1 < 1.0 && w[1].1 >= 1.0).map(|w| {
-        let (a, b) = (w[0], w[1]);
-        a.0 + (1.0 - a.1) * (b.0 - a.0) / (b.1 - a.1)
-    })
+    crossing(&pts)
 }
 
 /// The map canvas's plot area: margins in canvas pixels for the axis labels (left, below), the

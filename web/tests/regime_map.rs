@@ -101,6 +101,20 @@ fn u_mf_is_where_the_packed_line_reaches_the_weight() {
 }
 
 #[test]
+fn u_mf_of_the_pressure_drop_is_where_its_packed_line_reaches_the_weight() {
+    // The moving bed's pressure drop of the bubbling preset under backward Euler (docs/MODEL.md
+    // §Fluidization curve): its packed branch does not pass through the origin.
+    let u = [0.0, 0.02, 0.05, 0.08, 0.1, 0.2];
+    let p = [Some(0.39), Some(0.541), Some(0.654), Some(0.884), Some(0.99), Some(0.989)];
+    // Least squares over the points below 0.8 (u* 0, 0.02, 0.05), by hand: b = 5.1605, ū = 0.023333,
+    // p̄ = 0.528333, so u_mf = ū + (1 − p̄)/b = 0.11473.
+    let u_mf = stokesbed_web::regime_map::minimum_fluidization_of_pressure(&u, &p).unwrap();
+    assert!((u_mf - 0.11473).abs() < 1e-4, "{u_mf}");
+    let never = [Some(0.39), Some(0.5), Some(0.6), Some(0.7), Some(0.8), Some(0.9)];
+    assert_eq!(stokesbed_web::regime_map::minimum_fluidization_of_pressure(&u, &never), None);
+}
+
+#[test]
 fn the_shipped_map_gives_the_expansion_and_no_drag() {
     let map = shipped("bubbling");
     // St 15 reads the nearest row, St 19.31.
@@ -110,6 +124,7 @@ fn the_shipped_map_gives_the_expansion_and_no_drag() {
     assert_eq!(c.expansion[0], Some(1.0));
     assert!(c.expansion[7].unwrap() > 1.3, "the bed expands at u* 0.6: {:?}", c.expansion);
     assert!(c.drag.iter().all(Option::is_none) && c.u_mf.is_none(), "made before the drag was measured");
+    assert!(c.pressure.iter().all(Option::is_none) && !c.held.iter().any(|&h| h), "and before the pressure drop");
 }
 
 #[test]

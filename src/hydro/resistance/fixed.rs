@@ -20,7 +20,6 @@ use super::{Hydro, Stage};
 use crate::error::{Error, Result};
 use crate::hydro::block_csr::{Block, BlockCsr};
 use crate::hydro::dense;
-use crate::hydro::lubrication::Lubrication;
 
 impl Hydro {
     /// Far-field tier: U = M_mm F − M_mf M_ff⁻¹ (M_fm F + u∞_f) (fixed spheres held at rest).
@@ -59,14 +58,15 @@ impl Hydro {
         Ok(u)
     }
 
-    /// Full tier, the congruence formulation of the module doc.
+    /// Full tier, the congruence formulation of the module doc; `drag` (the implicit step's
+    /// St/h, else 0) joins L on the mobile diagonal.
     pub(super) fn full_velocity(
         &self,
-        lub: &Lubrication,
         mobile: &[[f64; 2]],
         fixed: &[[f64; 2]],
         f: Vec<f64>,
         u_f: Option<&[f64]>,
+        drag: f64,
         mark: &mut dyn FnMut(Stage),
     ) -> Result<Vec<f64>> {
         let (nf, nm) = (fixed.len(), mobile.len());
@@ -75,7 +75,7 @@ impl Hydro {
         let mut c = self.far_field(&pos)?;
         mark(Stage::FarField);
         let to_public = |k: usize| if k < nf { nm + k } else { k - nf };
-        let blocks = self.lubrication(lub, &pos, |k| k >= nf).map_err(|e| match e {
+        let blocks = self.near_field_blocks(&pos, |k| k >= nf, drag).map_err(|e| match e {
             Error::NotPositiveDefinite { closest: (i, j), distance } => {
                 let (a, b) = (to_public(i), to_public(j));
                 Error::NotPositiveDefinite { closest: (a.min(b), a.max(b)), distance }

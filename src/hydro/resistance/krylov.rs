@@ -9,7 +9,6 @@ use crate::hydro::dense;
 use crate::hydro::ewald::SpectralMobility;
 use crate::hydro::iterative::deflation::Deflation;
 use crate::hydro::iterative::{self, gmres, Failure, Problem};
-use crate::hydro::lubrication::Lubrication;
 use crate::parameters as par;
 use serde::{Deserialize, Serialize};
 
@@ -84,15 +83,15 @@ impl Hydro {
     }
 
     /// Full tier by GMRES: V_m = U0_m − u∞_m from `f` (F_m) and the gas at the mobile
-    /// (`u_m`) and fixed (`u_f`) spheres.
+    /// (`u_m`) and fixed (`u_f`) spheres; `drag` (the implicit step's St/h, else 0) joins L_mm.
     #[allow(clippy::too_many_arguments)] // the direct path's arguments plus the warm start
     pub(super) fn full_velocity_iterative(
         &self,
-        lub: &Lubrication,
         mobile: &[[f64; 2]],
         fixed: &[[f64; 2]],
         f: Vec<f64>,
         (u_m, u_f): (Option<&[f64]>, Option<&[f64]>),
+        drag: f64,
         state: &mut SolverState,
         mark: &mut dyn FnMut(Stage),
     ) -> Result<Vec<f64>> {
@@ -101,7 +100,7 @@ impl Hydro {
         let pos: Vec<[f64; 2]> = mobile.iter().chain(fixed).copied().collect();
         let mut m = self.mobility_operator(&pos)?;
         mark(Stage::FarField);
-        let (l, force) = split_lubrication(self.lubrication(lub, &pos, |k| k < nm)?, nm, f, u_f);
+        let (l, force) = split_lubrication(self.near_field_blocks(&pos, |k| k < nm, drag)?, nm, f, u_f);
         mark(Stage::Lubrication);
         let fixed_factor = self.fixed_factor(&m, fixed, nm).ok_or_else(|| self.not_pd(mobile, fixed))?;
         mark(Stage::Factorisation);

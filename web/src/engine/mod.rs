@@ -371,6 +371,7 @@ impl Engine {
             samples: std::mem::take(&mut self.samples),
             regime: std::mem::take(&mut self.closed),
             solver: sim.solve_info(),
+            far_field_used: sim.hydro_choice().map(|c| c.far_field),
             memory: crate::memory::wasm_bytes(),
         };
         self.cohesion_changed = false;

@@ -47,11 +47,14 @@ impl Page {
     pub fn perf_text(&self) -> String {
         let Some(f) = &self.frame else { return String::new() };
         let (h, p) = (&f.header, &f.header.params);
-        let far = match p.far_field {
+        let mut far = match p.far_field {
             FarField::Table { spacing } => format!("tabulated far field (spacing {spacing})"),
             FarField::Direct { tolerance } => format!("direct Ewald (tolerance {tolerance:e})"),
             FarField::Spectral { tolerance } => format!("spectral Ewald (tolerance {tolerance:e})"),
         };
+        if let Some(used) = h.far_field_used.as_ref().filter(|u| **u != p.far_field.label()) {
+            far = format!("far field {used} (chosen by the auto solver for {} spheres)", h.n_mobile + h.n_fixed);
+        }
         let solver = match h.solver {
             Some(SolveInfo::Direct) => ", direct solve".to_string(),
             Some(SolveInfo::Iterative { iterations, residual }) => {

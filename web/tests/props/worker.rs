@@ -222,6 +222,8 @@ fn from_worker_seeds() -> &'static [String] {
             kinetic_energy: 0.1,
             com_height: 20.0,
             gas_drag: Some(0.9),
+            pressure_drop: Some(1.0),
+            contact: Some(0.0),
         };
         let cost = stokesbed::study::Cost {
             label: "rk4".into(),
