@@ -1,12 +1,15 @@
 #!/usr/bin/env python3
-"""Do the cheaper hydrodynamic tiers give the default tier's regime labels? (issue 11, maps)
+"""Which fidelity settings keep the regime labels? The tiers, or the steppers.
 
-Runs a sample of map points (presets and --set values below) at each tier in `TIERS`, seeds 1
-and 2, through GNU parallel, then prints one markdown row per point: the label and agreement of
-each tier's run. The shipped maps (assets/maps/README.md) use the cheapest tier this shows to
-keep the labels.
+Runs a sample of map points (presets and --set values below) under each setting of one knob,
+through GNU parallel, then prints one markdown row per point: the label and agreement of each
+setting's run per seed. `--knob tier` (seeds 1 and 2): full, far-field, free-draining; the shipped
+maps (assets/maps/README.md) use the cheapest tier this shows to keep the labels. `--knob stepper`
+(seeds 1–3): the thesis stepper, backward Euler and the exact exponential on the full R, and
+backward Euler at dt 0.05 and 0.025 (its convergence in dt); docs/REPRODUCTION.md §Steppers.
+`--details FILE` also writes every run's late pressure drop and last-window evidence as JSON.
 
-    python3 scripts/fidelity_labels.py [--until 500] [--jobs 2] [--out runs/fidelity-labels]
+    python3 scripts/fidelity_labels.py [--knob tier|stepper] [--until 500] [--jobs 2] [--out DIR]
 """
 import argparse
 import json
@@ -15,7 +18,22 @@ import shlex
 import subprocess
 import sys
 
-TIERS = ["full", "far-field", "free-draining"]
+# knob → [(column name, [--set KEY=VALUE, …])], the first the reference the others are counted against.
+KNOBS = {
+    "tier": [
+        ("full", ["fidelity.hydrodynamics=full"]),
+        ("far-field", ["fidelity.hydrodynamics=far-field"]),
+        ("free-draining", ["fidelity.hydrodynamics=free-draining"]),
+    ],
+    "stepper": [
+        ("backward-euler", ["fidelity.hydrodynamics=full", "fidelity.stepper=backward-euler"]),
+        ("thesis", ["fidelity.hydrodynamics=full", "fidelity.stepper=thesis-exponential"]),
+        ("exponential", ["fidelity.hydrodynamics=full", "fidelity.stepper=exponential"]),
+        ("backward-euler dt 0.05", ["fidelity.hydrodynamics=full", "fidelity.stepper=backward-euler", "dt=0.05"]),
+        ("backward-euler dt 0.025", ["fidelity.hydrodynamics=full", "fidelity.stepper=backward-euler", "dt=0.025"]),
+    ],
+}
+SEEDS = {"tier": [1, 2], "stepper": [1, 2, 3]}
 
 # (preset, [--set KEY=VALUE, …]): two or three points per map family, across its regimes.
 SAMPLE = [
@@ -34,52 +52,82 @@ SAMPLE = [
     ("mixed-cohesive", ["cohesion.cohesive.fraction=1", "cohesion.f_max=2", "gas.u=0.2"]),
     ("mixed-cohesive", ["cohesion.cohesive.fraction=1", "cohesion.f_max=100", "gas.u=0.6"]),
 ]
-SEEDS = [1, 2]
 
 
-def point_dir(out, i, tier, seed):
-    return os.path.join(out, f"p{i:02}-{tier}-s{seed}")
+def point_dir(out, i, setting, seed):
+    return os.path.join(out, f"p{i:02}-{setting.replace(' ', '-')}-s{seed}")
+
+
+EVIDENCE = ["kinetic_energy", "expansion", "voids", "void_diameter_max", "spanning", "wide_void", "bed_fraction",
+            "channel", "jet_uz", "annulus_uz", "mean_uz"]
+
+
+def details(d):
+    """The run's label, agreement, pressure drop, and its second-half windows' mean evidence
+    (regime.json), from which docs/REPRODUCTION.md §Steppers reads why settings disagree."""
+    with open(os.path.join(d, "summary.json")) as f:
+        s = json.load(f)
+    r = s["regime"]
+    with open(os.path.join(d, "regime.json")) as f:
+        windows = json.load(f)["windows"]
+    late = [w["evidence"] for w in windows if w["t_start"] >= r["evidence"]["t_from"] - 1e-9]
+    mean = {}
+    for k in EVIDENCE:
+        v = [e[k] for e in late if e.get(k) is not None]
+        mean[k] = sum(v) / len(v) if v else None
+    return {"label": r["label"], "agreement": r["agreement"], "pressure_drop": s.get("pressure_drop"),
+            "counts": r["evidence"]["counts"], "late": mean}
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--bin", default="target/release/stokesbed")
+    ap.add_argument("--knob", choices=sorted(KNOBS), default="tier")
     ap.add_argument("--until", type=float, default=500)
     ap.add_argument("--jobs", type=int, default=2)
-    ap.add_argument("--out", default="runs/fidelity-labels")
+    ap.add_argument("--out", default=None, help="default runs/fidelity-labels (tier), runs/stepper-labels")
+    ap.add_argument("--details", default=None, help="write every run's details here (JSON)")
     a = ap.parse_args()
+    settings, seeds = KNOBS[a.knob], SEEDS[a.knob]
+    out = a.out or ("runs/fidelity-labels" if a.knob == "tier" else "runs/stepper-labels")
     lines = []
     for i, (preset, sets) in enumerate(SAMPLE):
-        for tier in TIERS:
-            for seed in SEEDS:
-                d = point_dir(a.out, i, tier, seed)
+        for name, knob_sets in settings:
+            for seed in seeds:
+                d = point_dir(out, i, name, seed)
                 if os.path.exists(os.path.join(d, "summary.json")):
                     continue
                 args = [a.bin, "run", preset, "--until", str(a.until), "--seed", str(seed), "--out", d]
-                for s in sets + [f"fidelity.hydrodynamics={tier}"]:
+                for s in sets + knob_sets:
                     args += ["--set", s]
                 lines.append(" ".join(shlex.quote(x) for x in args) + " > /dev/null")
     if lines:
-        subprocess.run(["parallel", "-j", str(a.jobs), "--bar"], input="\n".join(lines) + "\n", text=True, check=True)
-    print("| preset | point | " + " | ".join(TIERS) + " |")
-    print("|---|---|" + "---|" * len(TIERS))
-    same = {t: 0 for t in TIERS}
+        subprocess.run(["parallel", "--will-cite", "-j", str(a.jobs), "--bar"], input="\n".join(lines) + "\n",
+                       text=True, check=True)
+    print("| preset | point | " + " | ".join(n for n, _ in settings) + " |")
+    print("|---|---|" + "---|" * len(settings))
+    same = {n: 0 for n, _ in settings}
+    record = []
     for i, (preset, sets) in enumerate(SAMPLE):
-        cells, labels = [], []
-        for tier in TIERS:
+        cells, labels = [], {}
+        for name, _ in settings:
             got = []
-            for seed in SEEDS:
-                with open(os.path.join(point_dir(a.out, i, tier, seed), "summary.json")) as f:
-                    r = json.load(f)["regime"]
+            for seed in seeds:
+                r = details(point_dir(out, i, name, seed))
+                record.append({"preset": preset, "point": sets, "setting": name, "seed": seed, **r})
                 got.append(f"{r['label']} {r['agreement']:.1f}")
-                labels.append((tier, r["label"]))
+                labels[(name, seed)] = r["label"]
             cells.append(", ".join(got))
         print(f"| {preset} | {' '.join(sets)} | " + " | ".join(cells) + " |")
-        for j, (tier, lab) in enumerate(labels):
-            same[tier] += lab == labels[j % len(SEEDS)][1]
-    runs = len(SAMPLE) * len(SEEDS)
-    print("\nruns with the full tier's label (same point, same seed): "
-          + ", ".join(f"{t} {same[t]} of {runs}" for t in TIERS[1:]))
+        reference = settings[0][0]
+        for (name, seed), lab in labels.items():
+            same[name] += lab == labels[(reference, seed)]
+    runs = len(SAMPLE) * len(seeds)
+    print(f"\nruns with the {settings[0][0]} label (same point, same seed): "
+          + ", ".join(f"{n} {same[n]} of {runs}" for n, _ in settings[1:]))
+    if a.details:
+        with open(a.details, "w") as f:
+            json.dump(record, f, indent=1)
 
 
 if __name__ == "__main__":

@@ -6,12 +6,14 @@
 #   scripts/maps.sh [NAME…]     NAME ∈ bubbling slugging spout cohesion (default: all)
 #   JOBS=2 UNTIL=500 RUNS=runs/maps BIN=target/release/stokesbed scripts/maps.sh
 # TIER=… sets the hydrodynamic tier (default full: scripts/fidelity_labels.py shows the cheaper
-# tiers change the labels, assets/maps/README.md).
+# tiers change the labels, assets/maps/README.md); STEPPER=… the stepper (default the presets',
+# backward-euler; the maps shipped now were made with thesis-exponential).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 JOBS=${JOBS:-$(nproc)}
 UNTIL=${UNTIL:-500}
 TIER=${TIER:-full}
+STEPPER=${STEPPER:-backward-euler}
 RUNS=${RUNS:-runs/maps}
 BIN=${BIN:-target/release/stokesbed}
 SEEDS=${SEEDS:-2}
@@ -35,7 +37,7 @@ for name in "${names[@]}"; do
   args=$(sweep_args "$name")
   dir="$RUNS/$name"
   # shellcheck disable=SC2086
-  "$BIN" sweep $args --set "fidelity.hydrodynamics=$TIER" --seeds "$SEEDS" --until "$UNTIL" --out "$dir" --jobs \
+  "$BIN" sweep $args --set "fidelity.hydrodynamics=$TIER" --set "fidelity.stepper=$STEPPER" --seeds "$SEEDS" --until "$UNTIL" --out "$dir" --jobs \
     | parallel -j "$JOBS" --bar
   "$BIN" map "$dir"
   mkdir -p "assets/maps/$name"

@@ -107,10 +107,12 @@ impl FarField {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Stepper {
-    /// Thesis eq 60: R replaced by I in the relaxation, as published.
-    #[default]
+    /// Thesis eq 60: R replaced by I in the relaxation, as published (the thesis's scheme, for
+    /// reproducing it; not the small-dt limit of eq 57).
     ThesisExponential,
-    /// (St I + hR) U' = St U + hR U0 on the full R.
+    /// (St I + hR) U' = St U + hR U0 on the full R, as one solve of eq 52 (the default:
+    /// docs/MODEL.md §Time integration says why).
+    #[default]
     BackwardEuler,
     /// Exact step for frozen R via R = QΛQᵀ.
     Exponential,
@@ -205,7 +207,7 @@ impl Default for Fidelity {
             lubrication_cutoff: par::LUBRICATION_CUTOFF.default,
             xi_min: par::XI_MIN.default,
             self_image_lubrication: false,
-            stepper: Stepper::ThesisExponential,
+            stepper: Stepper::default(),
             solver: Solver::Auto,
             solver_tolerance: par::SOLVER_TOLERANCE.default,
             recycled_vectors: par::RECYCLED_VECTORS.default as usize,

@@ -100,11 +100,14 @@ pub struct HydroChoice {
 /// balance whose window means give the pressure drop.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct BedForces {
-    /// The gas's (hydrodynamic) force on the moving spheres: St ΔU/h − F of the stepper.
+    /// The gas's force on the moving spheres: St ΔU/h − F of the stepper, less the distributor's
+    /// films (`contact`).
     pub hydrodynamic: f64,
     /// The direct forces F: gravity (−1 a sphere) and cohesion (which sums to 0).
     pub applied: f64,
-    /// What the collisions and the fixed spheres exert: St ΔU/h of the collision pass.
+    /// What the fixed spheres and the collisions exert: St ΔU/h of the collision pass plus the
+    /// lubrication films between the mobile spheres and the fixed ones (the distributor's
+    /// support; under the full-R steppers, `Hydro::fixed_film_force`).
     pub contact: f64,
 }
 
@@ -309,6 +312,21 @@ impl Simulation {
         })
     }
 
+    /// The mean vertical force per sphere of the lubrication films between the mobile spheres and
+    /// the fixed ones over the step just taken from `before` (the full-R steppers; their mean
+    /// velocity over the step is the displacement over h, exactly U' under backward Euler). The
+    /// thesis stepper relaxes with R = I, so its dynamics holds no such term: 0.
+    fn distributor_films(&self, before: &[[f64; 2]], h: f64) -> Result<f64> {
+        let Some(hydro) = &self.hydro else { return Ok(0.0) };
+        if self.scene.fixed.is_empty() || self.scene.fidelity.stepper == Stepper::ThesisExponential {
+            return Ok(0.0);
+        }
+        let mean_velocity: Vec<[f64; 2]> =
+            self.pos.iter().zip(before).map(|(x, x0)| [(x[0] - x0[0]) / h, (x[1] - x0[1]) / h]).collect();
+        let force = hydro.fixed_film_force(before, &self.scene.fixed, &mean_velocity, &self.scene.gas)?;
+        Ok(force / self.pos.len().max(1) as f64)
+    }
+
     /// The backward-Euler velocities U' of (St I + h R_mm) U' = St U + h R_mm U0 with c = St/h
     /// (docs/MODEL.md §Time integration): one solve of eq 52 with the drag c added
     /// (`Hydro::solve_implicit`), by the direct or the iterative path, at any size.
@@ -444,9 +462,10 @@ impl Simulation {
             }
         }
         let stepped = mean_z(&self.vel);
+        let films = self.distributor_films(before, h)?;
         collisions::resolve(&self.cell, &mut self.pos, &mut self.vel, &self.scene.fixed, before);
-        self.forces.hydrodynamic = st * (stepped - start) / h - self.forces.applied;
-        self.forces.contact = st * (mean_z(&self.vel) - stepped) / h;
+        self.forces.hydrodynamic = st * (stepped - start) / h - self.forces.applied - films;
+        self.forces.contact = st * (mean_z(&self.vel) - stepped) / h + films;
         if let Some(i) = self.vel.iter().zip(&self.pos).position(|(v, p)| {
             !(v[0].is_finite() && v[1].is_finite() && p[0].is_finite() && p[1].is_finite())
                 || v[0].hypot(v[1]) > BLOW_UP_SPEED

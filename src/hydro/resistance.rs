@@ -344,6 +344,35 @@ impl Hydro {
         Ok(out)
     }
 
+    /// The vertical force the lubrication films between mobile and fixed spheres exert on the
+    /// mobile ones, summed: for each such pair image, −B11 (V_m − u∞_m) + B12 u∞_f (the fixed
+    /// sphere at rest) with the pair's blocks of R2B − R2B∞ (docs/MODEL.md §Near field) and `v`
+    /// the mobile spheres' velocities over the step. The distributor's support through its
+    /// squeeze films, which the pressure drop counts with the contacts (docs/MODEL.md
+    /// §Fluidization curve); 0 without lubrication or fixed spheres.
+    pub fn fixed_film_force(&self, mobile: &[[f64; 2]], fixed: &[[f64; 2]], v: &[[f64; 2]], gas: &Gas) -> Result<f64> {
+        let Some(lub) = (!fixed.is_empty()).then_some(()).and(self.lub.as_ref()) else { return Ok(0.0) };
+        let nm = mobile.len();
+        let pos: Vec<[f64; 2]> = mobile.iter().chain(fixed).copied().collect();
+        let gas_at = |k: usize| gas.velocity(self.cell.wrap(pos[k])[0], &self.cell);
+        let s_min = 2.0 + self.config.xi_min;
+        let mut force = 0.0;
+        for p in neighbors::pairs_within(&self.cell, &pos, self.config.cutoff)? {
+            let (m, f) = match (p.i < nm, p.j < nm) {
+                (true, false) => (p.i, p.j),
+                (false, true) => (p.j, p.i),
+                _ => continue,
+            };
+            let s = p.distance();
+            let c = lub.correction(s.max(s_min));
+            let e = p.d.map(|x| x / s);
+            let (b11, b12) = (in_plane_block(c.x11, c.y11, e), in_plane_block(c.x12, c.y12, e));
+            let (vm, um, uf) = (v[m], gas_at(m), gas_at(f));
+            force += -(b11[1][0] * vm[0] + b11[1][1] * (vm[1] - um)) + b12[1][1] * uf;
+        }
+        Ok(force)
+    }
+
     /// The tier's far-field mobility of all spheres (mobile first, then fixed), 2N × 2N
     /// row-major: M∞, or I for free-draining.
     pub fn mobility_matrix(&self, mobile: &[[f64; 2]], fixed: &[[f64; 2]]) -> Result<Vec<f64>> {

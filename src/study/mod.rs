@@ -62,7 +62,7 @@ pub struct Setting {
 }
 
 impl Setting {
-    /// The shipped default (scene presets): full SD, table 0.25, cutoff 4, thesis stepper, dt 0.1.
+    /// The shipped default (scene presets): full SD, table 0.25, cutoff 4, backward Euler, dt 0.1.
     pub fn default_setting() -> Setting {
         Setting { knob: "default".into(), label: "default".into(), fidelity: Fidelity::default(), dt: 0.1 }
     }
@@ -106,7 +106,7 @@ pub fn settings() -> Vec<Setting> {
     for cutoff in CUTOFFS {
         push("cutoff", format!("cutoff {cutoff}"), &|s| s.fidelity.lubrication_cutoff = cutoff);
     }
-    for stepper in [Stepper::BackwardEuler, Stepper::Exponential, Stepper::Rk4] {
+    for stepper in Stepper::ALL {
         push("stepper", stepper.name().into(), &|s| s.fidelity.stepper = stepper);
     }
     for dt in [0.01, 0.05, 0.2] {

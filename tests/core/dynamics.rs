@@ -15,6 +15,8 @@ fn lone_sphere(st: f64, dt: f64) -> Scene {
     s.fixed.clear();
     s.mobile = Mobile::Positions { positions: vec![[5.0, 25.0]], velocities: None };
     s.fidelity.hydrodynamics = Hydrodynamics::FreeDraining;
+    // The thesis stepper relaxes toward U0 (terminal_velocities), exactly when R = I.
+    s.fidelity.stepper = stokesbed::scene::Stepper::ThesisExponential;
     s
 }
 

@@ -6,7 +6,7 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use stokesbed::cell::Cell;
 use stokesbed::hydro::resistance::{Hydro, HydroConfig};
-use stokesbed::scene::{Gas, Mobile, Scene, Stepper};
+use stokesbed::scene::{Gas, Hydrodynamics, Mobile, Scene, Stepper};
 use stokesbed::stats::PressureDrop;
 use stokesbed::Simulation;
 
@@ -44,30 +44,44 @@ fn every_step_balances_the_bed_momentum() {
 }
 
 #[test]
-fn the_gas_force_of_backward_euler_is_the_resistance_times_the_slip() {
-    // One backward-Euler step of spheres that do not touch: the mean vertical force
-    // [R_mm (U0 − U') − F]_z with R_mm and U0 (eq 52) formed as matrices.
+fn the_gas_force_of_backward_euler_is_the_resistance_times_the_slip_less_the_films() {
+    // One backward-Euler step of three spheres 6 apart, 2.5 above the distributor: no collision,
+    // no lubrication among them, a film with each fixed sphere within 4. The stepper's force is
+    // [R_mm (U0 − U') − F]_z with R_mm and U0 (eq 52) formed as matrices; its films,
+    // −L_mm (U' − u∞) + L_mf u∞ with L = R(full) − R(far field), go to `contact`.
     let mut scene = bubbling(0.4, Stepper::BackwardEuler);
-    let positions: Vec<[f64; 2]> = (0..12).map(|k| [1.2 + 2.8 * (k % 6) as f64, 4.0 + 2.6 * (k / 6) as f64]).collect();
-    let velocities: Vec<[f64; 2]> = (0..12).map(|k| [0.05 * k as f64, -0.4 + 0.07 * k as f64]).collect();
+    let positions: Vec<[f64; 2]> = vec![[2.0, 3.5], [8.0, 3.6], [14.0, 3.4]];
+    let velocities: Vec<[f64; 2]> = vec![[0.1, -0.3], [-0.05, 0.2], [0.0, -0.1]];
     scene.mobile = Mobile::Positions { positions: positions.clone(), velocities: Some(velocities) };
     let mut sim = Simulation::new(&scene).unwrap();
     sim.step().unwrap();
-    let hydro = Hydro::new(Cell::new(scene.cell).unwrap(), HydroConfig::from(&scene.fidelity)).unwrap();
+    let cell = Cell::new(scene.cell).unwrap();
+    let hydro = Hydro::new(cell, HydroConfig::from(&scene.fidelity)).unwrap();
+    let far =
+        Hydro::new(cell, HydroConfig { tier: Hydrodynamics::FarField, ..HydroConfig::from(&scene.fidelity) }).unwrap();
     let forces = vec![[0.0, -1.0]; positions.len()];
     let u0 = hydro.solve_explicit(&positions, &scene.fixed, &forces, &scene.gas).unwrap();
     let r = hydro.resistance_matrix(&positions, &scene.fixed).unwrap();
-    let n = 2 * (positions.len() + scene.fixed.len());
-    let slip: Vec<f64> = u0.iter().zip(sim.velocities()).flat_map(|(a, b)| [a[0] - b[0], a[1] - b[1]]).collect();
-    let force_z: f64 = (0..positions.len())
-        .map(|i| {
-            r[(2 * i + 1) * n..(2 * i + 1) * n + slip.len()].iter().zip(&slip).map(|(a, b)| a * b).sum::<f64>() + 1.0
-        })
-        .sum::<f64>()
-        / positions.len() as f64;
+    let r_far = far.resistance_matrix(&positions, &scene.fixed).unwrap();
+    let (nm, n) = (2 * positions.len(), 2 * (positions.len() + scene.fixed.len()));
+    let u_new: Vec<f64> = sim.velocities().iter().flat_map(|u| *u).collect();
+    let slip: Vec<f64> = u0.iter().flatten().zip(&u_new).map(|(a, b)| a - b).collect();
+    // u∞ = (0, 0.4) at every sphere, mobile and fixed.
+    let gas: Vec<f64> = (0..n).map(|k| if k % 2 == 1 { 0.4 } else { 0.0 }).collect();
+    let (mut total, mut films) = (0.0, 0.0);
+    for i in 0..positions.len() {
+        let row = (2 * i + 1) * n;
+        total += r[row..row + nm].iter().zip(&slip).map(|(a, b)| a * b).sum::<f64>() + 1.0;
+        for k in 0..n {
+            let l = r[row + k] - r_far[row + k];
+            films += if k < nm { -l * (u_new[k] - gas[k]) } else { l * gas[k] };
+        }
+    }
+    let m = positions.len() as f64;
     let f = sim.bed_forces();
-    assert_eq!(f.contact, 0.0, "no sphere touches");
-    assert!((f.hydrodynamic - force_z).abs() < 1e-9, "{} against R (U0 − U') − F = {force_z}", f.hydrodynamic);
+    assert!(films.abs() > 1e-3, "the films act: {films}");
+    assert!((f.contact - films / m).abs() < 1e-9, "contact {} against the films {}", f.contact, films / m);
+    assert!((f.hydrodynamic + f.contact - total / m).abs() < 1e-9, "{f:?} against R (U0 − U') − F = {}", total / m);
 }
 
 #[test]
@@ -108,12 +122,15 @@ fn late_pressure_drop(u: f64) -> stokesbed::stats::PressureDropSummary {
 #[cfg(not(target_arch = "wasm32"))]
 #[test]
 fn a_fluidized_bed_carries_its_weight_and_a_packed_one_less() {
-    // Above u_mf ≈ 0.1 the gas carries the bed (1 within 0.05); at u* 0.05 the distributor takes
-    // the rest (the momentum balance's contact term).
-    for u in [0.2, 0.3] {
-        let s = late_pressure_drop(u);
-        assert!((s.late_mean - 1.0).abs() <= 0.05, "u* {u}: {s:?}");
-    }
+    // Above u_mf ≈ 0.1 the gas carries the free bed: at u* 0.2 at least 0.9 of its weight, the
+    // distributor the few per cent of spheres resting on it, and the two the weight within 0.05
+    // (docs/MODEL.md §Fluidization curve: 0.94 at t ≤ 500). At u* 0.3 the bed rises against the
+    // distributor's periodic image, which takes the excess (contact < 0). At u* 0.05 the
+    // distributor takes half the weight from below.
+    let s = late_pressure_drop(0.2);
+    assert!(s.late_mean >= 0.9 && (s.late_mean + s.contact - 1.0).abs() <= 0.05, "u* 0.2: {s:?}");
+    let s = late_pressure_drop(0.3);
+    assert!(s.contact < -0.02 && (s.late_mean + s.contact - 1.0).abs() <= 0.05, "u* 0.3: {s:?}");
     let s = late_pressure_drop(0.05);
     assert!(s.late_mean < 0.9 && s.contact > 0.1, "u* 0.05: {s:?}");
 }

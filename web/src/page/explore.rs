@@ -192,7 +192,7 @@ impl Page {
     pub fn map_info(&self) -> String {
         let Some(map) = &self.panel.map else { return String::new() };
         let caption = match &map.source {
-            Source::Shipped(name) => format!("shipped {name} map"),
+            Source::Shipped(name) => format!("shipped {name} map ({} stepper)", map.base.fidelity.stepper.name()),
             Source::Sweep => "local sweep".to_string(),
             Source::Imported(name) => format!("imported {name}"),
         };
