@@ -59,7 +59,7 @@ def point_dir(out, i, setting, seed):
 
 
 EVIDENCE = ["kinetic_energy", "expansion", "voids", "void_diameter_max", "spanning", "wide_void", "bed_fraction",
-            "channel", "jet_uz", "annulus_uz", "mean_uz"]
+            "channel", "jet_uz", "annulus_uz", "mean_uz", "cluster_size", "com_height"]
 
 
 def details(d):
@@ -87,12 +87,16 @@ def main():
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--out", default=None, help="default runs/fidelity-labels (tier), runs/stepper-labels")
     ap.add_argument("--details", default=None, help="write every run's details here (JSON)")
+    ap.add_argument("--only", nargs="*", default=None, help="run only these settings from point --only-from on")
+    ap.add_argument("--only-from", type=int, default=0)
     a = ap.parse_args()
     settings, seeds = KNOBS[a.knob], SEEDS[a.knob]
     out = a.out or ("runs/fidelity-labels" if a.knob == "tier" else "runs/stepper-labels")
     lines = []
     for i, (preset, sets) in enumerate(SAMPLE):
         for name, knob_sets in settings:
+            if a.only and name not in a.only and i >= a.only_from:
+                continue
             for seed in seeds:
                 d = point_dir(out, i, name, seed)
                 if os.path.exists(os.path.join(d, "summary.json")):
@@ -113,7 +117,11 @@ def main():
         for name, _ in settings:
             got = []
             for seed in seeds:
-                r = details(point_dir(out, i, name, seed))
+                d = point_dir(out, i, name, seed)
+                if not os.path.exists(os.path.join(d, "summary.json")):
+                    got.append("—")  # not run (--only)
+                    continue
+                r = details(d)
                 record.append({"preset": preset, "point": sets, "setting": name, "seed": seed, **r})
                 got.append(f"{r['label']} {r['agreement']:.1f}")
                 labels[(name, seed)] = r["label"]
@@ -121,10 +129,10 @@ def main():
         print(f"| {preset} | {' '.join(sets)} | " + " | ".join(cells) + " |")
         reference = settings[0][0]
         for (name, seed), lab in labels.items():
-            same[name] += lab == labels[(reference, seed)]
+            same[name] += lab == labels.get((reference, seed))
     runs = len(SAMPLE) * len(seeds)
-    print(f"\nruns with the {settings[0][0]} label (same point, same seed): "
-          + ", ".join(f"{n} {same[n]} of {runs}" for n, _ in settings[1:]))
+    print(f"\nruns with the {settings[0][0]} label (same point, same seed; of those run): "
+          + ", ".join(f"{n} {same[n]}" for n, _ in settings[1:]) + f", of {runs} each")
     if a.details:
         with open(a.details, "w") as f:
             json.dump(record, f, indent=1)

@@ -394,7 +394,10 @@ impl Scene {
         match f.far_field {
             FarField::Table { spacing } => {
                 let nodes = par::table_nodes(self.cell, par::SPACING.check(spacing)?);
-                if f.hydrodynamics != Hydrodynamics::FreeDraining && nodes > par::MAX_TABLE_NODES {
+                // A table the auto solver replaces by the spectral far field is never built.
+                let built =
+                    crate::hydro::HydroConfig::from(f).for_size(mobile + self.fixed.len()).far_field == f.far_field;
+                if f.hydrodynamics != Hydrodynamics::FreeDraining && built && nodes > par::MAX_TABLE_NODES {
                     return Err(Error::invalid(
                         "fidelity.far_field.spacing",
                         format!(

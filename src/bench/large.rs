@@ -272,7 +272,8 @@ pub fn large_row(n: usize, bed: Bed, method: Method, steps: usize, now_ms: &dyn 
         bed,
         tier: method.tier,
         solver: method.solver,
-        far_field: method.far_field.label(),
+        // What ran: the auto solver may replace the table (`HydroConfig::for_size`).
+        far_field: sim.hydro_choice().map_or_else(|| method.far_field.label(), |c| c.far_field),
         stepper: method.stepper,
         setup_ms,
         steps: times.len(),

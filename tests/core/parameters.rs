@@ -43,7 +43,7 @@ fn the_same_value_is_refused_with_the_same_message_everywhere() {
     assert_eq!(scene.with_set("st", "1e300").unwrap_err().to_string(), expected);
     assert_eq!(sim.set("st", "1e300").unwrap_err().to_string(), expected);
     assert_eq!(sim.set_st(1e300).unwrap_err().to_string(), expected);
-    assert_eq!(sim.scene().st, 10.0, "nothing changed");
+    assert_eq!(sim.scene().st, 30.0, "nothing changed");
 }
 
 /// A scene holding every field of the table: a spout, cohesion by fraction, the pair table

@@ -27,7 +27,7 @@ fn every_thesis_case_is_a_preset() {
     assert_eq!((bubbling.st, bubbling.fixed.len()), (10.0, 5));
     assert_eq!(bubbling.gas, stokesbed::scene::Gas::Uniform { u: 0.2 });
     let spout = Scene::preset("spouted-bed").unwrap();
-    assert_eq!(spout.gas, stokesbed::scene::Gas::Spout { u: 1.0, width: 3.5 });
+    assert_eq!((spout.st, spout.dt, spout.gas), (30.0, 0.025, stokesbed::scene::Gas::Spout { u: 1.3, width: 3.5 }));
     assert!(Scene::preset("slugging").unwrap().fixed.is_empty());
     let c = Scene::preset("mixed-cohesive").unwrap().cohesion.unwrap();
     assert_eq!((c.m, c.n, c.s_f0, c.f_max), (1.0, 0.5, 0.05, 20.0));
