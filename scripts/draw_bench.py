@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The cell view's draw time for a large bed (issue 13: 10 000 spheres drawn at 60 fps). Opens the
+"""The cell view's draw time for a large bed (the target: 10 000 spheres drawn at 60 fps). Opens the
 release page in headless Chromium (tests/e2e/helpers.py), sets the sphere count to COUNT (the
 cell grows below jamming, the solver turns iterative), pauses, then redraws the cell DRAWS times,
 one asked per animation frame (the ghost copies toggled on and off, so

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The four shipped regime maps (issue 11): one `stokesbed sweep` each, run through GNU parallel,
+# The four shipped regime maps: one `stokesbed sweep` each, run through GNU parallel,
 # aggregated by `stokesbed map`, copied to assets/maps/<name>/ (map.json, map.csv, map.png).
 # Fidelity and cost: assets/maps/README.md.
 #

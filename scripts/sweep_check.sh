@@ -28,7 +28,7 @@ map_runs() { "$BIN" map "$DIR" 2> "$DIR/map.log"; }
 map_has_four_points() {
   python3 -c 'import json,sys; m=json.load(open(sys.argv[1])); assert len(m["points"]) == 4, m; assert [a["key"] for a in m["axes"]] == ["st", "gas.u"]; assert all(p["seeds"] == 1 and p["label"] for p in m["points"]), m' "$DIR/map.json"
 }
-# Every run's summary.json carries a regime (stokesbed run, issue 11 item 3), so no point is unclassified.
+# Every run's summary.json carries a regime (stokesbed run), so no point is unclassified.
 map_has_real_labels() {
   python3 -c 'import json,sys; L={"packed","settling","homogeneous","bubbling","slugging","channeling","spouting","transport","agglomerated"}; m=json.load(open(sys.argv[1])); assert all(p["label"] in L and 0 < p["agreement"] <= 1 for p in m["points"]), m' "$DIR/map.json"
 }

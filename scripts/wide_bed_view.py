@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""A wide bed in the page (issue 13): opens a trunk build in headless Chromium (tests/e2e/helpers.py),
+"""A wide bed in the page: opens a trunk build in headless Chromium (tests/e2e/helpers.py),
 switches to PRESET (default bubbling-wide), lets it run, and reports the worker's steps per second
 and the solver line (the performance line: which solver, its iterations) every SECONDS seconds;
 saves screenshots of the cell as target/e2e/PRESET-t<T>.png and the last one as docs/PRESET.png.

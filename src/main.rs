@@ -130,7 +130,7 @@ enum Command {
     },
     /// Terminal velocities of a case (JSON file or - for stdin): prints {"velocities": [[ux, uz], …]}.
     Solve {
-        /// Case JSON: cell, particles, fixed, hydrodynamics, gas, self_image_lubrication, … (issue 3).
+        /// Case JSON: cell, particles, fixed, hydrodynamics, gas, self_image_lubrication, ….
         case: String,
         /// Also print the far-field mobility of all spheres (mobile first, then fixed).
         #[arg(long)]
@@ -150,7 +150,7 @@ enum Command {
         /// Seed of the random placements.
         #[arg(long, default_value_t = 1)]
         seed: u64,
-        /// Whole steps of wide bubbling beds instead (issue 13): these mobile counts
+        /// Whole steps of wide bubbling beds instead: these mobile counts
         /// (comma-separated, e.g. 1000,4000,10000), each with its distributor. Peak memory is the
         /// process's: run one size per process to read it per size.
         #[arg(long, value_delimiter = ',')]

@@ -364,15 +364,11 @@ impl Simulation {
     }
 
     /// What the hydrodynamics runs: the far field (`auto` may have chosen it by the bed's size,
-    /// `HydroConfig::for_size`) and the solver of the last solve; `None` when free-draining.
+    /// `HydroConfig::for_size`) and the solver its size takes; `None` when free-draining.
     pub fn hydro_choice(&self) -> Option<HydroChoice> {
         self.hydro.as_ref().map(|h| HydroChoice {
             far_field: h.config().far_field.label(),
-            solver: match self.solver.last {
-                Some(SolveInfo::Iterative { .. }) => "iterative",
-                _ if h.is_iterative(self.pos.len() + self.scene.fixed.len()) => "iterative",
-                _ => "direct",
-            },
+            solver: if h.is_iterative(self.pos.len() + self.scene.fixed.len()) { "iterative" } else { "direct" },
         })
     }
 

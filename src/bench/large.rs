@@ -1,4 +1,4 @@
-//! Large beds (issue 13): whole time steps of a wide bubbling bed from N = 100 to 10 000 mobile
+//! Large beds: whole time steps of a wide bubbling bed from N = 100 to 10 000 mobile
 //! spheres, by either solver (docs/MODEL.md §Iterative solve), shared by `stokesbed bench --large`
 //! and the page's benchmark box. The clock is a callback, as in the stage benchmark.
 use crate::error::{Error, Result};

@@ -1,4 +1,4 @@
-//! Stage timings of one terminal-velocity evaluation (issue 3 benchmark), shared by
+//! Stage timings of one terminal-velocity evaluation, shared by
 //! `stokesbed bench` and the page: the clock is a callback (`now_ms`), since
 //! `std::time::Instant` panics on wasm32-unknown-unknown.
 pub mod large;

@@ -1,4 +1,4 @@
-//! `stokesbed study`: the speed/accuracy table of docs/ACCURACY.md (issue 6) as markdown, JSON and
+//! `stokesbed study`: the speed/accuracy table of docs/ACCURACY.md as markdown, JSON and
 //! CSV, and the Pareto plot (error against native cost). The measuring is in `stokesbed::study`.
 use super::plots::{self, Point};
 use std::path::{Path, PathBuf};

@@ -1,4 +1,4 @@
-//! A terminal-velocity case for `stokesbed solve` (issue 3): cell, mobile and fixed spheres,
+//! A terminal-velocity case for `stokesbed solve`: cell, mobile and fixed spheres,
 //! tier and gas in; the mobile spheres' U0 (and optionally the explicit matrices) out.
 //! Gravity (0, −1) acts on every mobile sphere. Errors name the offending field.
 use crate::cell::Cell;

@@ -351,7 +351,7 @@ impl Hydro {
     /// squeeze films, which the pressure drop counts with the contacts (docs/MODEL.md
     /// §Fluidization curve); 0 without lubrication or fixed spheres.
     pub fn fixed_film_force(&self, mobile: &[[f64; 2]], fixed: &[[f64; 2]], v: &[[f64; 2]], gas: &Gas) -> Result<f64> {
-        let Some(lub) = (!fixed.is_empty()).then_some(()).and(self.lub.as_ref()) else { return Ok(0.0) };
+        let Some(lub) = self.lub.as_ref().filter(|_| !fixed.is_empty()) else { return Ok(0.0) };
         let nm = mobile.len();
         let pos: Vec<[f64; 2]> = mobile.iter().chain(fixed).copied().collect();
         let gas_at = |k: usize| gas.velocity(self.cell.wrap(pos[k])[0], &self.cell);

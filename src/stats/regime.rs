@@ -1,4 +1,4 @@
-//! Regime classification (issue 11): each window of a run gets exactly one [`Regime`] with the
+//! Regime classification: each window of a run gets exactly one [`Regime`] with the
 //! numbers that decided it ([`Evidence`]). Thresholds are named constants; docs/REGIMES.md says
 //! where each comes from (literature or measured runs). Needs no spectrum (no `analysis`): slug
 //! periodicity is the autocorrelation of h(t) within a window.
@@ -68,7 +68,7 @@ pub const BUBBLE_VOIDS: f64 = 0.3;
 /// Autocorrelation peak that counts as a period of h(t).
 pub const PERIOD_CORRELATION: f64 = 0.3;
 
-/// The regimes of issue 11, kebab-case on the wire.
+/// The regimes the classifier tells apart, kebab-case on the wire.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Regime {

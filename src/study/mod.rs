@@ -1,4 +1,4 @@
-//! Speed against accuracy (issue 6): every fidelity knob of docs/MODEL.md varied one at a time from the
+//! Speed against accuracy: every fidelity knob of docs/MODEL.md varied one at a time from the
 //! default, measured against a reference (full SD, direct Ewald at 1e-12, the widest lubrication
 //! cutoff, the exact exponential stepper of docs/MODEL.md §Time integration, a small dt). The clock is a
 //! callback (`now_ms`), so the library never touches `std::time` (it panics on wasm32), and the

@@ -1,4 +1,4 @@
-//! Parameter sweeps and regime maps (issue 11, item 4): grid expansion, point ids, the
+//! Parameter sweeps and regime maps: grid expansion, point ids, the
 //! self-contained `stokesbed run` command of a point, the Slurm array script, "finished"
 //! detection and the aggregation of finished points into a map. No scheduler: the CLI prints the
 //! commands (GNU parallel), writes the Slurm script, or runs them as local processes; the page

@@ -1,4 +1,4 @@
-//! Regime classifier (issue 11, docs/REGIMES.md) on synthetic configurations of known structure:
+//! Regime classifier (docs/REGIMES.md) on synthetic configurations of known structure:
 //! a packed bed, one circular void, a void spanning the width, a vertical channel, a central jet;
 //! and (natively) short runs of presets.
 #[cfg(target_arch = "wasm32")]

@@ -1,4 +1,4 @@
-//! Stability at the extremes (issue 6; docs/MODEL.md §Time integration): every run ends with no NaN,
+//! Stability at the extremes (docs/MODEL.md §Time integration): every run ends with no NaN,
 //! bounded speeds and no overlap left after a step, or with a clean RK4 refusal (the reason, state kept).
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;

@@ -1,4 +1,4 @@
-//! Property tests of the core's parsers (issue 15, part 1): scene JSON, `--set`, the solve case,
+//! Property tests of the core's parsers: scene JSON, `--set`, the solve case,
 //! the sweep's grids and the files the CLI reads back. Each generated input is accepted (and
 //! then valid and round-tripping) or refused with `Error::Invalid` naming a real field; no parse
 //! panics, hangs (tests/support/bounded.rs: 20 s) or holds more heap than a bound linear in

@@ -1,4 +1,4 @@
-//! The fidelity panel's model (issue 6): the measured error and cost of the selected fidelity,
+//! The fidelity panel's model: the measured error and cost of the selected fidelity,
 //! read from the study embedded at build time (docs/accuracy/study.json, written by
 //! `stokesbed study`), the automatic choice (the cheapest studied setting within an error target)
 //! and the warning for an explicit stepper that will be refused. Pure Rust, tested natively.

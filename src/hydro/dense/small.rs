@@ -1,7 +1,7 @@
 //! The dense path's two cubic kernels on two-lane vectors, for the orders where they beat faer's
 //! in wasm (`SMALL_MAX`): the Cholesky factorisation (step 1 and the Cholesky of K of
 //! docs/BENCHMARKS.md §Formulation and flop count) and the lower triangle of K = I + Cᵀ G
-//! (step 2). Measured in docs/BENCHMARKS.md §wasm against native at N = 100 + 5: the SIMD options (issue 13). faer reaches these orders through
+//! (step 2). Measured in docs/BENCHMARKS.md §wasm against native at N = 100 + 5: the SIMD options. faer reaches these orders through
 //! small unblocked leaves and 16³ products that run scalar in wasm; here every flop but O(n²)
 //! goes through one register tile of eight accumulators, which V8 keeps in registers.
 use super::two_lane::F64x2;
