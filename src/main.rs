@@ -128,9 +128,10 @@ enum Command {
         #[arg(long)]
         windows: bool,
     },
-    /// Terminal velocities of a case (JSON file or - for stdin): prints {"velocities": [[ux, uz], …]}.
+    /// Terminal velocities of a case (JSON file or - for stdin): prints {"velocities": [[ux, uz], …]},
+    /// with "rotation": true also {"omega": [ω, …]} of the torque-free rotating spheres.
     Solve {
-        /// Case JSON: cell, particles, fixed, hydrodynamics, gas, self_image_lubrication, ….
+        /// Case JSON: cell, particles, fixed, hydrodynamics, gas, self_image_lubrication, rotation, ….
         case: String,
         /// Also print the far-field mobility of all spheres (mobile first, then fixed).
         #[arg(long)]

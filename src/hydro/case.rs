@@ -52,12 +52,19 @@ pub struct Case {
     /// Gap clamp ξ_min (default 1e-4).
     #[serde(default = "default_xi_min")]
     pub xi_min: f64,
+    /// Torque-free rotating spheres (the FT level, docs/MODEL.md §Rotation): the output adds
+    /// `omega` and the matrices are 3N × 3N in (U_x, U_z, ω) per sphere.
+    #[serde(default)]
+    pub rotation: bool,
 }
 
 /// The output of `stokesbed solve`; matrices row by row, mobile first, then fixed.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Solution {
     pub velocities: Vec<[f64; 2]>,
+    /// Angular velocity ω_y per mobile sphere (with `"rotation": true`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub omega: Option<Vec<f64>>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub mobility: Option<Vec<Vec<f64>>>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -136,16 +143,24 @@ impl Case {
         self.validate()?;
         let hydro = Hydro::new(Cell::new(self.cell)?, self.config())?;
         let gravity = vec![[0.0, -1.0]; self.particles.len()];
-        let velocities = hydro.solve(&self.particles, &self.fixed, &gravity, &self.gas)?;
-        let n = 2 * (self.particles.len() + self.fixed.len());
-        let mobility = match mobility {
-            true => Some(rows(hydro.mobility_matrix(&self.particles, &self.fixed)?, n)),
-            false => None,
+        let (p, f) = (&self.particles, &self.fixed);
+        let (velocities, omega, k) = if self.rotation {
+            let r = hydro.solve_rotating(p, f, &gravity, &self.gas)?;
+            (r.velocities, Some(r.omega), 3)
+        } else {
+            (hydro.solve(p, f, &gravity, &self.gas)?, None, 2)
         };
-        let resistance = match resistance {
-            true => Some(rows(hydro.resistance_matrix(&self.particles, &self.fixed)?, n)),
-            false => None,
+        let n = k * (p.len() + f.len());
+        let mobility = match (mobility, self.rotation) {
+            (false, _) => None,
+            (true, false) => Some(rows(hydro.mobility_matrix(p, f)?, n)),
+            (true, true) => Some(rows(hydro.ft_mobility_matrix(p, f)?, n)),
         };
-        Ok(Solution { velocities, mobility, resistance })
+        let resistance = match (resistance, self.rotation) {
+            (false, _) => None,
+            (true, false) => Some(rows(hydro.resistance_matrix(p, f)?, n)),
+            (true, true) => Some(rows(hydro.ft_resistance_matrix(p, f)?, n)),
+        };
+        Ok(Solution { velocities, omega, mobility, resistance })
     }
 }

@@ -85,8 +85,8 @@ impl Rows {
     fn set(&mut self, n: usize, k: usize, v: [f64; 3]) {
         self.d[(n + k + 2) * self.w + n] = v;
     }
-    fn p(&self, n: usize, k: usize) -> f64 {
-        self.d[(n + k + 2) * self.w + n][0]
+    fn entry(&self, n: usize, k: usize) -> [f64; 3] {
+        self.d[(n + k + 2) * self.w + n]
     }
 }
 
@@ -118,14 +118,16 @@ fn sum4<const C: usize, const K: usize>(
 }
 
 /// Shared driver: `coef(n, s, b)` gives the coefficients for (n, s) with binomial weight b
-/// (`binom_y` selects C(n+s, n+1) instead of C(n+s, n)); `step` sums one entry h_{n,k}.
+/// (`binom_y` selects C(n+s, n+1) instead of C(n+s, n)); `step` sums one entry h_{n,k};
+/// `start` is (P, V, Q)_{1,0,0}. Returns (P, V, Q) of h_{1,k}, k = 0..=m_max.
 fn collapsed_recurrence<const C: usize>(
     m_max: usize,
     n_max: usize,
     coef: impl Fn(f64, f64, f64) -> [f64; C],
     binom_y: bool,
+    start: [f64; 3],
     step: impl Fn(&[[f64; C]], [&[[f64; 3]]; 3]) -> [f64; 3],
-) -> Vec<f64> {
+) -> Vec<[f64; 3]> {
     let nl = n_max.max(1);
     let w = nl + 1;
     let mut c = vec![[0.0; C]; w * w];
@@ -144,9 +146,9 @@ fn collapsed_recurrence<const C: usize>(
         }
     }
     let mut h = Rows::new(m_max, nl);
-    h.set(1, 0, [1.0, 1.0, 0.0]);
+    h.set(1, 0, start);
     let mut out = Vec::with_capacity(m_max + 1);
-    out.push(1.0);
+    out.push(start);
     for k in 1..=m_max {
         // h_{n,k} is read later only through rows L = n + k ≤ m_max + 1.
         for n in 1..=k.min(m_max + 1 - k).min(nl) {
@@ -156,7 +158,7 @@ fn collapsed_recurrence<const C: usize>(
             let v = step(&c[n * w + 1..n * w + 1 + len], rows);
             h.set(n, k, v);
         }
-        out.push(h.p(1, k));
+        out.push(h.entry(1, k));
     }
     out
 }
@@ -187,7 +189,7 @@ pub fn xa_f_scaled(m_max: usize, n_max: usize) -> Vec<f64> {
         let [sp, sv] = sum4(c, r, |c, r1, _, r2| [c[0] * r1[0] - c[1] * r2[0] - c[2] * r2[1], c[3] * r2[0]]);
         [sp, sp - sv, 0.0]
     };
-    collapsed_recurrence(m_max, n_max, coef, false, step)
+    collapsed_recurrence(m_max, n_max, coef, false, [1.0, 1.0, 0.0], step).iter().map(|h| h[0]).collect()
 }
 
 /// Y^A coefficients f_m(1)/4^m at λ = 1, m = 0..=m_max (thesis eq 42 lists m ≤ 11).
@@ -200,6 +202,13 @@ pub fn xa_f_scaled(m_max: usize, n_max: usize) -> Vec<f64> {
 /// Q_{n,p,q} = Σ_s C(n+s,n+1) [ s/(n+1) Q_{s,q−s−1,p−n} − 3/(2ns(n+1)) P_{s,q−s,p−n} ].
 /// Collapsed to λ = 1 and scaled exactly as in [`xa_f_scaled`].
 pub fn ya_f_scaled(m_max: usize, n_max: usize) -> Vec<f64> {
+    y_recurrence(m_max, n_max, [1.0, 1.0, 0.0]).iter().map(|h| h[0]).collect()
+}
+
+/// The Y^A recurrence of [`ya_f_scaled`] from the start (P, V, Q)_{1,0,0}, collapsed to λ = 1:
+/// (P, V, Q) of h_{1,k}. Y^A and Y^B start from (1, 1, 0), Y^C from (0, 0, 1) (Jeffrey & Onishi
+/// 1984 §§4, 5, 7: Y^B's f_k = 2^(k+1) Σ_q Q_{1,k−q,q}, Y^C's f_k = 2^k Σ_q Q_{1,k−q,q}).
+pub fn y_recurrence(m_max: usize, n_max: usize, start: [f64; 3]) -> Vec<[f64; 3]> {
     let coef = |n: f64, s: f64, b: f64| {
         [
             2.0 * b * (2.0 * n + 1.0) / (2.0 * (n + 1.0))
@@ -220,7 +229,7 @@ pub fn ya_f_scaled(m_max: usize, n_max: usize) -> Vec<f64> {
         });
         [sp, sp + sv, sq]
     };
-    collapsed_recurrence(m_max, n_max, coef, true, step)
+    collapsed_recurrence(m_max, n_max, coef, true, start, step)
 }
 
 /// Far-field two-body resistance: inverse of the two-sphere RPY mobility (thesis eqs 45–50):

@@ -8,6 +8,7 @@ pub mod ewald;
 pub mod iterative;
 pub mod lubrication;
 pub mod resistance;
+pub mod rotation;
 pub mod table;
 
 pub use config::{FarField, Gas, HydroConfig, Hydrodynamics, Solver};

@@ -21,8 +21,10 @@ pub use crate::hydro::config::HydroConfig;
 
 mod fixed;
 mod krylov;
+mod rotating;
 
 pub use krylov::{SolveInfo, SolverState, MAX_ITERATIONS, RESTART};
+pub use rotating::Rotating;
 
 /// The implicit step's inertia (thesis eq 57 under backward Euler): the coefficient c = St/h and
 /// the mobile spheres' velocities U at the start of the step.
@@ -68,6 +70,8 @@ pub struct Hydro {
     /// The fixed spheres and the Cholesky factor of their block of M∞, summed once (the
     /// spectral far field's fixed-sphere block is a dense Ewald sum).
     fixed_factor: std::sync::OnceLock<(Vec<[f64; 2]>, Vec<f64>)>,
+    /// The rotational couplings, built on the first FT solve (`resistance/rotating.rs`).
+    rotation: std::sync::OnceLock<crate::hydro::rotation::Rotation>,
 }
 
 impl Hydro {
@@ -92,6 +96,7 @@ impl Hydro {
             lub: None,
             own_image: [[0.0; 2]; 2],
             fixed_factor: Default::default(),
+            rotation: Default::default(),
         };
         if config.tier == Hydrodynamics::FreeDraining {
             return Ok(hydro);

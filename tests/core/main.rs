@@ -22,6 +22,7 @@ mod regime;
 mod reproducibility;
 mod resistance;
 mod rng;
+mod rotation;
 mod scenes;
 mod spectral;
 mod stability;

@@ -1,0 +1,810 @@
+//! Rotating spheres (FT level): the Jeffrey–Onishi rotational scalars against an independent
+//! table, their limits, the far-field two-body part, the rotational Ewald sums and the solve.
+use std::sync::OnceLock;
+use stokesbed::cell::Cell;
+use stokesbed::hydro::case::Case;
+use stokesbed::hydro::ewald::Ewald;
+use stokesbed::hydro::lubrication::Lubrication;
+use stokesbed::hydro::resistance::{Hydro, HydroConfig};
+use stokesbed::hydro::rotation::*;
+use stokesbed::hydro::{FarField, Gas, Hydrodynamics};
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
+
+fn lub() -> &'static Lubrication {
+    static L: OnceLock<Lubrication> = OnceLock::new();
+    L.get_or_init(Lubrication::new)
+}
+fn rot() -> &'static RotationLubrication {
+    static R: OnceLock<RotationLubrication> = OnceLock::new();
+    R.get_or_init(RotationLubrication::new)
+}
+
+/// Townsend's tabulated resistance scalars at λ = 1 (Pecnut/stokesian-dynamics,
+/// resistance_scalars/scalars_general_resistance.txt, 2023): s, then X11A, Y11A, Y11B, X11C,
+/// Y11C, X12A, Y12A, Y12B, X12C, Y12C, Kim & Karrila's scaling. s < 2.01 from the corrected
+/// near-contact forms (Townsend 2023), s ≥ 2.01 by Wilson's (2013) Lamb's-method solution: an
+/// independent computation, printed to 9 digits.
+const TOWNSEND: [(f64, [f64; 10]); 38] = [
+    (
+        2.00001,
+        [
+            25003.5858,
+            2.91713802,
+            -2.63932618,
+            1.0517854,
+            3.00544095,
+            -25002.9406,
+            -2.19247292,
+            2.87662308,
+            -0.150242722,
+            0.548189445,
+        ],
+    ),
+    (
+        2.00002,
+        [
+            12503.4299,
+            2.80161349,
+            -2.46605205,
+            1.05177274,
+            2.86683056,
+            -12502.7846,
+            -2.07694839,
+            2.70334894,
+            -0.150230063,
+            0.513538364,
+        ],
+    ),
+    (
+        2.00005,
+        [
+            5003.22372,
+            2.64889837,
+            -2.23701421,
+            1.05173789,
+            2.68362482,
+            -5002.57845,
+            -1.92423327,
+            2.4743111,
+            -0.150195216,
+            0.467741112,
+        ],
+    ),
+    (
+        2.0001,
+        [
+            2503.06777,
+            2.53337384,
+            -2.06378065,
+            1.05168466,
+            2.54507545,
+            -2502.4225,
+            -1.80870874,
+            2.30107754,
+            -0.150141984,
+            0.433110156,
+        ],
+    ),
+    (
+        2.0002,
+        [
+            1252.91183,
+            2.41784931,
+            -1.89059165,
+            1.05158686,
+            2.4065931,
+            -1252.26657,
+            -1.69318421,
+            2.12788855,
+            -0.150044183,
+            0.398501306,
+        ],
+    ),
+    (
+        2.0005,
+        [
+            502.705724,
+            2.26513419,
+            -1.6617811,
+            1.05132473,
+            2.22372919,
+            -502.060458,
+            -1.54046909,
+            1.89907799,
+            -0.149782056,
+            0.352816785,
+        ],
+    ),
+    (
+        2.001,
+        [
+            252.549849,
+            2.14960966,
+            -1.48888271,
+            1.05093632,
+            2.08568393,
+            -251.904583,
+            -1.42494456,
+            1.72617961,
+            -0.149393643,
+            0.318352078,
+        ],
+    ),
+    (
+        2.002,
+        [
+            127.394039,
+            2.03408513,
+            -1.3162861,
+            1.05024614,
+            1.94809253,
+            -126.748773,
+            -1.30942003,
+            1.55358299,
+            -0.148703461,
+            0.28403705,
+        ],
+    ),
+    (
+        2.005,
+        [
+            52.1882502,
+            1.88137001,
+            -1.08897122,
+            1.04848834,
+            1.76747811,
+            -51.5429845,
+            -1.15670491,
+            1.32626811,
+            -0.146945665,
+            0.23909438,
+        ],
+    ),
+    (
+        2.01,
+        [
+            27.032816,
+            1.76584548,
+            -0.918129435,
+            1.04604333,
+            1.63252597,
+            -26.3875503,
+            -1.04118038,
+            1.15542633,
+            -0.14450065,
+            0.205649749,
+        ],
+    ),
+    (
+        2.02,
+        [
+            14.3777201,
+            1.65032095,
+            -0.748866235,
+            1.04201973,
+            1.49994803,
+            -13.7324544,
+            -0.925655847,
+            0.986163127,
+            -0.140477055,
+            0.172988093,
+        ],
+    ),
+    (
+        2.025,
+        [
+            11.830873,
+            1.61590039,
+            -0.702024331,
+            1.04199643,
+            1.46432992,
+            -11.184282,
+            -0.889093248,
+            0.935578689,
+            -0.137879292,
+            0.162461604,
+        ],
+    ),
+    (
+        2.05,
+        [
+            6.67965088,
+            1.5031168,
+            -0.54318957,
+            1.0362284,
+            1.34305909,
+            -6.03161686,
+            -0.774182446,
+            0.773049775,
+            -0.129597536,
+            0.131261868,
+        ],
+    ),
+    (
+        2.1,
+        [
+            4.03209762,
+            1.39300628,
+            -0.39450644,
+            1.02830747,
+            1.23302792,
+            -3.38119748,
+            -0.65987526,
+            0.617143953,
+            -0.116829552,
+            0.101739905,
+        ],
+    ),
+    (
+        2.2,
+        [
+            2.64104859,
+            1.28803765,
+            -0.261871657,
+            1.01876447,
+            1.13980694,
+            -1.9844942,
+            -0.546750955,
+            0.470734368,
+            -0.0983002797,
+            0.0742610043,
+        ],
+    ),
+    (
+        2.3,
+        [
+            2.14662002,
+            1.23065676,
+            -0.194738541,
+            1.01312679,
+            1.09559483,
+            -1.48451322,
+            -0.481539733,
+            0.390725969,
+            -0.0845876702,
+            0.0592549955,
+        ],
+    ),
+    (
+        2.4,
+        [
+            1.8860753,
+            1.19255411,
+            -0.152907621,
+            1.00948443,
+            1.06962281,
+            -1.21851553,
+            -0.435937314,
+            0.336909972,
+            -0.0737314704,
+            0.0491618019,
+        ],
+    ),
+    (
+        2.5,
+        [
+            1.72266708,
+            1.16486469,
+            -0.124149048,
+            1.00701563,
+            1.05273781,
+            -1.04975157,
+            -0.401078913,
+            0.297030705,
+            -0.0648467947,
+            0.0417153952,
+        ],
+    ),
+    (
+        2.6,
+        [
+            1.60952987,
+            1.14364637,
+            -0.103175348,
+            1.00528761,
+            1.04106986,
+            -0.931353642,
+            -0.373018214,
+            0.265761568,
+            -0.0574289727,
+            0.0359332835,
+        ],
+    ),
+    (
+        2.7,
+        [
+            1.52605113,
+            1.12680241,
+            -0.0872535064,
+            1.00404833,
+            1.03266449,
+            -0.842707119,
+            -0.349650591,
+            0.240321441,
+            -0.0511510641,
+            0.0312972618,
+        ],
+    ),
+    (
+        2.8,
+        [
+            1.46166814,
+            1.1130867,
+            -0.0748062914,
+            1.00314189,
+            1.02642067,
+            -0.773247516,
+            -0.329719273,
+            0.219080186,
+            -0.0457839094,
+            0.0274977258,
+        ],
+    ),
+    (
+        2.9,
+        [
+            1.41037325,
+            1.10170027,
+            -0.0648523268,
+            1.00246778,
+            1.02167037,
+            -0.716965953,
+            -0.312412721,
+            0.201001997,
+            -0.0411584098,
+            0.0243332577,
+        ],
+    ),
+    (
+        3.0,
+        [
+            1.3684796,
+            1.09210175,
+            -0.0567464848,
+            1.00195915,
+            1.01798571,
+            -0.670175041,
+            -0.297175858,
+            0.18538814,
+            -0.0371453527,
+            0.0216646652,
+        ],
+    ),
+    (
+        3.1,
+        [
+            1.33358941,
+            1.08390862,
+            -0.0500464527,
+            1.00157045,
+            1.01508117,
+            -0.630477064,
+            -0.283611904,
+            0.171744942,
+            -0.0336435332,
+            0.0193914538,
+        ],
+    ),
+    (
+        3.2,
+        [
+            1.30407028,
+            1.07684156,
+            -0.0444386486,
+            1.00126997,
+            1.01275987,
+            -0.596240126,
+            -0.271427176,
+            0.159710579,
+            -0.0305722269,
+            0.0174386555,
+        ],
+    ),
+    (
+        3.3,
+        [
+            1.27876898,
+            1.07069114,
+            -0.0396945885,
+            1.00103526,
+            1.0108824,
+            -0.566311738,
+            -0.260398095,
+            0.149011846,
+            -0.027866138,
+            0.0157489267,
+        ],
+    ),
+    (
+        3.4,
+        [
+            1.25684552,
+            1.06529688,
+            -0.0356439412,
+            1.0008502,
+            1.00934787,
+            -0.539852729,
+            -0.25035046,
+            0.139437318,
+            -0.0254718574,
+            0.0142775396,
+        ],
+    ),
+    (
+        3.5,
+        [
+            1.23767225,
+            1.06053357,
+            -0.0321572349,
+            1.000703,
+            1.00808186,
+            -0.516236184,
+            -0.241145882,
+            0.130820004,
+            -0.0233452942,
+            0.0129890443,
+        ],
+    ),
+    (
+        3.6,
+        [
+            1.22076987,
+            1.05630194,
+            -0.0291343919,
+            1.00058498,
+            1.00702856,
+            -0.494983353,
+            -0.232672599,
+            0.123025712,
+            -0.0214497634,
+            0.0118549736,
+        ],
+    ),
+    (
+        3.7,
+        [
+            1.2057655,
+            1.0525223,
+            -0.0264969157,
+            1.00048966,
+            1.00614554,
+            -0.475721651,
+            -0.224839069,
+            0.115945012,
+            -0.0197545333,
+            0.0108522122,
+        ],
+    ),
+    (
+        3.8,
+        [
+            1.1923643,
+            1.04912987,
+            -0.0241824384,
+            1.00041213,
+            1.00540013,
+            -0.458156268,
+            -0.217569385,
+            0.109487531,
+            -0.0182337024,
+            0.0099618092,
+        ],
+    ),
+    (
+        3.9,
+        [
+            1.18032984,
+            1.04607146,
+            -0.0221408382,
+            1.00034867,
+            1.00476687,
+            -0.442050508,
+            -0.210799926,
+            0.103577819,
+            -0.0168653213,
+            0.00916809712,
+        ],
+    ),
+    (
+        4.0,
+        [
+            1.16947014,
+            1.04330302,
+            -0.02033142,
+            1.00029641,
+            1.00422573,
+            -0.427211856,
+            -0.204476858,
+            0.0981522764,
+            -0.0156306964,
+            0.00845802368,
+        ],
+    ),
+    (
+        4.1,
+        [
+            1.15962761,
+            1.04078771,
+            -0.0187208381,
+            1.00025313,
+            1.0037608,
+            -0.413481905,
+            -0.198554242,
+            0.093156844,
+            -0.0145138339,
+            0.00782064515,
+        ],
+    ),
+    (
+        4.2,
+        [
+            1.15067158,
+            1.03849457,
+            -0.0172815402,
+            1.0002171,
+            1.00335934,
+            -0.400728946,
+            -0.19299258,
+            0.0885452281,
+            -0.0135009915,
+            0.0072467271,
+        ],
+    ),
+    (
+        4.3,
+        [
+            1.14249274,
+            1.03639732,
+            -0.0159905882,
+            1.00018695,
+            1.00301105,
+            -0.388842435,
+            -0.187757675,
+            0.0842775219,
+            -0.0125803145,
+            0.00672843448,
+        ],
+    ),
+    (
+        4.4,
+        [
+            1.13499894,
+            1.03447359,
+            -0.0148287534,
+            1.00016161,
+            1.00270758,
+            -0.377728794,
+            -0.18281974,
+            0.0803191184,
+            -0.011741538,
+            0.00625908519,
+        ],
+    ),
+    (
+        4.5,
+        [
+            1.12811192,
+            1.03270416,
+            -0.0137798136,
+            1.00014021,
+            1.00244206,
+            -0.367308186,
+            -0.178152677,
+            0.0766398449,
+            -0.0109757426,
+            0.00583295327,
+        ],
+    ),
+];
+
+const ZETA3: f64 = 1.202_056_903_159_594_3;
+
+#[test]
+fn rotational_scalars_match_townsend_table() {
+    for (s, t) in TOWNSEND {
+        let r = rot().exact(s);
+        let got = [r.yb11, r.xc11, r.yc11, r.yb12, r.xc12, r.yc12];
+        let want = [t[2], t[3], t[4], t[7], t[8], t[9]];
+        for k in 0..6 {
+            let d = (got[k] - want[k]).abs();
+            if s >= 2.025 {
+                // Lamb's method, 9 digits; at s = 2.025 its own X11A is 6.8e-6 off the exact
+                // bispherical value, so 1e-5 there (measured 1.1e-6) and 1e-6 beyond (3.5e-7)
+                let tol = if s < 2.05 { 1e-5 } else { 1e-6 };
+                assert!(d <= tol * want[k].abs().max(1e-2), "s {s} scalar {k}: {} against {}", got[k], want[k]);
+            } else if s - 2.0 <= 1e-4 {
+                // the table's near-contact forms drop O(ξ) and sum their constants to m = 100,
+                // whose truncation is 1e-5…1e-4 (ours at 100 terms: up to 9e-5)
+                assert!(d <= 1e-4, "s {s} scalar {k}: {} against {}", got[k], want[k]);
+            }
+        }
+    }
+}
+
+#[test]
+fn series_converge_at_contact() {
+    let big = RotationLubrication::with_terms(1600);
+    for xi in [1e-8, 1e-6, 1e-4, 1e-2] {
+        let (a, b) = (rot().exact(2.0 + xi), big.exact(2.0 + xi));
+        for (x, y) in [(a.yb11, b.yb11), (a.yb12, b.yb12), (a.yc11, b.yc11), (a.yc12, b.yc12)] {
+            assert!((x - y).abs() < 1e-6, "ξ {xi}: {x} against {y} (1600 terms)");
+        }
+    }
+}
+
+#[test]
+fn near_contact_singular_terms() {
+    // Y11B − g2 ln(1/ξ), −Y12B − g2 ln(1/ξ), Y11C − g2 ln(1/ξ), Y12C − g4 ln(1/ξ) tend to constants:
+    // their change from ξ = 1e-8 to 1e-7 is O(ξ ln ξ), below 1e-5.
+    let [b2, _] = YB_G;
+    let [c2, _, c4, _] = YC_G;
+    let reg = |xi: f64| {
+        let r = rot().exact(2.0 + xi);
+        let l = (1.0 / xi).ln();
+        [r.yb11 - b2 * l, -r.yb12 - b2 * l, r.yc11 - c2 * l, r.yc12 - c4 * l]
+    };
+    let (a, b) = (reg(1e-8), reg(1e-7));
+    for k in 0..4 {
+        assert!((a[k] - b[k]).abs() < 1e-5, "{k}: {} {}", a[k], b[k]);
+    }
+}
+
+#[test]
+fn axial_rotation_exact_limits() {
+    // contact: X11C − X12C = ζ(3) (no-slip midplane), X11C + X12C = 3ζ(3)/4 (free-slip)
+    for xi in [1e-12, 1e-9, 1e-6, 1e-4] {
+        let (x11, x12) = axial_rotation(xi);
+        let near = xi * (1.0 / xi).ln() / 8.0;
+        // O(ξ) left by the near form, plus the round-off of up to 1.4e6 summed terms
+        assert!((x11 - (7.0 * ZETA3 / 8.0 - near)).abs() < xi + 1e-10, "ξ {xi}: X11C {x11}");
+        assert!((x12 - (-ZETA3 / 8.0 + near)).abs() < xi + 1e-10, "ξ {xi}: X12C {x12}");
+    }
+    // far: X11C → 1 + O(s⁻⁶), X12C → −1/s³ (the two-sphere RPY)
+    let s: f64 = 20.0;
+    let (x11, x12) = axial_rotation(s - 2.0);
+    assert!((x11 - 1.0).abs() < 2.0 / s.powi(6) && (x12 + 1.0 / s.powi(3)).abs() < 2.0 / s.powi(6), "{x11} {x12}");
+    // the term-by-term and the Euler–Maclaurin branches meet (α = 0.05 at ξ ≈ 2.5e-3)
+    let xi0 = 2.0 * (0.05f64.cosh() - 1.0);
+    let (a, b) = (axial_rotation(xi0 * (1.0 - 1e-9)), axial_rotation(xi0 * (1.0 + 1e-9)));
+    assert!((a.0 - b.0).abs() < 1e-11 && (a.1 - b.1).abs() < 1e-11, "{a:?} {b:?}");
+}
+
+#[test]
+fn far_field_two_body_is_the_exact_pairs_far_limit() {
+    // R2B − R2B∞ falls off faster than s⁻³ (the two-sphere RPY holds the orders up to s⁻³): a
+    // flipped sign or a missing coupling would leave the s⁻² of Y^B∞
+    let scalars = |s: f64| {
+        let c = exact(lub(), rot(), s) - far_field_two_body(s);
+        let r = c.rot;
+        [c.xa11, c.xa12, c.ya11, c.ya12, r.yb11, r.yb12, r.xc11, r.xc12, r.yc11, r.yc12]
+    };
+    let (near, far) = (scalars(6.0), scalars(12.0));
+    for k in 0..10 {
+        assert!(far[k].abs() < near[k].abs() / 8.0, "scalar {k}: {} at s 6, {} at s 12", near[k], far[k]);
+    }
+    // leading orders of the inverse FT RPY: Y12B∞ ≈ 3/(2s²), Y11B∞ ≈ −9/(8s³)
+    let f = far_field_two_body(100.0).rot;
+    assert!((f.yb12 * 1e4 / 1.5 - 1.0).abs() < 1e-3 && (f.yb11 * 1e6 / -1.125 - 1.0).abs() < 1e-2, "{f:?}");
+}
+
+fn thesis_cell() -> Cell {
+    Cell::new([17.5, 2.0, 50.0]).unwrap()
+}
+
+#[test]
+fn rotational_ewald_is_independent_of_the_splitting() {
+    let e: Vec<RotationEwald> = [0.6, 1.0, 2.5].map(|f| RotationEwald::with_xi_factor(thesis_cell(), 1e-12, f)).into();
+    for w in e.windows(2) {
+        assert!((w[0].self_rotation() - w[1].self_rotation()).abs() < 1e-12);
+        for (dx, dz) in [(2.3, 0.4), (5.0, -3.0), (8.0, 20.0), (0.0, 2.05)] {
+            let (a, b) = (w[0].pair(dx, dz), w[1].pair(dx, dz));
+            assert!((0..3).all(|k| (a[k] - b[k]).abs() < 1e-12), "({dx}, {dz}): {a:?} {b:?}");
+        }
+    }
+}
+
+#[test]
+fn rotational_ewald_is_the_curl_of_the_translational_sum() {
+    // ω = ½ ∇ × (M F) and ω = ¼ ∇ × ∇ × (M T) = −¼ ∇² M_yy T (M divergence-free), by 4th-order
+    // differences (h = 1e-3) of the translational Ewald sum (checked on its own against
+    // checks.json): an independent route to the rotlet and the ω–T coupling, the −3π/(2V) included.
+    let rot = RotationEwald::new(thesis_cell(), 1e-12);
+    let tr = Ewald::new(thesis_cell(), 1e-13).unwrap();
+    let h = 1e-3;
+    for (dx, dz) in [(2.3, 0.4), (5.0, -3.0), (8.0, 20.0), (0.0, 2.05)] {
+        let at = |j: usize, t: f64| {
+            let mut d = [dx, 0.0, dz];
+            d[j] += t;
+            tr.pair_block_3d(d)
+        };
+        let der = |j: usize, k: usize, l: usize| {
+            (8.0 * (at(j, h)[k][l] - at(j, -h)[k][l]) - (at(j, 2.0 * h)[k][l] - at(j, -2.0 * h)[k][l])) / (12.0 * h)
+        };
+        let lap_yy: f64 = (0..3)
+            .map(|j| {
+                (16.0 * (at(j, h)[1][1] + at(j, -h)[1][1])
+                    - (at(j, 2.0 * h)[1][1] + at(j, -2.0 * h)[1][1])
+                    - 30.0 * at(j, 0.0)[1][1])
+                    / (12.0 * h * h)
+            })
+            .sum();
+        let curl = [0.5 * (der(2, 0, 0) - der(0, 2, 0)), 0.5 * (der(2, 0, 2) - der(0, 2, 2)), -0.25 * lap_yy];
+        let got = rot.pair(dx, dz);
+        for k in 0..2 {
+            assert!((got[k] - curl[k]).abs() < 1e-10, "({dx}, {dz}) rotlet {k}: {} against {}", got[k], curl[k]);
+        }
+        // the second difference carries ~1e-9 of truncation and round-off
+        assert!((got[2] - curl[2]).abs() < 1e-8, "({dx}, {dz}) ω–T: {} against {}", got[2], curl[2]);
+    }
+}
+
+#[test]
+fn rotational_overlap_form_is_continuous_at_contact() {
+    let e = RotationEwald::new(thesis_cell(), 1e-12);
+    let (a, b) = (e.pair(0.0, 2.0 - 1e-9), e.pair(0.0, 2.0 + 1e-9));
+    assert!((0..3).all(|k| (a[k] - b[k]).abs() < 1e-8), "{a:?} {b:?}");
+}
+
+fn hydro(tier: Hydrodynamics, cell: [f64; 3]) -> Hydro {
+    let config = HydroConfig { tier, far_field: FarField::Direct { tolerance: 1e-12 }, ..HydroConfig::default() };
+    Hydro::new(Cell::new(cell).unwrap(), config).unwrap()
+}
+
+#[test]
+fn ft_mobility_is_symmetric_positive_definite() {
+    let h = hydro(Hydrodynamics::FarField, [17.5, 2.0, 50.0]);
+    let pos = [[2.0, 5.0], [4.1, 5.3], [9.0, 12.0], [3.0, 7.2]];
+    let m = h.ft_mobility_matrix(&pos, &[[8.75, 1.0]]).unwrap();
+    let n = 15;
+    for i in 0..n {
+        for j in 0..n {
+            assert!((m[i * n + j] - m[j * n + i]).abs() < 1e-14, "({i}, {j})");
+        }
+    }
+    let mut c = m.clone();
+    assert!(stokesbed::hydro::dense::cholesky(&mut c, n));
+}
+
+#[test]
+fn without_close_pairs_or_fixed_spheres_rotation_changes_nothing() {
+    // torque-free spheres with no lubrication pair: U = M_UF F exactly, as at the F level
+    let pos = [[2.0, 10.0], [8.0, 15.0], [14.0, 30.0]];
+    let forces = [[0.0, -1.0]; 3];
+    for tier in [Hydrodynamics::FarField, Hydrodynamics::Full] {
+        let h = hydro(tier, [17.5, 2.0, 50.0]);
+        let ft = h.solve_rotating(&pos, &[], &forces, &Gas::None).unwrap();
+        let f = h.solve(&pos, &[], &forces, &Gas::None).unwrap();
+        for (a, b) in ft.velocities.iter().zip(&f) {
+            assert!((a[0] - b[0]).abs() < 1e-12 && (a[1] - b[1]).abs() < 1e-12, "{tier:?}: {a:?} {b:?}");
+        }
+        assert!(ft.omega.iter().all(|w| w.is_finite() && w.abs() < 0.05), "{:?}", ft.omega);
+    }
+    // free-draining: no coupling, no spin
+    let h = hydro(Hydrodynamics::FreeDraining, [17.5, 2.0, 50.0]);
+    let ft = h.solve_rotating(&pos, &[], &forces, &Gas::None).unwrap();
+    assert!(ft.omega.iter().all(|w| *w == 0.0) && ft.velocities.iter().all(|u| u[1] == -1.0));
+}
+
+#[test]
+fn spheres_falling_side_by_side_roll_apart() {
+    // A sphere falls in its neighbour's downflow, faster on the side facing it: the right sphere
+    // turns counter-clockwise (ω_y < 0 with x right, z up), the left one clockwise; equal and opposite.
+    let h = hydro(Hydrodynamics::Full, [40.0, 2.0, 40.0]);
+    let r = h.solve_rotating(&[[19.0, 20.0], [21.01, 20.0]], &[], &[[0.0, -1.0]; 2], &Gas::None).unwrap();
+    assert!(r.omega[0] > 0.0 && r.omega[1] < 0.0, "{:?}", r.omega);
+    assert!((r.omega[0] + r.omega[1]).abs() < 1e-10 * r.omega[0].abs(), "{:?}", r.omega);
+}
+
+#[test]
+fn solve_case_reports_omega_with_rotation() {
+    let json = r#"{"cell": [17.5, 2, 50], "particles": [[5, 3.05], [7.1, 3.2]], "fixed": [[5.25, 1]],
+        "hydrodynamics": "full", "gas": {"kind": "uniform", "u": 0.2}, "rotation": true}"#;
+    let out = Case::from_json(json).unwrap().solve(true, true).unwrap();
+    let omega = out.omega.expect("omega with rotation");
+    assert_eq!(omega.len(), 2);
+    assert_eq!(out.mobility.unwrap().len(), 9);
+    assert_eq!(out.resistance.unwrap().len(), 9);
+    let plain = Case::from_json(&json.replace("\"rotation\": true", "\"rotation\": false")).unwrap();
+    assert!(plain.solve(false, false).unwrap().omega.is_none());
+}
