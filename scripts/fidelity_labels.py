@@ -7,9 +7,11 @@ setting's run per seed. `--knob tier` (seeds 1 and 2): full, far-field, free-dra
 maps (assets/maps/README.md) use the cheapest tier this shows to keep the labels. `--knob stepper`
 (seeds 1–3): the thesis stepper, backward Euler and the exact exponential on the full R, and
 backward Euler at dt 0.05 and 0.025 (its convergence in dt); docs/REPRODUCTION.md §Steppers.
+`--knob rotation` (seeds 1–3): backward Euler at dt 0.1 with and without rotating spheres;
+docs/REPRODUCTION.md §Rotation.
 `--details FILE` also writes every run's late pressure drop and last-window evidence as JSON.
 
-    python3 scripts/fidelity_labels.py [--knob tier|stepper] [--until 500] [--jobs 2] [--out DIR]
+    python3 scripts/fidelity_labels.py [--knob tier|stepper|rotation] [--until 500] [--jobs 2] [--out DIR]
 """
 import argparse
 import json
@@ -32,8 +34,14 @@ KNOBS = {
         ("backward-euler dt 0.05", ["fidelity.hydrodynamics=full", "fidelity.stepper=backward-euler", "dt=0.05"]),
         ("backward-euler dt 0.025", ["fidelity.hydrodynamics=full", "fidelity.stepper=backward-euler", "dt=0.025"]),
     ],
+    # backward Euler at dt 0.1 everywhere (the dense FT solve is ~40x the F level's cost)
+    "rotation": [
+        ("backward-euler", ["fidelity.hydrodynamics=full", "fidelity.stepper=backward-euler", "dt=0.1"]),
+        ("backward-euler + rotation",
+         ["fidelity.hydrodynamics=full", "fidelity.stepper=backward-euler", "dt=0.1", "fidelity.rotation=true"]),
+    ],
 }
-SEEDS = {"tier": [1, 2], "stepper": [1, 2, 3]}
+SEEDS = {"tier": [1, 2], "stepper": [1, 2, 3], "rotation": [1, 2, 3]}
 
 # (preset, [--set KEY=VALUE, …]): two or three points per map family, across its regimes.
 SAMPLE = [
@@ -91,7 +99,7 @@ def main():
     ap.add_argument("--only-from", type=int, default=0)
     a = ap.parse_args()
     settings, seeds = KNOBS[a.knob], SEEDS[a.knob]
-    out = a.out or ("runs/fidelity-labels" if a.knob == "tier" else "runs/stepper-labels")
+    out = a.out or {"tier": "runs/fidelity-labels", "stepper": "runs/stepper-labels"}.get(a.knob, f"runs/{a.knob}-labels")
     lines = []
     for i, (preset, sets) in enumerate(SAMPLE):
         for name, knob_sets in settings:

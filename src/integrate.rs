@@ -17,6 +17,15 @@ pub fn thesis_exponential(pos: &mut [[f64; 2]], vel: &mut [[f64; 2]], u0: &[[f64
     }
 }
 
+/// The thesis stepper's rotation (docs/MODEL.md §Rotation): (2/5) St dω/dt = −(4/3)(ω − ω0) with
+/// R replaced by its lone-sphere value, so ω ← ω0 + e^(−10h/(3St)) (ω − ω0).
+pub fn thesis_rotation(omega: &mut [f64], omega0: &[f64], h: f64, st: f64) {
+    let decay = (-10.0 * h / (3.0 * st)).exp();
+    for (w, w0) in omega.iter_mut().zip(omega0) {
+        *w = w0 + decay * (*w - w0);
+    }
+}
+
 /// Explicit RK4 of a linear mode with eigenvalue −μ is stable for hμ below this
 /// (docs/MODEL.md §Time integration: unstable when h λ_max(R)/St > 2.785).
 pub const RK4_STABILITY_LIMIT: f64 = 2.785;

@@ -179,6 +179,9 @@ enum Command {
         /// With --large: the stepper (thesis-exponential, backward-euler; the default's when absent).
         #[arg(long)]
         stepper: Option<String>,
+        /// With --large: torque-free rotating spheres (`fidelity.rotation`, the dense FT solve).
+        #[arg(long)]
+        rotation: bool,
         /// Print the points of the cost-against-N curves (size, bed, solver, far field; one JSON
         /// object per line) and exit: scripts/cost_plot.py times each with --large.
         #[arg(long)]
@@ -306,7 +309,7 @@ fn main() -> ExitCode {
         Command::Classify { dir, windows } => cli::classify::classify(&dir, windows),
         Command::Solve { case, mobility, resistance } => solve(&case, mobility, resistance),
         Command::Bench { curve_plan: true, .. } => cli::bench::curve_plan(),
-        Command::Bench { json, large, solver, bed, tier, far_field, steps, recycled_vectors, stepper, .. }
+        Command::Bench { json, large, solver, bed, tier, far_field, steps, recycled_vectors, stepper, rotation, .. }
             if !large.is_empty() =>
         {
             let options = cli::bench::LargeOptions {
@@ -318,6 +321,7 @@ fn main() -> ExitCode {
                 steps,
                 recycled_vectors,
                 stepper,
+                rotation,
                 json,
             };
             cli::bench::large(options)

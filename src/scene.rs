@@ -21,11 +21,13 @@ pub enum Mobile {
         #[serde(default)]
         z_range: Option<[f64; 2]>,
     },
-    /// Explicit centres `[x, z]` and optional velocities (a resumed state).
+    /// Explicit centres `[x, z]` and optional velocities and angular velocities (a resumed state).
     Positions {
         positions: Vec<[f64; 2]>,
         #[serde(default)]
         velocities: Option<Vec<[f64; 2]>>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        omega: Option<Vec<f64>>,
     },
 }
 
@@ -190,6 +192,8 @@ pub struct Fidelity {
     pub xi_min: f64,
     /// Lubrication of a sphere with its own y-images (docs/MODEL.md §Near field: +0.058018 on the diagonal at L2 = 2).
     pub self_image_lubrication: bool,
+    /// Torque-free rotating spheres, the FT level (docs/MODEL.md §Rotation); off: the F level.
+    pub rotation: bool,
     pub stepper: Stepper,
     /// Direct or iterative solve of the resistance problem (`auto`: by the sphere count).
     pub solver: Solver,
@@ -207,6 +211,7 @@ impl Default for Fidelity {
             lubrication_cutoff: par::LUBRICATION_CUTOFF.default,
             xi_min: par::XI_MIN.default,
             self_image_lubrication: false,
+            rotation: false,
             stepper: Stepper::default(),
             solver: Solver::Auto,
             solver_tolerance: par::SOLVER_TOLERANCE.default,
@@ -365,7 +370,7 @@ impl Scene {
                 }
                 *count
             }
-            Mobile::Positions { positions, velocities } => {
+            Mobile::Positions { positions, velocities, omega } => {
                 check_points("mobile.positions", positions, &cell)?;
                 if let Some(v) = velocities {
                     if v.len() != positions.len() {
@@ -373,6 +378,11 @@ impl Scene {
                     }
                     if v.iter().flatten().any(|c| !c.is_finite()) {
                         return Err(Error::invalid("mobile.velocities", "must be finite"));
+                    }
+                }
+                if let Some(w) = omega {
+                    if w.len() != positions.len() || w.iter().any(|c| !c.is_finite()) {
+                        return Err(Error::invalid("mobile.omega", "needs one finite angular velocity per position"));
                     }
                 }
                 positions.len()
@@ -411,6 +421,17 @@ impl Scene {
             FarField::Direct { tolerance } => par::TOLERANCE.check(tolerance)?,
             FarField::Spectral { tolerance } => par::SPECTRAL_TOLERANCE.check(tolerance)?,
         };
+        if f.rotation && matches!(f.stepper, Stepper::Exponential | Stepper::Rk4) {
+            let why =
+                format!("rotating spheres run under thesis-exponential and backward-euler, not {}", f.stepper.name());
+            return Err(Error::invalid("fidelity.rotation", why));
+        }
+        if f.rotation && mobile + self.fixed.len() > par::MAX_DENSE_SPHERES {
+            return Err(Error::invalid(
+                "fidelity.rotation",
+                format!("rotating spheres are solved densely: at most {} spheres", par::MAX_DENSE_SPHERES),
+            ));
+        }
         if let Some(c) = &self.cohesion {
             par::COHESION_M.check(c.m)?;
             par::COHESION_N.check(c.n)?;
@@ -507,11 +528,20 @@ impl Scene {
         serde_json::from_value(doc).map_err(|e| Error::invalid(key, e.to_string()))
     }
 
+    /// Initial angular velocities of the mobile spheres (a resumed state's, else at rest).
+    pub fn initial_omega(&self) -> Vec<f64> {
+        match &self.mobile {
+            Mobile::Positions { omega: Some(w), .. } => w.clone(),
+            Mobile::Positions { positions, .. } => vec![0.0; positions.len()],
+            Mobile::Random { count, .. } => vec![0.0; *count],
+        }
+    }
+
     /// Initial mobile positions and velocities (seeded, no overlaps).
     pub fn initial_state(&self) -> Result<State> {
         let cell = Cell::new(self.cell)?;
         match &self.mobile {
-            Mobile::Positions { positions, velocities } => {
+            Mobile::Positions { positions, velocities, .. } => {
                 let v = velocities.clone().unwrap_or_else(|| vec![[0.0; 2]; positions.len()]);
                 Ok((positions.clone(), v))
             }

@@ -75,6 +75,10 @@ pub struct Simulation {
     pos: Vec<[f64; 2]>,
     vel: Vec<[f64; 2]>,
     u0: Vec<[f64; 2]>,
+    /// Angular velocities ω_y of the mobile spheres and their terminal values (zero unless
+    /// `fidelity.rotation`).
+    omega: Vec<f64>,
+    omega0: Vec<f64>,
     /// Per-cell hydrodynamic precomputation, shared by clones (the worker keeps a last good copy).
     hydro: Option<Arc<Hydro>>,
     /// The iterative solver's warm start and its last report.
@@ -126,6 +130,8 @@ impl Simulation {
             pos,
             vel,
             u0: vec![[0.0; 2]; n],
+            omega: scene.initial_omega(),
+            omega0: vec![0.0; n],
             solver: SolverState::default(),
             hydro: None,
             cohesion: None,
@@ -238,7 +244,8 @@ impl Simulation {
     pub fn state_scene(&self) -> Scene {
         let mut scene = self.scene.clone();
         scene.time = self.t;
-        scene.mobile = Mobile::Positions { positions: self.pos.clone(), velocities: Some(self.vel.clone()) };
+        let omega = self.scene.fidelity.rotation.then(|| self.omega.clone());
+        scene.mobile = Mobile::Positions { positions: self.pos.clone(), velocities: Some(self.vel.clone()), omega };
         scene
     }
 
@@ -282,6 +289,12 @@ impl Simulation {
         Ok(())
     }
 
+    /// Angular velocities ω_y of the mobile spheres (docs/MODEL.md §Rotation; all zero unless
+    /// `fidelity.rotation`).
+    pub fn omega(&self) -> &[f64] {
+        &self.omega
+    }
+
     /// Direct forces on the mobile spheres: gravity (0, −1) plus cohesion (thesis eqs 8, 10).
     fn forces(&self) -> Result<Vec<[f64; 2]>> {
         let mut f = vec![[0.0, -1.0]; self.pos.len()];
@@ -323,7 +336,11 @@ impl Simulation {
         }
         let mean_velocity: Vec<[f64; 2]> =
             self.pos.iter().zip(before).map(|(x, x0)| [(x[0] - x0[0]) / h, (x[1] - x0[1]) / h]).collect();
-        let force = hydro.fixed_film_force(before, &self.scene.fixed, &mean_velocity, &self.scene.gas)?;
+        let (fixed, gas) = (&self.scene.fixed, &self.scene.gas);
+        let force = match self.scene.fidelity.rotation {
+            true => hydro.ft_fixed_film_force(before, fixed, &mean_velocity, &self.omega, gas)?,
+            false => hydro.fixed_film_force(before, fixed, &mean_velocity, gas)?,
+        };
         Ok(force / self.pos.len().max(1) as f64)
     }
 
@@ -334,6 +351,19 @@ impl Simulation {
         let forces = self.forces()?;
         self.forces.applied = mean_z(&forces);
         match &self.hydro {
+            Some(h) if self.scene.fidelity.rotation => {
+                let inertia = Inertia { coefficient: c, velocities: &self.vel };
+                let r = h.solve_rotating_implicit(
+                    &self.pos,
+                    &self.scene.fixed,
+                    &forces,
+                    &self.scene.gas,
+                    inertia,
+                    &self.omega,
+                )?;
+                self.omega = r.omega;
+                Ok(r.velocities)
+            }
             Some(h) => {
                 let inertia = Inertia { coefficient: c, velocities: &self.vel };
                 h.solve_implicit(&self.pos, &self.scene.fixed, &forces, &self.scene.gas, inertia, &mut self.solver)
@@ -357,6 +387,12 @@ impl Simulation {
         let mut state = std::mem::take(&mut self.solver);
         let forces = self.forces()?;
         self.forces.applied = mean_z(&forces);
+        if let (Some(h), true) = (&self.hydro, self.scene.fidelity.rotation) {
+            let r = h.solve_rotating(&self.pos, &self.scene.fixed, &forces, &self.scene.gas)?;
+            (self.u0, self.omega0) = (r.velocities, r.omega);
+            self.solver = state;
+            return Ok(());
+        }
         let u0 = self.terminal(&forces, &mut state);
         self.solver = state;
         self.u0 = u0?;
@@ -420,10 +456,11 @@ impl Simulation {
     /// Advances one time step; on any error the state is left as it was before the step.
     pub fn step(&mut self) -> Result<()> {
         let (pos0, vel0, u00, solver0) = (self.pos.clone(), self.vel.clone(), self.u0.clone(), self.solver.clone());
-        let forces0 = self.forces;
+        let (forces0, omega0, omega00) = (self.forces, self.omega.clone(), self.omega0.clone());
         let result = self.try_step(&pos0);
         if let Err(e) = result {
             (self.pos, self.vel, self.u0, self.solver, self.forces) = (pos0, vel0, u00, solver0, forces0);
+            (self.omega, self.omega0) = (omega0, omega00);
             return Err(match e {
                 Error::BlowUp { message, .. } => Error::BlowUp { step: self.step, message },
                 other => other,
@@ -440,7 +477,10 @@ impl Simulation {
         match self.scene.fidelity.stepper {
             Stepper::ThesisExponential => {
                 self.update_terminal_velocities()?;
-                integrate::thesis_exponential(&mut self.pos, &mut self.vel, &self.u0, h, st)
+                integrate::thesis_exponential(&mut self.pos, &mut self.vel, &self.u0, h, st);
+                if self.scene.fidelity.rotation {
+                    integrate::thesis_rotation(&mut self.omega, &self.omega0, h, st);
+                }
             }
             Stepper::BackwardEuler => {
                 self.u0 = self.backward_euler_velocities(st / h)?;

@@ -52,6 +52,7 @@ pub struct LargeRow {
     pub solver: Solver,
     pub far_field: String,
     pub stepper: Stepper,
+    pub rotation: bool,
     /// Building the simulation (far-field table or sums, placement).
     pub setup_ms: f64,
     pub steps: usize,
@@ -87,8 +88,8 @@ impl LargeRow {
             1e3 / self.ms_per_step,
             self.iterations_mean,
             self.iterations_max,
-            self.stepper.name()
-        )
+            self.stepper.name(),
+        ) + if self.rotation { " + rotation" } else { "" }
     }
 
     /// The settled steps in words (the CLI prints it under the row).
@@ -126,6 +127,8 @@ pub struct Method {
     pub far_field: FarField,
     pub recycled_vectors: usize,
     pub stepper: Stepper,
+    /// Torque-free rotating spheres (`fidelity.rotation`).
+    pub rotation: bool,
 }
 
 impl Method {
@@ -137,6 +140,7 @@ impl Method {
             far_field,
             recycled_vectors: crate::parameters::RECYCLED_VECTORS.default as usize,
             stepper: Stepper::default(),
+            rotation: false,
         }
     }
 }
@@ -156,7 +160,7 @@ pub fn wide_scene(n: usize, bed: Bed, method: Method) -> Result<Scene> {
     scene.fixed = (0..count as usize).map(|i| [(i as f64 + 0.5) * cell[0] / count, 1.0]).collect();
     scene.mobile = match bed {
         Bed::Random => Mobile::Random { count: n, z_range: Some([3.0, cell[2]]) },
-        Bed::Packed => Mobile::Positions { positions: packed(cell, n)?, velocities: None },
+        Bed::Packed => Mobile::Positions { positions: packed(cell, n)?, velocities: None, omega: None },
     };
     scene.gas = Gas::Uniform { u: 0.2 };
     scene.fidelity.hydrodynamics = method.tier;
@@ -164,6 +168,7 @@ pub fn wide_scene(n: usize, bed: Bed, method: Method) -> Result<Scene> {
     scene.fidelity.far_field = method.far_field;
     scene.fidelity.recycled_vectors = method.recycled_vectors;
     scene.fidelity.stepper = method.stepper;
+    scene.fidelity.rotation = method.rotation;
     scene.validate()?;
     Ok(scene)
 }
@@ -275,6 +280,7 @@ pub fn large_row(n: usize, bed: Bed, method: Method, steps: usize, now_ms: &dyn 
         // What ran: the auto solver may replace the table (`HydroConfig::for_size`).
         far_field: sim.hydro_choice().map_or_else(|| method.far_field.label(), |c| c.far_field),
         stepper: method.stepper,
+        rotation: method.rotation,
         setup_ms,
         steps: times.len(),
         ms_per_step: super::median(times),

@@ -15,6 +15,8 @@ pub struct LargeOptions {
     pub recycled_vectors: usize,
     /// The stepper (`fidelity.stepper`), the default's when `None`.
     pub stepper: Option<String>,
+    /// Rotating spheres (`fidelity.rotation`).
+    pub rotation: bool,
     pub json: bool,
 }
 
@@ -45,7 +47,7 @@ pub fn large(o: LargeOptions) -> Result<(), String> {
     for &n in &o.sizes {
         for &solver in &solvers {
             let method =
-                Method { recycled_vectors: o.recycled_vectors, stepper, ..Method::new(tier, solver, far_field) };
+                Method { recycled_vectors: o.recycled_vectors, stepper, rotation: o.rotation, ..Method::new(tier, solver, far_field) };
             let row =
                 large_row(n, bed, method, o.steps, &now_ms).map_err(|e| format!("N = {n}, {}: {e}", solver.name()))?;
             let rss = peak_rss_mb();

@@ -13,7 +13,7 @@ fn lone_sphere(st: f64, dt: f64) -> Scene {
     s.st = st;
     s.dt = dt;
     s.fixed.clear();
-    s.mobile = Mobile::Positions { positions: vec![[5.0, 25.0]], velocities: None };
+    s.mobile = Mobile::Positions { positions: vec![[5.0, 25.0]], velocities: None, omega: None };
     s.fidelity.hydrodynamics = Hydrodynamics::FreeDraining;
     // The thesis stepper relaxes toward U0 (terminal_velocities), exactly when R = I.
     s.fidelity.stepper = stokesbed::scene::Stepper::ThesisExponential;
@@ -174,7 +174,7 @@ fn cohesion_reaches_the_y_images_only_when_asked() {
     let law = Cohesion::new(CohesionParams { m: 2.0, n: 1.0, s_f0: 0.05, f_max: 5.0 }).unwrap();
     for y_images in [false, true] {
         let mut s = lone_sphere(10.0, 0.1);
-        s.mobile = Mobile::Positions { positions: vec![[5.0, 20.0], [7.5, 20.0]], velocities: None };
+        s.mobile = Mobile::Positions { positions: vec![[5.0, 20.0], [7.5, 20.0]], velocities: None, omega: None };
         s.cohesion = Some(CohesionSpec { m: 2.0, n: 1.0, s_f0: 0.05, f_max: 5.0, cohesive: Cohesive::All, y_images });
         let mut sim = Simulation::new(&s).unwrap();
         sim.step().unwrap();
@@ -196,7 +196,8 @@ fn only_the_listed_spheres_cohere() {
     use stokesbed::scene::{CohesionSpec, Cohesive};
     let law = Cohesion::new(CohesionParams { m: 2.0, n: 1.0, s_f0: 0.05, f_max: 5.0 }).unwrap();
     let mut s = lone_sphere(10.0, 0.1);
-    s.mobile = Mobile::Positions { positions: vec![[5.0, 20.0], [7.5, 20.0], [10.0, 20.0]], velocities: None };
+    s.mobile =
+        Mobile::Positions { positions: vec![[5.0, 20.0], [7.5, 20.0], [10.0, 20.0]], velocities: None, omega: None };
     let cohesive = Cohesive::Indices(vec![1, 0]);
     s.cohesion = Some(CohesionSpec { m: 2.0, n: 1.0, s_f0: 0.05, f_max: 5.0, cohesive, y_images: false });
     let mut sim = Simulation::new(&s).unwrap();

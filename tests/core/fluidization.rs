@@ -14,7 +14,7 @@ fn bed_at_rest(n: usize, gas: Gas, tier: Hydrodynamics) -> Scene {
     scene.gas = gas;
     scene.fidelity.hydrodynamics = tier;
     let positions = Simulation::new(&scene).unwrap().positions().to_vec();
-    scene.mobile = Mobile::Positions { velocities: Some(vec![[0.0, 0.0]; positions.len()]), positions };
+    scene.mobile = Mobile::Positions { velocities: Some(vec![[0.0, 0.0]; positions.len()]), positions, omega: None };
     scene
 }
 
@@ -28,7 +28,7 @@ fn no_gas_carries_no_drag_whatever_the_spheres_do() {
         let mut scene = bed_at_rest(40, Gas::None, tier);
         let Mobile::Positions { positions, .. } = scene.mobile.clone() else { unreachable!() };
         let moving = (0..positions.len()).map(|i| [0.1 * (i % 3) as f64, -0.3 + 0.05 * (i % 7) as f64]).collect();
-        scene.mobile = Mobile::Positions { positions, velocities: Some(moving) };
+        scene.mobile = Mobile::Positions { positions, velocities: Some(moving), omega: None };
         let d = drag(&scene);
         assert!(d.abs() < 1e-9, "{tier:?}: drag {d}");
     }
@@ -46,6 +46,7 @@ fn the_drag_is_linear_in_the_gas_velocity() {
 fn a_free_draining_sphere_carries_exactly_the_gas_velocity() {
     let scene = bed_at_rest(1, Gas::Uniform { u: 0.37 }, Hydrodynamics::FreeDraining);
     let Mobile::Positions { positions, .. } = scene.mobile.clone() else { unreachable!() };
-    let scene = Scene { mobile: Mobile::Positions { positions, velocities: Some(vec![[0.2, -0.4]]) }, ..scene };
+    let scene =
+        Scene { mobile: Mobile::Positions { positions, velocities: Some(vec![[0.2, -0.4]]), omega: None }, ..scene };
     assert!((drag(&scene) - 0.37).abs() < 1e-12);
 }

@@ -26,7 +26,7 @@ fn bed(tier: Hydrodynamics, far_field: FarField, solver: Solver) -> Scene {
             vel.push([0.1 * (k * 0.7).sin(), -0.3 + 0.2 * (k * 1.3).cos()]);
         }
     }
-    s.mobile = Mobile::Positions { positions: pos, velocities: Some(vel) };
+    s.mobile = Mobile::Positions { positions: pos, velocities: Some(vel), omega: None };
     s.gas = Gas::Spout { u: 1.2, width: 5.0 };
     s.st = 2.0;
     s.fidelity.hydrodynamics = tier;
@@ -81,7 +81,7 @@ fn vanishing_inertia_gives_the_terminal_velocities() {
     // (c I + R) U' = c U + R U0 has U' → U0 (eq 52) as c = St/h → 0, whatever U: at c = 1e-9 the
     // implicit solve is the terminal-velocity solve to ~c |U − U0| / λ_min(R).
     let scene = bed(Hydrodynamics::Full, FarField::Table { spacing: 0.25 }, Solver::Direct);
-    let Mobile::Positions { positions, velocities: Some(u) } = &scene.mobile else { unreachable!() };
+    let Mobile::Positions { positions, velocities: Some(u), .. } = &scene.mobile else { unreachable!() };
     let hydro = Hydro::new(Cell::new(scene.cell).unwrap(), HydroConfig::from(&scene.fidelity)).unwrap();
     let forces = vec![[0.0, -1.0]; positions.len()];
     let u0 = hydro.solve(positions, &scene.fixed, &forces, &scene.gas).unwrap();

@@ -52,7 +52,7 @@ fn the_gas_force_of_backward_euler_is_the_resistance_times_the_slip_less_the_fil
     let mut scene = bubbling(0.4, Stepper::BackwardEuler);
     let positions: Vec<[f64; 2]> = vec![[2.0, 3.5], [8.0, 3.6], [14.0, 3.4]];
     let velocities: Vec<[f64; 2]> = vec![[0.1, -0.3], [-0.05, 0.2], [0.0, -0.1]];
-    scene.mobile = Mobile::Positions { positions: positions.clone(), velocities: Some(velocities) };
+    scene.mobile = Mobile::Positions { positions: positions.clone(), velocities: Some(velocities), omega: None };
     let mut sim = Simulation::new(&scene).unwrap();
     sim.step().unwrap();
     let cell = Cell::new(scene.cell).unwrap();

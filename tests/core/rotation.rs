@@ -698,7 +698,7 @@ fn rotational_ewald_is_independent_of_the_splitting() {
     for w in e.windows(2) {
         assert!((w[0].self_rotation() - w[1].self_rotation()).abs() < 1e-12);
         for (dx, dz) in [(2.3, 0.4), (5.0, -3.0), (8.0, 20.0), (0.0, 2.05)] {
-            let (a, b) = (w[0].pair(dx, dz), w[1].pair(dx, dz));
+            let (a, b) = (w[0].pair_image_by_image(dx, dz), w[1].pair_image_by_image(dx, dz));
             assert!((0..3).all(|k| (a[k] - b[k]).abs() < 1e-12), "({dx}, {dz}): {a:?} {b:?}");
         }
     }
@@ -807,4 +807,159 @@ fn solve_case_reports_omega_with_rotation() {
     assert_eq!(out.resistance.unwrap().len(), 9);
     let plain = Case::from_json(&json.replace("\"rotation\": true", "\"rotation\": false")).unwrap();
     assert!(plain.solve(false, false).unwrap().omega.is_none());
+}
+
+/// The reference cases (scripts/rotation_cases.py) and their velocities from RYUON's libstokes
+/// (scripts/reference/README.md): an independent Ewald sum and two-sphere resistance, the same
+/// geometry. libstokes sums its Jeffrey–Onishi series to 130–150 terms (these 400 and 800), so
+/// near contact the reference itself moves by up to 1.2e-4 of max |U| with its term count; with
+/// no pair closer than 2.25 (cell-12-gas) the two agree to round-off.
+const REFERENCES: [(&str, &str, &str, f64); 5] = [
+    (
+        "distributor-30",
+        include_str!("data/rotation/distributor-30.case.json"),
+        include_str!("data/rotation/distributor-30.reference.json"),
+        1e-4,
+    ),
+    (
+        "distributor-30-gas",
+        include_str!("data/rotation/distributor-30-gas.case.json"),
+        include_str!("data/rotation/distributor-30-gas.reference.json"),
+        1e-4,
+    ),
+    (
+        "distributor-30-spout",
+        include_str!("data/rotation/distributor-30-spout.case.json"),
+        include_str!("data/rotation/distributor-30-spout.reference.json"),
+        1e-4,
+    ),
+    (
+        "cell-12-gas",
+        include_str!("data/rotation/cell-12-gas.case.json"),
+        include_str!("data/rotation/cell-12-gas.reference.json"),
+        1e-9,
+    ),
+    (
+        "bed-105-gaps",
+        include_str!("data/rotation/bed-105-gaps.case.json"),
+        include_str!("data/rotation/bed-105-gaps.reference.json"),
+        1e-4,
+    ),
+];
+
+fn worst(got: &[[f64; 2]], want: &serde_json::Value) -> (f64, f64) {
+    let want: Vec<[f64; 2]> = serde_json::from_value(want.clone()).unwrap();
+    let scale = want.iter().flatten().fold(0.0f64, |a, b| a.max(b.abs()));
+    let d = got.iter().zip(&want).flat_map(|(a, b)| [(a[0] - b[0]).abs(), (a[1] - b[1]).abs()]).fold(0.0, f64::max);
+    (d / scale, scale)
+}
+
+#[test]
+fn rotating_spheres_match_libstokes() {
+    for (name, case, reference, tol) in REFERENCES {
+        let r: serde_json::Value = serde_json::from_str(reference).unwrap();
+        let ft = Case::from_json(case).unwrap().solve(false, false).unwrap();
+        let (du, scale) = worst(&ft.velocities, &r["ft"]["velocities"]);
+        assert!(du < tol, "{name}: U off by {du:.2e} of max |U| {scale}");
+        let want: Vec<f64> = serde_json::from_value(r["ft"]["omega"].clone()).unwrap();
+        let got = ft.omega.unwrap();
+        let dw = got.iter().zip(&want).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        assert!(dw < tol * scale, "{name}: ω off by {dw:.2e}");
+        // the F level of the same case against libstokes's: the geometry is the same
+        let f = Case::from_json(&case.replace("\"rotation\": true", "\"rotation\": false")).unwrap();
+        let (df, _) = worst(&f.solve(false, false).unwrap().velocities, &r["f"]["velocities"]);
+        assert!(df < tol, "{name}: F-level U off by {df:.2e}");
+    }
+}
+
+/// 12 spheres over the bubbling preset's distributor, gaps 0.05–1.4, moving and turning, a spout.
+fn rotating_bed(stepper: stokesbed::scene::Stepper) -> stokesbed::Scene {
+    let mut s = stokesbed::Scene::preset("bubbling").unwrap();
+    let pos: Vec<[f64; 2]> =
+        (0..12).map(|k| [0.8 + 2.9 * (k % 6) as f64 + 1.45 * (k / 6) as f64, 3.1 + 2.05 * (k / 6) as f64]).collect();
+    let vel: Vec<[f64; 2]> = (0..12).map(|k| [0.1 * (k as f64).sin(), -0.3 + 0.2 * (k as f64).cos()]).collect();
+    let omega: Vec<f64> = (0..12).map(|k| 0.05 * (k as f64 * 0.9).cos()).collect();
+    s.mobile = stokesbed::scene::Mobile::Positions { positions: pos, velocities: Some(vel), omega: Some(omega) };
+    s.gas = Gas::Spout { u: 1.2, width: 5.0 };
+    s.st = 2.0;
+    s.fidelity.stepper = stepper;
+    s.fidelity.rotation = true;
+    s
+}
+
+#[test]
+fn backward_euler_at_the_ft_level_solves_its_implicit_equations() {
+    // (c M + R_mm)(U', ω') = c M (U, ω) + (F, 0) + R_mm (u∞, 0)_m + R_mf (u∞, 0)_f, M = diag(1, 1, 2/5),
+    // checked with the explicit FT resistance
+    let scene = rotating_bed(stokesbed::scene::Stepper::BackwardEuler);
+    let stokesbed::scene::Mobile::Positions { positions: pos, velocities: Some(vel), omega: Some(omega) } =
+        &scene.mobile
+    else {
+        unreachable!()
+    };
+    let h = Hydro::new(Cell::new(scene.cell).unwrap(), HydroConfig::from(&scene.fidelity)).unwrap();
+    let c = scene.st / scene.dt;
+    let forces = vec![[0.0, -1.0]; pos.len()];
+    let inertia = stokesbed::hydro::resistance::Inertia { coefficient: c, velocities: vel };
+    let out = h.solve_rotating_implicit(pos, &scene.fixed, &forces, &scene.gas, inertia, omega).unwrap();
+    let r = h.ft_resistance_matrix(pos, &scene.fixed).unwrap();
+    let (nm, n) = (3 * pos.len(), 3 * (pos.len() + scene.fixed.len()));
+    let all: Vec<[f64; 2]> = pos.iter().chain(&scene.fixed).copied().collect();
+    let cell = Cell::new(scene.cell).unwrap();
+    let gas: Vec<f64> = all.iter().flat_map(|p| [0.0, scene.gas.velocity(cell.wrap(*p)[0], &cell), 0.0]).collect();
+    let x: Vec<f64> = (0..pos.len()).flat_map(|k| [out.velocities[k][0], out.velocities[k][1], out.omega[k]]).collect();
+    let x0: Vec<f64> = (0..pos.len()).flat_map(|k| [vel[k][0], vel[k][1], omega[k]]).collect();
+    for row in 0..nm {
+        let m = if row % 3 == 2 { 0.4 } else { 1.0 };
+        let lhs = c * m * x[row] + (0..nm).map(|k| r[row * n + k] * x[k]).sum::<f64>();
+        let f = if row % 3 == 1 { -1.0 } else { 0.0 };
+        let rhs = c * m * x0[row] + f + (0..n).map(|k| r[row * n + k] * gas[k]).sum::<f64>();
+        assert!((lhs - rhs).abs() < 1e-9 * rhs.abs().max(1.0), "row {row}: {lhs} against {rhs}");
+    }
+}
+
+#[test]
+fn rotating_run_resumes_bit_for_bit_and_keeps_its_spin() {
+    for stepper in [stokesbed::scene::Stepper::BackwardEuler, stokesbed::scene::Stepper::ThesisExponential] {
+        let mut a = stokesbed::Simulation::new(&rotating_bed(stepper)).unwrap();
+        for _ in 0..3 {
+            a.step().unwrap();
+        }
+        assert!(a.omega().iter().any(|w| w.abs() > 1e-3), "{stepper:?}: the spheres turn: {:?}", a.omega());
+        let mut b = stokesbed::Simulation::new(&a.state_scene()).unwrap();
+        for _ in 0..3 {
+            a.step().unwrap();
+            b.step().unwrap();
+        }
+        assert_eq!(a.positions(), b.positions(), "{stepper:?}");
+        assert_eq!(a.omega(), b.omega(), "{stepper:?}");
+    }
+}
+
+#[test]
+fn thesis_stepper_relaxes_the_spin_at_its_lone_sphere_rate() {
+    // ω ← ω0 + e^(−10h/(3St)) (ω − ω0)
+    let mut omega = vec![1.0, -2.0];
+    stokesbed::integrate::thesis_rotation(&mut omega, &[0.5, 0.5], 0.3, 2.0);
+    let decay = (-10.0f64 * 0.3 / 6.0).exp();
+    assert!((omega[0] - (0.5 + 0.5 * decay)).abs() < 1e-15 && (omega[1] - (0.5 - 2.5 * decay)).abs() < 1e-15);
+}
+
+#[test]
+fn rotation_refuses_the_steppers_that_do_not_integrate_it() {
+    for stepper in [stokesbed::scene::Stepper::Exponential, stokesbed::scene::Stepper::Rk4] {
+        let e = rotating_bed(stepper).validate().unwrap_err().to_string();
+        assert!(e.contains("fidelity.rotation") && e.contains(stepper.name()), "{e}");
+    }
+}
+
+#[test]
+fn folded_rotational_sums_match_the_image_by_image_ones() {
+    for cell in [[17.5, 2.0, 50.0], [20.0, 3.0, 40.0]] {
+        let e = RotationEwald::new(Cell::new(cell).unwrap(), 1e-10);
+        for (dx, dz) in [(2.3, 0.4), (5.0, -3.0), (8.0, 20.0), (0.0, 2.05), (1.2, 0.9), (0.004, 1.5)] {
+            let (a, b) = (e.pair(dx, dz), e.pair_image_by_image(dx, dz));
+            assert!((0..3).all(|k| (a[k] - b[k]).abs() < 1e-10), "{cell:?} ({dx}, {dz}): {a:?} {b:?}");
+        }
+    }
 }

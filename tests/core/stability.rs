@@ -215,7 +215,7 @@ fn dense_packings_touching_everywhere() {
     for (cell, positions) in cases {
         for stepper in STEPPERS {
             for (st, gas) in [(0.1, Gas::None), (10.0, Gas::Uniform { u: 1.0 }), (1000.0, Gas::Uniform { u: 3.0 })] {
-                let mobile = Mobile::Positions { positions: positions.clone(), velocities: None };
+                let mobile = Mobile::Positions { positions: positions.clone(), velocities: None, omega: None };
                 let mut s = scene(cell, mobile, vec![], gas, stepper);
                 s.st = st;
                 let label = format!("{stepper:?} packing in {cell:?} St {st}");
@@ -242,7 +242,11 @@ fn overlapping_and_touching_starts_are_separated() {
     for stepper in STEPPERS {
         for st in [0.01, 1.0, 1000.0] {
             for hydrodynamics in [Hydrodynamics::FreeDraining, Hydrodynamics::FarField, Hydrodynamics::Full] {
-                let mobile = Mobile::Positions { positions: positions.clone(), velocities: Some(velocities.clone()) };
+                let mobile = Mobile::Positions {
+                    positions: positions.clone(),
+                    velocities: Some(velocities.clone()),
+                    omega: None,
+                };
                 let mut s = scene([12.0, 2.0, 12.0], mobile, fixed.clone(), Gas::None, stepper);
                 s.st = st;
                 s.fidelity.hydrodynamics = hydrodynamics;
@@ -260,7 +264,8 @@ fn overlapping_and_touching_starts_are_separated() {
 #[test]
 fn one_sphere_in_the_smallest_cell_at_every_extreme() {
     for stepper in STEPPERS {
-        let mobile = Mobile::Positions { positions: vec![[2.0, 2.0]], velocities: Some(vec![[3.0, -3.0]]) };
+        let mobile =
+            Mobile::Positions { positions: vec![[2.0, 2.0]], velocities: Some(vec![[3.0, -3.0]]), omega: None };
         let base = Simulation::new(&scene([4.0, 2.0, 4.0], mobile, vec![], Gas::Uniform { u: 3.0 }, stepper)).unwrap();
         for st in [ST_RANGE[0], 0.01, 1.0, 1000.0, ST_RANGE[1]] {
             for dt in [1e-4, 0.1, 1.0] {

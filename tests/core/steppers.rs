@@ -103,7 +103,7 @@ fn rk4_refuses_an_unstable_step_and_keeps_the_state() {
     scene.fidelity.hydrodynamics = Hydrodynamics::FreeDraining;
     scene.fidelity.stepper = Stepper::Rk4;
     scene.st = 0.01;
-    scene.mobile = Mobile::Positions { positions: vec![[5.0, 25.0]], velocities: None };
+    scene.mobile = Mobile::Positions { positions: vec![[5.0, 25.0]], velocities: None, omega: None };
     let mut sim = Simulation::new(&scene).unwrap();
     match sim.step() {
         Err(Error::BlowUp { message, .. }) => assert!(message.contains("backward-euler")),

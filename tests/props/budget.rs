@@ -97,6 +97,7 @@ fn most_spheres() {
             .map(|i| [(i % 300) as f64 * 3.0 + 1.0, (i / 300) as f64 * 3.0 + 1.0])
             .collect(),
         velocities: None,
+        omega: None,
     };
     let (r, peak) = build(s);
     assert_eq!(r, Ok(()));

@@ -265,6 +265,7 @@ fn peak_per_byte() {
     big.mobile = stokesbed::scene::Mobile::Positions {
         positions: (0..n).map(|i| [(i % 300) as f64 * 3.0 + 0.123456789, (i / 300) as f64 * 3.0 + 0.1]).collect(),
         velocities: Some(vec![[0.0123456789, -1.0000000001]; n]),
+        omega: None,
     };
     let compact = serde_json::to_string(&big).unwrap();
     let mut worst = 0.0f64;

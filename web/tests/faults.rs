@@ -125,7 +125,7 @@ fn a_step_that_fails_keeps_the_last_good_state_on_the_page() {
     let mut scene = Scene::preset("sedimentation").unwrap();
     scene.fidelity.hydrodynamics = Hydrodynamics::FreeDraining;
     scene.fidelity.stepper = Stepper::Rk4;
-    scene.mobile = Mobile::Positions { positions: vec![[5.0, 25.0], [10.0, 30.0]], velocities: None };
+    scene.mobile = Mobile::Positions { positions: vec![[5.0, 25.0], [10.0, 30.0]], velocities: None, omega: None };
     let mut l = Loop::open(&ShareState::new(scene, false, 5).to_fragment());
     l.deliver(3);
     run_past_a_snapshot(&mut l);

@@ -2,7 +2,7 @@
 //! (U, ω)_m = (u∞, 0)_m + R_mm⁻¹ ((F, 0)_m + R_mf (u∞, 0)_f), with R = M∞⁻¹ + Σ(R2B − R2B∞) over
 //! the 3N degrees of freedom (U_x, U_z, ω_y) of every sphere, formed explicitly (the reference path:
 //! dense inverse and Cholesky, O(N³)).
-use super::{dense_fits, Hydro, TABLE_EWALD_TOLERANCE};
+use super::{dense_fits, Hydro, Inertia, TABLE_EWALD_TOLERANCE};
 use crate::error::{Error, Result};
 use crate::hydro::config::{FarField, Gas, Hydrodynamics};
 use crate::hydro::dense;
@@ -102,6 +102,20 @@ impl Hydro {
     /// FT lubrication blocks R2B − R2B∞ per pair image (s < cutoff, gap clamped at ξ_min) and the
     /// own-image block of every sphere when that is on.
     fn ft_lubrication(&self, pos: &[[f64; 2]]) -> Result<Vec<(usize, usize, Block3)>> {
+        let mut out = Vec::new();
+        for (i, j, [b11, b12, b21, b22]) in self.ft_pair_images(pos)? {
+            out.extend([(i, i, b11), (i, j, b12), (j, i, b21), (j, j, b22)]);
+        }
+        if self.config.self_image_lubrication {
+            let own = self.ft_own_image();
+            out.extend((0..pos.len()).map(|k| (k, k, own)));
+        }
+        Ok(out)
+    }
+
+    /// The pairs (i < j) within the cutoff, one entry per image, with their blocks
+    /// [11, 12, 21, 22] of R2B − R2B∞.
+    fn ft_pair_images(&self, pos: &[[f64; 2]]) -> Result<Vec<(usize, usize, [Block3; 4])>> {
         let lub = self.lub.as_ref().expect("full tier");
         let rot = &self.rotation().lubrication;
         let s_min = 2.0 + self.config.xi_min;
@@ -111,14 +125,9 @@ impl Hydro {
             if s < super::MIN_SEPARATION {
                 return Err(Error::NotPositiveDefinite { closest: (p.i, p.j), distance: s });
             }
-            let s = s.max(s_min);
-            let c = rotation::exact(lub, rot, s) - rotation::far_field_two_body(s);
-            let [b11, b12, b21, b22] = pair_blocks(&c, p.d.map(|x| x / p.distance()));
-            out.extend([(p.i, p.i, b11), (p.i, p.j, b12), (p.j, p.i, b21), (p.j, p.j, b22)]);
-        }
-        if self.config.self_image_lubrication {
-            let own = self.ft_own_image();
-            out.extend((0..pos.len()).map(|k| (k, k, own)));
+            let sc = s.max(s_min);
+            let c = rotation::exact(lub, rot, sc) - rotation::far_field_two_body(sc);
+            out.push((p.i, p.j, pair_blocks(&c, p.d.map(|x| x / s))));
         }
         Ok(out)
     }
@@ -171,6 +180,38 @@ impl Hydro {
         forces: &[[f64; 2]],
         gas: &Gas,
     ) -> Result<Rotating> {
+        self.solve_rotating_general(mobile, fixed, forces, gas, None)
+    }
+
+    /// One backward-Euler step at the FT level (docs/MODEL.md §Rotation): eq 52 with the drag
+    /// c = St/h on each mobile sphere's translations and 2c/5 on its rotation (the moment of
+    /// inertia 2ma²/5), and the forces F + c (U − u∞), torques (2c/5) ω.
+    pub fn solve_rotating_implicit(
+        &self,
+        mobile: &[[f64; 2]],
+        fixed: &[[f64; 2]],
+        forces: &[[f64; 2]],
+        gas: &Gas,
+        inertia: Inertia<'_>,
+        omega: &[f64],
+    ) -> Result<Rotating> {
+        if !(inertia.coefficient.is_finite() && inertia.coefficient > 0.0) {
+            return Err(Error::invalid("inertia", "St/h must be positive and finite"));
+        }
+        if inertia.velocities.len() != mobile.len() || omega.len() != mobile.len() {
+            return Err(Error::invalid("velocities", "needs one velocity and angular velocity per mobile sphere"));
+        }
+        self.solve_rotating_general(mobile, fixed, forces, gas, Some((inertia, omega)))
+    }
+
+    fn solve_rotating_general(
+        &self,
+        mobile: &[[f64; 2]],
+        fixed: &[[f64; 2]],
+        forces: &[[f64; 2]],
+        gas: &Gas,
+        inertia: Option<(Inertia<'_>, &[f64])>,
+    ) -> Result<Rotating> {
         self.check(mobile, fixed, gas)?;
         if forces.len() != mobile.len() {
             return Err(Error::invalid("forces", "needs one force per mobile sphere"));
@@ -180,15 +221,23 @@ impl Hydro {
         }
         let r = self.ft_resistance_matrix(mobile, fixed)?;
         let (nm3, n) = (3 * mobile.len(), 3 * (mobile.len() + fixed.len()));
-        let gas3 = |pts: &[[f64; 2]]| -> Vec<f64> {
-            pts.iter().flat_map(|p| [0.0, gas.velocity(self.cell.wrap(*p)[0], &self.cell), 0.0]).collect()
-        };
-        let (um, uf) = (gas3(mobile), gas3(fixed));
+        let (um, uf) = (self.gas3(mobile, gas), self.gas3(fixed, gas));
         let mut b: Vec<f64> = forces.iter().flat_map(|f| [f[0], f[1], 0.0]).collect();
         for (row, bi) in b.iter_mut().enumerate() {
             *bi += r[row * n + nm3..(row + 1) * n].iter().zip(&uf).map(|(a, u)| a * u).sum::<f64>();
         }
         let mut rmm: Vec<f64> = (0..nm3).flat_map(|row| r[row * n..row * n + nm3].to_vec()).collect();
+        if let Some((i, omega)) = inertia {
+            let c = i.coefficient;
+            for k in 0..mobile.len() {
+                let drag = [c, c, 0.4 * c];
+                let state = [i.velocities[k][0] - um[3 * k], i.velocities[k][1] - um[3 * k + 1], omega[k]];
+                for a in 0..3 {
+                    rmm[(3 * k + a) * nm3 + 3 * k + a] += drag[a];
+                    b[3 * k + a] += drag[a] * state[a];
+                }
+            }
+        }
         if !dense::cholesky(&mut rmm, nm3) {
             return Err(self.not_pd(mobile, fixed));
         }
@@ -201,5 +250,40 @@ impl Hydro {
             velocities: b.chunks_exact(3).map(|c| [c[0], c[1]]).collect(),
             omega: b.chunks_exact(3).map(|c| c[2]).collect(),
         })
+    }
+
+    /// (0, u(x), 0) per sphere: the gas at the FT level (no vorticity).
+    fn gas3(&self, pts: &[[f64; 2]], gas: &Gas) -> Vec<f64> {
+        pts.iter().flat_map(|p| [0.0, gas.velocity(self.cell.wrap(*p)[0], &self.cell), 0.0]).collect()
+    }
+
+    /// [`Hydro::fixed_film_force`] at the FT level: the vertical force of the FT films between
+    /// mobile and fixed spheres on the mobile ones, summed, −B_mm (V − u∞, ω)_m + B_mf (u∞, 0)_f per
+    /// pair image, for mobile velocities `v` and angular velocities `omega` over the step.
+    pub fn ft_fixed_film_force(
+        &self,
+        mobile: &[[f64; 2]],
+        fixed: &[[f64; 2]],
+        v: &[[f64; 2]],
+        omega: &[f64],
+        gas: &Gas,
+    ) -> Result<f64> {
+        if self.lub.is_none() || fixed.is_empty() {
+            return Ok(0.0);
+        }
+        let nm = mobile.len();
+        let pos: Vec<[f64; 2]> = mobile.iter().chain(fixed).copied().collect();
+        let u = self.gas3(&pos, gas);
+        let mut force = 0.0;
+        for (i, j, [b11, b12, b21, b22]) in self.ft_pair_images(&pos)? {
+            let (m, f, own, cross) = match (i < nm, j < nm) {
+                (true, false) => (i, j, b11, b12),
+                (false, true) => (j, i, b22, b21),
+                _ => continue,
+            };
+            let rel = [v[m][0] - u[3 * m], v[m][1] - u[3 * m + 1], omega[m]];
+            force += -(0..3).map(|k| own[1][k] * rel[k]).sum::<f64>() + cross[1][1] * u[3 * f + 1];
+        }
+        Ok(force)
     }
 }

@@ -14,7 +14,6 @@ pub use pair::{
 };
 
 use crate::cell::Cell;
-
 /// Per-cell precomputation of the rotational couplings, built on the first FT solve.
 #[derive(Clone, Debug)]
 pub struct Rotation {

@@ -264,7 +264,7 @@ fn the_largest_run_fits_the_limits() {
         .map(|i| [1.0 + (i % 110) as f64 * 9.012345678901234, 1.0 + (i / 110) as f64 * 9.123456789012345])
         .collect();
     let velocities = (0..n).map(|i| [-0.012_345_678_901_234_567 * i as f64, 0.987_654_321_098_765_4]).collect();
-    scene.mobile = stokesbed::scene::Mobile::Positions { positions, velocities: Some(velocities) };
+    scene.mobile = stokesbed::scene::Mobile::Positions { positions, velocities: Some(velocities), omega: None };
     scene.time = 123.456789012345;
     scene.validate().unwrap();
     let state = ShareState::new(scene, true, 10);
