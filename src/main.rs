@@ -309,9 +309,19 @@ fn main() -> ExitCode {
         Command::Classify { dir, windows } => cli::classify::classify(&dir, windows),
         Command::Solve { case, mobility, resistance } => solve(&case, mobility, resistance),
         Command::Bench { curve_plan: true, .. } => cli::bench::curve_plan(),
-        Command::Bench { json, large, solver, bed, tier, far_field, steps, recycled_vectors, stepper, rotation, .. }
-            if !large.is_empty() =>
-        {
+        Command::Bench {
+            json,
+            large,
+            solver,
+            bed,
+            tier,
+            far_field,
+            steps,
+            recycled_vectors,
+            stepper,
+            rotation,
+            ..
+        } if !large.is_empty() => {
             let options = cli::bench::LargeOptions {
                 sizes: large,
                 solvers: solver,

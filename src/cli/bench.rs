@@ -46,8 +46,12 @@ pub fn large(o: LargeOptions) -> Result<(), String> {
     }
     for &n in &o.sizes {
         for &solver in &solvers {
-            let method =
-                Method { recycled_vectors: o.recycled_vectors, stepper, rotation: o.rotation, ..Method::new(tier, solver, far_field) };
+            let method = Method {
+                recycled_vectors: o.recycled_vectors,
+                stepper,
+                rotation: o.rotation,
+                ..Method::new(tier, solver, far_field)
+            };
             let row =
                 large_row(n, bed, method, o.steps, &now_ms).map_err(|e| format!("N = {n}, {}: {e}", solver.name()))?;
             let rss = peak_rss_mb();

@@ -963,3 +963,20 @@ fn folded_rotational_sums_match_the_image_by_image_ones() {
         }
     }
 }
+
+#[test]
+fn own_images_turn_with_their_sphere() {
+    // L2 = 2: the images at ±2 along y share the sphere's axis, so its rotation adds
+    // 2 (4/3) [(X11C + X12C)(2) − (X11C∞ + X12C∞)(2)] = (8/3) [3ζ(3)/4 − (7/8)/(63/64)] on the ω
+    // diagonal at contact (the sum is free of ξ ln ξ; evaluated at ξ_min = 1e-8, it is O(ξ) off),
+    // and no U–ω coupling
+    let cell = Cell::new([17.5, 2.0, 50.0]).unwrap();
+    let cfg = |own| HydroConfig { self_image_lubrication: own, xi_min: 1e-8, ..HydroConfig::default() };
+    let pos = [[5.0, 10.0]];
+    let with = Hydro::new(cell, cfg(true)).unwrap().ft_resistance_matrix(&pos, &[]).unwrap();
+    let without = Hydro::new(cell, cfg(false)).unwrap().ft_resistance_matrix(&pos, &[]).unwrap();
+    let d: Vec<f64> = with.iter().zip(&without).map(|(a, b)| a - b).collect();
+    let want = 8.0 / 3.0 * (0.75 * ZETA3 - (7.0 / 8.0) / (63.0 / 64.0));
+    assert!((d[8] - want).abs() < 1e-6 * want, "ω diagonal {} against {want}", d[8]);
+    assert!(d[2].abs() < 1e-15 && d[5].abs() < 1e-15 && d[6].abs() < 1e-15 && d[7].abs() < 1e-15, "{d:?}");
+}

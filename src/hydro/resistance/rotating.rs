@@ -133,7 +133,8 @@ impl Hydro {
     }
 
     /// Own-image FT block: for each lattice vector g ≠ 0 within the cutoff, the image moves and
-    /// turns with the sphere, so its pair adds (11 + 12) of R2B − R2B∞ along ĝ. Translation as the F level (exact sums at contact), rotation at s ≥ 2 + ξ_min.
+    /// turns with the sphere, so its pair adds (11 + 12) of R2B − R2B∞ along ĝ. Translation as
+    /// the F level (exact sums at contact), rotation at s ≥ 2 + ξ_min.
     fn ft_own_image(&self) -> Block3 {
         let lub = self.lub.as_ref().expect("full tier");
         let rot = &self.rotation().lubrication;
