@@ -980,3 +980,27 @@ fn own_images_turn_with_their_sphere() {
     assert!((d[8] - want).abs() < 1e-6 * want, "ω diagonal {} against {want}", d[8]);
     assert!(d[2].abs() < 1e-15 && d[5].abs() < 1e-15 && d[6].abs() < 1e-15 && d[7].abs() < 1e-15, "{d:?}");
 }
+
+#[test]
+fn ft_films_with_the_fixed_spheres_are_their_lubrication_force() {
+    // Mobile spheres only near fixed ones (no mobile pair within the cutoff): the films' vertical
+    // force is the lubrication part L = R_full − R_far-field of the FT resistance, −L_mm (V − u∞, ω)
+    // + L_mf (u∞, 0), summed over the mobile rows
+    let cell = Cell::new([17.5, 2.0, 50.0]).unwrap();
+    let fixed = [[1.75, 1.0], [8.75, 1.0], [15.75, 1.0]];
+    let mobile = [[2.05, 3.1], [8.45, 3.2], [15.45, 3.05]];
+    let (v, omega) = ([[0.1, -0.3], [-0.2, 0.1], [0.0, -0.5]], [0.2, -0.1, 0.05]);
+    let gas = Gas::Uniform { u: 0.4 };
+    let cfg = |tier| HydroConfig { tier, ..HydroConfig::default() };
+    let full = Hydro::new(cell, cfg(Hydrodynamics::Full)).unwrap();
+    let far = Hydro::new(cell, cfg(Hydrodynamics::FarField)).unwrap();
+    let (rf, rs) =
+        (full.ft_resistance_matrix(&mobile, &fixed).unwrap(), far.ft_resistance_matrix(&mobile, &fixed).unwrap());
+    let n = 18;
+    let x: Vec<f64> =
+        (0..6).flat_map(|k| if k < 3 { [v[k][0], v[k][1] - 0.4, omega[k]] } else { [0.0, -0.4, 0.0] }).collect(); // (V − u∞, ω) of the mobile spheres, (0 − u∞, 0) of the fixed ones
+    let want: f64 =
+        (0..3).map(|i| -(0..n).map(|k| (rf[(3 * i + 1) * n + k] - rs[(3 * i + 1) * n + k]) * x[k]).sum::<f64>()).sum();
+    let got = full.ft_fixed_film_force(&mobile, &fixed, &v, &omega, &gas).unwrap();
+    assert!((got - want).abs() < 1e-9 * want.abs(), "{got} against {want}");
+}
