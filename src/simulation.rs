@@ -404,7 +404,11 @@ impl Simulation {
     pub fn hydro_choice(&self) -> Option<HydroChoice> {
         self.hydro.as_ref().map(|h| HydroChoice {
             far_field: h.config().far_field.label(),
-            solver: if h.is_iterative(self.pos.len() + self.scene.fixed.len()) { "iterative" } else { "direct" },
+            // rotating spheres are always solved densely (`Hydro::solve_rotating`)
+            solver: match !self.scene.fidelity.rotation && h.is_iterative(self.pos.len() + self.scene.fixed.len()) {
+                true => "iterative",
+                false => "direct",
+            },
         })
     }
 

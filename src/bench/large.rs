@@ -81,7 +81,7 @@ impl LargeRow {
                 Bed::Packed => "packed",
             },
             self.tier.name(),
-            self.solver.name(),
+            if self.rotation { "dense FT" } else { self.solver.name() },
             self.far_field,
             self.setup_ms,
             self.ms_per_step,
