@@ -375,6 +375,14 @@ pub fn apply_y_images(on: bool, scene: &Scene) -> Result<Change, String> {
     Ok(Change::Live { key, value, scene: next })
 }
 
+/// The "rotating spheres" checkbox (`fidelity.rotation`, mid-run); the scene's validation refuses
+/// it under the exponential and RK4 steppers and beyond the dense solve's size, with the reason.
+pub fn apply_rotation(on: bool, scene: &Scene) -> Result<Change, String> {
+    let (key, value) = ("fidelity.rotation".to_string(), on.to_string());
+    let next = scene.with_set(&key, &value).map_err(|e| e.to_string())?;
+    Ok(Change::Live { key, value, scene: next })
+}
+
 /// A select's new value: hydrodynamics tier, stepper, solver, far-field evaluation or lubrication cutoff
 /// (all mid-run; a new far field or cutoff rebuilds the pair table or neighbour range in the worker).
 pub fn apply_choice(choice: Choice, value: &str, scene: &Scene) -> Result<Change, String> {

@@ -37,9 +37,21 @@ fn percent(x: f64) -> String {
     }
 }
 
+/// What rotating spheres change and cost, as measured (docs/ACCURACY.md §Rotation; the study's rows
+/// are of translating spheres).
+pub const ROTATION_MEASURED: &str = "Rotating spheres (the FT level, docs/ACCURACY.md §Rotation): U0 moves \
+     15 % (sedimentation) and 20 % (bubbling) median; fluidized beds are livelier (kinetic energy \
+     1.25–1.95×); the regime labels hold within seed scatter; a step costs 22× at 100 spheres \
+     (dense). The rest is the translating setting's:\n";
+
 /// What the panel says about `fidelity` at `dt`: the study's measured errors and native cost,
-/// and this browser's cost when it has been measured (`wasm`, from "Measure cost here").
+/// and this browser's cost when it has been measured (`wasm`, from "Measure cost here"); with
+/// rotation, its measured change first, then the translating setting's figures.
 pub fn summary(study: &StudyFile, fidelity: &Fidelity, dt: f64, wasm: &[Cost]) -> String {
+    if fidelity.rotation {
+        let translating = Fidelity { rotation: false, ..*fidelity };
+        return format!("{ROTATION_MEASURED}{}", summary(study, &translating, dt, wasm));
+    }
     let report = &study.report;
     let Some(row) = report.row_for(fidelity, dt) else {
         return "Not measured: the study varies one knob at a time from the default (docs/ACCURACY.md). \
@@ -138,6 +150,13 @@ pub fn stepper_warning(fidelity: &Fidelity, dt: f64, st: f64) -> Option<String> 
 mod tests {
     use super::*;
     use stokesbed::scene::Hydrodynamics;
+
+    #[test]
+    fn rotation_says_its_measured_change_then_the_translating_settings() {
+        let s = study().unwrap();
+        let text = summary(s, &Fidelity { rotation: true, ..Fidelity::default() }, 0.1, &[]);
+        assert!(text.starts_with(ROTATION_MEASURED) && text.contains("“default”"), "{text}");
+    }
 
     #[test]
     fn embedded_study_parses_and_covers_the_default() {

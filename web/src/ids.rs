@@ -34,6 +34,7 @@ pub const CONFIRM_NO: &str = "confirm-no";
 pub const PRESET: &str = "preset";
 pub const SLIDERS: &str = "sliders";
 pub const Y_IMAGES: &str = "y-images";
+pub const ROTATION: &str = "rotation";
 pub const FIDELITY_WARNING: &str = "fidelity-warning";
 pub const FIDELITY_MEASURED: &str = "fidelity-measured";
 pub const AUTO_MEASURE: &str = "auto-measure";
@@ -251,6 +252,7 @@ mod tests {
             PRESET,
             SLIDERS,
             Y_IMAGES,
+            ROTATION,
             FIDELITY_WARNING,
             FIDELITY_MEASURED,
             AUTO_MEASURE,

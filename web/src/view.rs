@@ -175,6 +175,9 @@ fn show_fidelity(page: &Page) {
         b.set_checked(page.scene.cohesion.as_ref().is_some_and(|c| c.y_images));
         b.set_disabled(page.scene.cohesion.is_none());
     }
+    if let Some(b) = input(ids::ROTATION) {
+        b.set_checked(page.scene.fidelity.rotation);
+    }
     let (text, warning) = page.fidelity_text();
     set_text(ids::FIDELITY_MEASURED, &text);
     set_text(ids::FIDELITY_WARNING, warning.as_deref().unwrap_or(""));

@@ -70,6 +70,7 @@ pub fn wire(dispatch: fn(Event)) {
         dispatch(Event::Auto { measure: value(ids::AUTO_MEASURE), target: value(ids::AUTO_TARGET) })
     });
     listen_id(ids::Y_IMAGES, "change", move |_| dispatch(Event::YImages(dom::checked(ids::Y_IMAGES))));
+    listen_id(ids::ROTATION, "change", move |_| dispatch(Event::Rotation(dom::checked(ids::ROTATION))));
     listen_id(ids::COST_RUN, "click", move |_| dispatch(Event::MeasureCost));
     listen_id(ids::BENCH_RUN, "click", move |_| {
         dispatch(Event::Bench { repeats: value(ids::BENCH_REPEATS), scope: value(ids::BENCH_SCOPE) })

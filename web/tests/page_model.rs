@@ -454,6 +454,27 @@ fn fidelity_selects_and_the_automatic_choice_apply_mid_run() {
 }
 
 #[test]
+fn rotating_spheres_turn_on_mid_run_and_say_what_they_change() {
+    let mut l = Loop::open("");
+    let effects = l.send(Event::Rotation(true));
+    assert!(posts(&effects)
+        .iter()
+        .any(|m| matches!(m, ToWorker::Set { key, value } if key == "fidelity.rotation" && value == "true")));
+    l.frame();
+    assert!(l.page.scene.fidelity.rotation);
+    assert!(l.page.fidelity_text().0.starts_with("Rotating spheres"), "{}", l.page.fidelity_text().0);
+    // refused under RK4, with the reason, and nothing sent
+    l.send(Event::Rotation(false));
+    l.send(Event::Choose { choice: Choice::Stepper, value: "rk4".into() });
+    let effects = l.send(Event::Rotation(true));
+    assert!(
+        posts(&effects).is_empty() && l.page.status_text().contains("rotating spheres run under"),
+        "{}",
+        l.page.status_text()
+    );
+}
+
+#[test]
 fn y_images_need_cohesion() {
     let mut l = Loop::open("");
     let effects = l.send(Event::YImages(true));

@@ -117,6 +117,16 @@ impl Page {
         }
     }
 
+    pub(super) fn on_rotation(&mut self, on: bool, out: &mut Vec<Effect>) {
+        match controls::apply_rotation(on, &self.scene) {
+            Ok(change) => self.apply_change(change, None, out),
+            Err(e) => {
+                out.push(Effect::ShowScene);
+                self.notify(e, out);
+            }
+        }
+    }
+
     /// "Choose": the cheapest studied setting within the error target, applied mid-run.
     pub(super) fn on_auto(&mut self, measure: &str, target: &str, out: &mut Vec<Effect>) {
         let chosen = (|| -> Result<(stokesbed::study::Setting, String), String> {

@@ -58,6 +58,8 @@ pub enum Event {
     /// The answer to "restart the run?".
     Confirm(bool),
     YImages(bool),
+    /// The "rotating spheres" checkbox (`fidelity.rotation`).
+    Rotation(bool),
     /// "Choose": the cheapest studied setting within `target` by `measure`.
     Auto {
         measure: String,

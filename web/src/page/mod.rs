@@ -294,6 +294,7 @@ impl Page {
             Event::Preset(name) => self.on_preset(&name, &mut out),
             Event::Confirm(yes) => self.on_confirm(yes, &mut out),
             Event::YImages(on) => self.on_y_images(on, &mut out),
+            Event::Rotation(on) => self.on_rotation(on, &mut out),
             Event::Auto { measure, target } => self.on_auto(&measure, &target, &mut out),
             Event::MeasureCost => {
                 self.costs.clear();
