@@ -1,10 +1,15 @@
-//! How densely random placement may pack the mobile spheres, and a scene resized to stay below
-//! that when the sphere count grows (the page's count control, the large-bed benchmark).
+//! Random placement of the mobile spheres (seeded, without overlaps), how densely it may pack
+//! them, and a scene resized to stay below that when the sphere count grows (the page's count
+//! control, the large-bed benchmark).
+use crate::cell::Cell;
 use crate::error::{Error, Result};
 use crate::hydro::config::LARGE_BED_FAR_FIELD;
 use crate::hydro::FarField;
 use crate::parameters as par;
 use crate::scene::{Mobile, Scene};
+use rand::Rng;
+use rand::SeedableRng;
+use rand_pcg::Pcg64;
 
 /// In-plane area fraction N π / (L1 h) of the band h the spheres start in, above which the cell
 /// grows: the presets' 0.36, well below random sequential adsorption's jamming at 0.547.
@@ -66,4 +71,44 @@ fn retile(fixed: &[[f64; 2]], from: f64, to: f64) -> Vec<[f64; 2]> {
         }
         _ => fixed.iter().map(|p| [p[0] * to / from, p[1]]).collect(),
     }
+}
+
+/// Densest in-plane area fraction accepted for random placement (random sequential adsorption
+/// of disks jams near 0.547; a margin keeps placement fast).
+pub(crate) const MAX_RANDOM_AREA_FRACTION: f64 = 0.45;
+
+/// Smallest centre distance left between spheres placed at random.
+const PLACEMENT_GAP: f64 = 2.05;
+
+/// Random sequential placement without overlaps (minimum-image distance ≥ 2.05).
+pub(crate) fn random_placement(
+    cell: &Cell,
+    count: usize,
+    [lo, hi]: [f64; 2],
+    fixed: &[[f64; 2]],
+    seed: u64,
+) -> Result<Vec<[f64; 2]>> {
+    let mut rng = Pcg64::seed_from_u64(seed);
+    let mut placed: Vec<[f64; 2]> = Vec::with_capacity(count);
+    let attempts = 2000 * count.max(1);
+    for _ in 0..attempts {
+        if placed.len() == count {
+            break;
+        }
+        let p = [rng.random::<f64>() * cell.width(), lo + rng.random::<f64>() * (hi - lo)];
+        let clear = |q: &[f64; 2]| {
+            let d = cell.separation(p, *q);
+            d[0] * d[0] + d[1] * d[1] >= PLACEMENT_GAP * PLACEMENT_GAP
+        };
+        if placed.iter().all(clear) && fixed.iter().all(clear) {
+            placed.push(p);
+        }
+    }
+    if placed.len() < count {
+        return Err(Error::invalid(
+            "mobile.random.count",
+            format!("could place only {} of {count} spheres without overlap in the region", placed.len()),
+        ));
+    }
+    Ok(placed)
 }

@@ -3,9 +3,6 @@
 use crate::cell::Cell;
 use crate::error::{Error, Result};
 use crate::parameters as par;
-use rand::Rng;
-use rand::SeedableRng;
-use rand_pcg::Pcg64;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::str::FromStr;
@@ -358,13 +355,13 @@ impl Scene {
                     return Err(Error::invalid("mobile.random.z_range", "must satisfy 0 <= lo < hi <= L3"));
                 }
                 let area_fraction = *count as f64 * std::f64::consts::PI / (self.cell[0] * (hi - lo));
-                if area_fraction > MAX_RANDOM_AREA_FRACTION {
+                if area_fraction > crate::packing::MAX_RANDOM_AREA_FRACTION {
                     return Err(Error::invalid(
                         "mobile.random.count",
                         format!(
                             "{count} spheres cover {:.0}% of the region; random placement reaches at most {:.0}%",
                             100.0 * area_fraction,
-                            100.0 * MAX_RANDOM_AREA_FRACTION
+                            100.0 * crate::packing::MAX_RANDOM_AREA_FRACTION
                         ),
                     ));
                 }
@@ -547,7 +544,7 @@ impl Scene {
             }
             Mobile::Random { count, z_range } => {
                 let [lo, hi] = z_range.unwrap_or([0.0, self.cell[2]]);
-                let p = random_placement(&cell, *count, [lo, hi], &self.fixed, self.seed)?;
+                let p = crate::packing::random_placement(&cell, *count, [lo, hi], &self.fixed, self.seed)?;
                 Ok((p, vec![[0.0; 2]; *count]))
             }
         }
@@ -580,44 +577,4 @@ fn check_points(field: &str, points: &[[f64; 2]], cell: &Cell) -> Result<()> {
         }
     }
     Ok(())
-}
-
-/// Densest in-plane area fraction accepted for random placement (random sequential adsorption
-/// of disks jams near 0.547; a margin keeps placement fast).
-const MAX_RANDOM_AREA_FRACTION: f64 = 0.45;
-
-/// Smallest centre distance left between spheres placed at random.
-const PLACEMENT_GAP: f64 = 2.05;
-
-/// Random sequential placement without overlaps (minimum-image distance ≥ 2.05).
-fn random_placement(
-    cell: &Cell,
-    count: usize,
-    [lo, hi]: [f64; 2],
-    fixed: &[[f64; 2]],
-    seed: u64,
-) -> Result<Vec<[f64; 2]>> {
-    let mut rng = Pcg64::seed_from_u64(seed);
-    let mut placed: Vec<[f64; 2]> = Vec::with_capacity(count);
-    let attempts = 2000 * count.max(1);
-    for _ in 0..attempts {
-        if placed.len() == count {
-            break;
-        }
-        let p = [rng.random::<f64>() * cell.width(), lo + rng.random::<f64>() * (hi - lo)];
-        let clear = |q: &[f64; 2]| {
-            let d = cell.separation(p, *q);
-            d[0] * d[0] + d[1] * d[1] >= PLACEMENT_GAP * PLACEMENT_GAP
-        };
-        if placed.iter().all(clear) && fixed.iter().all(clear) {
-            placed.push(p);
-        }
-    }
-    if placed.len() < count {
-        return Err(Error::invalid(
-            "mobile.random.count",
-            format!("could place only {} of {count} spheres without overlap in the region", placed.len()),
-        ));
-    }
-    Ok(placed)
 }

@@ -487,22 +487,30 @@ fn identity(n: usize) -> Vec<f64> {
 /// Only y-images in the thesis cell, where it equals [`Lubrication::own_image_diagonal`]
 /// (0.058018 at L2 = 2); images closer than contact are evaluated at contact.
 fn own_image_block(lub: &Lubrication, cell: &Cell, cutoff: f64) -> [[f64; 2]; 2] {
+    let mut out = [[0.0; 2]; 2];
+    for (g, r) in own_images(cell, cutoff) {
+        let s = r.max(2.0);
+        let (x, y) = lub.pair_sums(s);
+        let ff = far_field_two_body(s);
+        let b = in_plane_block(x - ff.x11 - ff.x12, y - ff.y11 - ff.y12, g.map(|v| v / r));
+        (0..2).for_each(|a| (0..2).for_each(|c| out[a][c] += b[a][c]));
+    }
+    out
+}
+
+/// A sphere's own periodic images within `cutoff`: the lattice vectors g ≠ 0, |g| < cutoff, and |g|.
+pub(crate) fn own_images(cell: &Cell, cutoff: f64) -> Vec<([f64; 3], f64)> {
     let [l1, l2, l3] = cell.l;
     let k = |l: f64| (cutoff / l).floor() as i64;
-    let mut out = [[0.0; 2]; 2];
+    let mut out = Vec::new();
     for n1 in -k(l1)..=k(l1) {
         for n2 in -k(l2)..=k(l2) {
             for n3 in -k(l3)..=k(l3) {
                 let g = [n1 as f64 * l1, n2 as f64 * l2, n3 as f64 * l3];
                 let r = (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt();
-                if r == 0.0 || r >= cutoff {
-                    continue;
+                if r > 0.0 && r < cutoff {
+                    out.push((g, r));
                 }
-                let s = r.max(2.0);
-                let (x, y) = lub.pair_sums(s);
-                let ff = far_field_two_body(s);
-                let b = in_plane_block(x - ff.x11 - ff.x12, y - ff.y11 - ff.y12, g.map(|v| v / r));
-                (0..2).for_each(|a| (0..2).for_each(|c| out[a][c] += b[a][c]));
             }
         }
     }

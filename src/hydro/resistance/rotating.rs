@@ -138,34 +138,22 @@ impl Hydro {
     fn ft_own_image(&self) -> Block3 {
         let lub = self.lub.as_ref().expect("full tier");
         let rot = &self.rotation().lubrication;
-        let [l1, l2, l3] = self.cell.l;
-        let cutoff = self.config.cutoff;
-        let k = |l: f64| (cutoff / l).floor() as i64;
         let mut out = [[0.0; 3]; 3];
-        for n1 in -k(l1)..=k(l1) {
-            for n2 in -k(l2)..=k(l2) {
-                for n3 in -k(l3)..=k(l3) {
-                    let g = [n1 as f64 * l1, n2 as f64 * l2, n3 as f64 * l3];
-                    let r = (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt();
-                    if r == 0.0 || r >= cutoff {
-                        continue;
-                    }
-                    let s = r.max(2.0);
-                    let s_rot = s.max(2.0 + self.config.xi_min);
-                    let mut c = rotation::exact(lub, rot, s_rot) - rotation::far_field_two_body(s_rot);
-                    // translation: exact (11 + 12) at s, contact included, less the FT far field's
-                    let (x, y) = lub.pair_sums(s);
-                    let inf = rotation::far_field_two_body(s);
-                    (c.xa11, c.ya11) = (x - inf.xa11 - inf.xa12, y - inf.ya11 - inf.ya12);
-                    (c.xa12, c.ya12) = (0.0, 0.0);
-                    // Y^B couples U and ω through ±ĝ, which cancel over the images ±g
-                    (c.rot.yb11, c.rot.yb12) = (0.0, 0.0);
-                    let [b11, b12, ..] = pair_blocks(&c, g.map(|v| v / r));
-                    for a in 0..3 {
-                        for b in 0..3 {
-                            out[a][b] += b11[a][b] + b12[a][b];
-                        }
-                    }
+        for (g, r) in super::own_images(&self.cell, self.config.cutoff) {
+            let s = r.max(2.0);
+            let s_rot = s.max(2.0 + self.config.xi_min);
+            let mut c = rotation::exact(lub, rot, s_rot) - rotation::far_field_two_body(s_rot);
+            // translation: exact (11 + 12) at s, contact included, less the FT far field's
+            let (x, y) = lub.pair_sums(s);
+            let inf = rotation::far_field_two_body(s);
+            (c.xa11, c.ya11) = (x - inf.xa11 - inf.xa12, y - inf.ya11 - inf.ya12);
+            (c.xa12, c.ya12) = (0.0, 0.0);
+            // Y^B couples U and ω through ±ĝ, which cancel over the images ±g
+            (c.rot.yb11, c.rot.yb12) = (0.0, 0.0);
+            let [b11, b12, ..] = pair_blocks(&c, g.map(|v| v / r));
+            for a in 0..3 {
+                for b in 0..3 {
+                    out[a][b] += b11[a][b] + b12[a][b];
                 }
             }
         }

@@ -161,25 +161,16 @@ impl RotationEwald {
                     if r2 > rc * rc || (skip_origin && n1 == 0 && n2 == 0 && n3 == 0) || r2 == 0.0 {
                         continue;
                     }
-                    let r = r2.sqrt();
-                    let u = xi * r;
-                    let (ec, ex) = (erfc(u), 2.0 * xi / SQRT_PI * (-u * u).exp());
-                    let f1 = -ec / r2 - ex / r; // f′
-                    let f2 = 2.0 * ec / (r2 * r) + ex * (2.0 / r2 + 2.0 * xi * xi); // f″
-                    let radial = f1 / r; // ∇f = f′ ρ̂ = (f′/ρ) ρ
+                    let (r, ey2) = (r2.sqrt(), y * y / r2);
+                    let (radial, hyy) = image_terms(xi, r, ey2); // ∇f = (f′/ρ) ρ
                     g[0] += radial * x;
                     g[1] += radial * z;
-                    let ey2 = y * y / r2;
-                    h += f2 * ey2 + f1 / r * (1.0 - ey2);
+                    h += hyy;
                     if r < 2.0 {
-                        // overlap − far, rotlet: Δc (F × ρ̂) ⇔ Δ∇φ = −(4/3) Δc ρ̂
-                        let dc = 0.375 * (r - 0.375 * r2) - 0.75 / r2;
-                        g[0] -= 4.0 / 3.0 * dc * x / r;
-                        g[1] -= 4.0 / 3.0 * dc * z / r;
-                        let over = 0.75
-                            * ((1.0 - 27.0 * r / 32.0 + 5.0 * r2 * r / 64.0)
-                                + (9.0 * r / 32.0 - 3.0 * r2 * r / 64.0) * ey2);
-                        dw += over + 0.375 * (1.0 - 3.0 * ey2) / (r2 * r);
+                        let (cg, cw) = overlap(r, ey2);
+                        g[0] += cg * x;
+                        g[1] += cg * z;
+                        dw += cw;
                     }
                 }
             }

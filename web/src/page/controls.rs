@@ -108,17 +108,18 @@ impl Page {
     }
 
     pub(super) fn on_y_images(&mut self, on: bool, out: &mut Vec<Effect>) {
-        match controls::apply_y_images(on, &self.scene) {
-            Ok(change) => self.apply_change(change, None, out),
-            Err(e) => {
-                out.push(Effect::ShowScene);
-                self.notify(e, out);
-            }
-        }
+        let change = controls::apply_y_images(on, &self.scene);
+        self.apply_checkbox(change, out);
     }
 
     pub(super) fn on_rotation(&mut self, on: bool, out: &mut Vec<Effect>) {
-        match controls::apply_rotation(on, &self.scene) {
+        let change = controls::apply_rotation(on, &self.scene);
+        self.apply_checkbox(change, out);
+    }
+
+    /// A checkbox's change applied, or refused with the reason and the box shown as it was.
+    fn apply_checkbox(&mut self, change: Result<Change, String>, out: &mut Vec<Effect>) {
+        match change {
             Ok(change) => self.apply_change(change, None, out),
             Err(e) => {
                 out.push(Effect::ShowScene);
