@@ -8,8 +8,9 @@ Checked: the worker's and the page's wasm memory stay flat in each run once the 
 fixed number) are full, and the third run's peak is within a small margin of the second's
 (linear memory only grows, so a leak shows as growth beyond an earlier run's peak; the first
 switch may raise it once, since the old run is kept until the new one is built); the JS heap
-after a forced collection stays within a margin of the first run's; the third run's steps/s are
-those of the first; nothing reaches the console; a hidden tab goes on running and stops drawing (as
+after a forced collection stays within a margin of the first run's; the third run's work per step
+(the worker's ms/step, the page's ms/frame) is that of the first (steps/s is noted, not asserted:
+headless Chromium paces one-step frames unevenly, 178 steps/s in one run and 534 in another); nothing reaches the console; a hidden tab goes on running and stops drawing (as
 documented), and the page draws the latest frame as soon as it is shown again.
 
 The figures go to target/e2e/soak.json and the test's notes."""
@@ -32,9 +33,12 @@ SAMPLE_EVERY = 5.0 if SECONDS <= 600 else 30.0
 MEMORY_MARGIN_MB = 2.0
 # The JS heap after a full collection: the DOM text and chart canvases churn a little.
 HEAP_MARGIN_MB = 5.0
-# Steps/s of the same run on this shared 2-core machine vary by tens of percent; a leak that
-# slows the page (work growing with the frames seen) would halve them and more.
-RATE_RATIO_MIN = 0.5
+# The worker's ms/step and the page's ms/frame of the same run on this shared 2-core machine vary
+# by tens of percent; a leak that slows either (work growing with the frames seen) would double
+# them and more.
+COST_RATIO_MAX = 2.0
+# The page's ms/frame is a fraction of a millisecond; below this its ratio is timer noise.
+COST_FLOOR_MS = 0.5
 
 
 def scene(name):
@@ -52,10 +56,14 @@ def sample(d):
     perf = d.text("perf")
     m = re.search(r"memory: worker ([0-9.]+) MB, page ([0-9.]+) MB", perf)
     rate = re.search(r"([0-9]+) steps/s", perf)
+    step = re.search(r"([0-9.]+) ms/step \(worker\)", perf)
+    frame = re.search(r"page stats ([0-9.]+) ms/frame", perf)
     heap = d.js("if (window.gc) window.gc(); return performance.memory ? performance.memory.usedJSHeapSize : null;")
     return {
         "t": d.t(),
         "steps_per_s": float(rate.group(1)) if rate else None,
+        "worker_ms_per_step": float(step.group(1)) if step else None,
+        "page_ms_per_frame": float(frame.group(1)) if frame else None,
         "worker_mb": float(m.group(1)) if m else None,
         "page_mb": float(m.group(2)) if m else None,
         "heap_mb": heap / 1e6 if heap else None,
@@ -133,15 +141,18 @@ def test_a_long_session_stays_flat(fresh_page):
         json.dump(figures, f, indent=1)
     peak = lambda rows, k: max(r[k] for r in rows if r[k] is not None)
     last = lambda rows, k: [r[k] for r in rows if r[k] is not None][-1]
-    rate = lambda rows: statistics.median(r["steps_per_s"] for r in rows[1:] if r["steps_per_s"])
+    median = lambda rows, k: statistics.median(r[k] for r in rows[1:] if r[k] is not None)
+    rate = lambda rows: median(rows, "steps_per_s")
     runs = [first, second, third]
     row = lambda f: " → ".join(f"{f(r):.1f}" for r in runs)
     d.note(f"soak {SECONDS:.0f} s, three bubbling runs: worker {row(lambda r: peak(r, 'worker_mb'))} MB, "
            f"page {row(lambda r: peak(r, 'page_mb'))} MB, heap {row(lambda r: last(r, 'heap_mb'))} MB, "
-           f"{row(rate)} steps/s, t at the end {row(lambda r: r[-1]['t'])}")
+           f"{row(rate)} steps/s, worker {row(lambda r: median(r, 'worker_ms_per_step'))} ms/step, "
+           f"page {row(lambda r: median(r, 'page_ms_per_frame'))} ms/frame, t at the end {row(lambda r: r[-1]['t'])}")
     for k in ["worker_mb", "page_mb"]:
         assert peak(third, k) <= peak(second, k) + MEMORY_MARGIN_MB, (k, figures)
     assert last(third, "heap_mb") <= last(first, "heap_mb") + HEAP_MARGIN_MB, figures
-    assert rate(third) >= RATE_RATIO_MIN * rate(first), figures
+    for k, floor in [("worker_ms_per_step", 0.0), ("page_ms_per_frame", COST_FLOOR_MS)]:
+        assert median(third, k) <= COST_RATIO_MAX * max(median(first, k), floor), (k, figures)
     severe = [e for e in d.console() if e.get("level") == "SEVERE" and "favicon" not in e.get("message", "")]
     assert not severe, severe
