@@ -30,6 +30,8 @@ What is checked, and the rules that keep it free of false positives:
    a line break, and chains `§A, §B`) must name a heading of that file: the text after `§` must
    start with a heading's text (`§<section>` is a placeholder). In a Markdown file, a bare `§` followed by a capital letter refers
    to a heading of the same file (`§2.3`-style thesis sections, with a digit, are not checked).
+4. Facts docs/ARCHITECTURE.md states about the code: every "protocol version N" in it is
+   `PROTOCOL_VERSION` of web/src/protocol.rs.
 """
 from __future__ import annotations
 
@@ -208,6 +210,21 @@ def check_code(path: str, report: Report, cache: dict[str, list[str]]) -> None:
     check_sections(text, name, report, cache, None)
 
 
+def check_architecture_facts(report: Report) -> None:
+    """Rule 4: the protocol version docs/ARCHITECTURE.md names is the code's."""
+    with open(os.path.join(ROOT, "web", "src", "protocol.rs"), encoding="utf-8") as f:
+        code = re.search(r"pub const PROTOCOL_VERSION: u32 = (\d+);", f.read())
+    report.check(code is not None, "web/src/protocol.rs", "no PROTOCOL_VERSION")
+    with open(os.path.join(ROOT, "docs", "ARCHITECTURE.md"), encoding="utf-8") as f:
+        text = f.read()
+    named = list(re.finditer(r"protocol version (\d+)", text))
+    report.check(bool(named), "docs/ARCHITECTURE.md", "names no protocol version")
+    for m in named:
+        ok = code is not None and m.group(1) == code.group(1)
+        report.check(ok, f"docs/ARCHITECTURE.md:{line_of(text, m.start())}",
+                     f"protocol version {m.group(1)}, the code's is {code.group(1) if code else '?'}")
+
+
 def main() -> int:
     report = Report()
     tops = top_level_dirs()
@@ -221,6 +238,7 @@ def main() -> int:
             check_markdown(path, report, tops, cache)
     for path in code_files():
         check_code(path, report, cache)
+    check_architecture_facts(report)
     print(f"links: {report.passed} passed, {report.failed} failed")
     return 1 if report.failed else 0
 

@@ -309,8 +309,8 @@ def write_doc(res, scale, voids):
         f"h {fr['com_height']['mean']:.1f} | {cmds('fcc-riser')} | reported only |")
     add("\n## Regimes per preset\n")
     add("The label of each run's second half by majority of its 50-unit windows and the agreement (that "
-        "label's share of them), from `summary.json`'s `regime` (docs/REGIMES.md). Issue 11 asks agreement ≥ 2/3 "
-        "for the thesis's regimes.\n")
+        "label's share of them), from `summary.json`'s `regime` (docs/REGIMES.md). The thesis's regimes are held to "
+        "agreement ≥ 2/3.\n")
     add("| preset | thesis / article | ours | agreement | windows of the second half | command |")
     add("|---|---|---|---|---|---|")
     for case, preset, theirs, want in REGIMES:

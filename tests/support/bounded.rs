@@ -2,7 +2,7 @@
 //! A counting global allocator (per thread, so tests running side by side do not mix) and a
 //! deadline: `bounded` runs the parse on a thread of its own and fails the test if it hangs; and
 //! the properties' configuration (`config`).
-//! Shared by tests/props/ (the core) and web/tests/props.rs (the page) through `#[path]`.
+//! Shared by tests/props/ (the core) and web/tests/props/main.rs (the page) through `#[path]`.
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::time::Duration;

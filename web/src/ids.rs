@@ -232,52 +232,18 @@ mod tests {
         }
     }
 
-    /// Every id named here is in index.html (the page cannot drift from its markup).
+    /// Every id named here is in index.html (the page cannot drift from its markup): each
+    /// `pub const …: &str` of this file, read from its source so that none is left out, and the
+    /// ids the enumerations and unit lists make.
     #[test]
     fn every_id_is_in_index_html() {
         let html = include_str!("../../index.html");
-        let mut ids = vec![
-            CELL,
-            STATUS,
-            REGIME,
-            PARAMS,
-            PERF,
-            PLAY,
-            STEP,
-            RESET,
-            CONFIRM,
-            CONFIRM_TEXT,
-            CONFIRM_YES,
-            CONFIRM_NO,
-            PRESET,
-            SLIDERS,
-            Y_IMAGES,
-            ROTATION,
-            FIDELITY_WARNING,
-            FIDELITY_MEASURED,
-            AUTO_MEASURE,
-            AUTO_TARGET,
-            AUTO_CHOOSE,
-            COST_RUN,
-            COST_OUT,
-            SHARE,
-            SHARE_URL,
-            IMPORT,
-            BENCH_RUN,
-            BENCH_REPEATS,
-            BENCH_OUT,
-            LARGE,
-            COLOUR,
-            GHOSTS,
-            ARROWS,
-            TRAILS,
-            PROBE,
-            APPLY_ST,
-            UNITS_FLAG,
-        ]
-        .into_iter()
-        .map(String::from)
-        .collect::<Vec<_>>();
+        let mut ids: Vec<String> = include_str!("ids.rs")
+            .lines()
+            .filter_map(|l| l.strip_prefix("pub const ")?.split_once(": &str = \"")?.1.strip_suffix("\";"))
+            .map(String::from)
+            .collect();
+        assert!(ids.len() >= 70, "the constants were read ({})", ids.len());
         ids.extend(UNIT_INPUTS.iter().chain(&UNIT_OUTPUTS).map(|s| s.to_string()));
         ids.extend(Chart::ALL.iter().flat_map(|c| [c.canvas(), c.checkbox(), c.figure()]));
         ids.extend(Export::ALL.iter().map(|e| e.button()));

@@ -1,4 +1,4 @@
-//! Property tests of the page's and the worker's parsers (issue 15, part 1): share links,
+//! Property tests of the page's and the worker's parsers: share links,
 //! lesson links, `Page::open`, worker messages both ways, the engine's input, map.json, lesson
 //! files and scene imports. Each generates valid inputs, then mutates them; every input either
 //! works or is refused with a sentence, without a panic, within a deadline and a heap bound
