@@ -25,6 +25,9 @@ jobs_lines() { [ "$("$BIN" "${SWEEP[@]}" --jobs | tee "$DIR/lines" | wc -l)" -eq
 through_parallel() { parallel -j 2 --halt now,fail=1 < "$DIR/lines" > "$DIR/parallel.log" 2>&1; }
 four_summaries() { [ "$(ls "$DIR"/points/*/summary.json | wc -l)" -eq 4 ]; }
 map_runs() { "$BIN" map "$DIR" 2> "$DIR/map.log"; }
+map_records_its_sweep() {  # the scene and shared --sets a reader loads a point with
+  python3 -c 'import json,sys; m=json.load(open(sys.argv[1])); assert m["scene"] == "sedimentation" and m["sets"] == [["mobile.random.count", "20"]] and m["seeds"] == 1 and m["until"] == 2, {k: m.get(k) for k in ["scene", "sets", "seeds", "until"]}' "$DIR/map.json"
+}
 map_has_four_points() {
   python3 -c 'import json,sys; m=json.load(open(sys.argv[1])); assert len(m["points"]) == 4, m; assert [a["key"] for a in m["axes"]] == ["st", "gas.u"]; assert all(p["seeds"] == 1 and p["label"] for p in m["points"]), m' "$DIR/map.json"
 }
@@ -50,6 +53,7 @@ check four_summaries
 check map_runs
 check map_has_four_points
 check map_has_real_labels
+check map_records_its_sweep
 check map_png_exists
 check restart_skips_finished
 check slurm_script

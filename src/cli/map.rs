@@ -30,7 +30,11 @@ pub fn map(dir: &Path) -> Result<PathBuf, String> {
     let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
     let file: SweepFile = serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
     let points = sweep::map_points(dir, &file)?;
-    let json = serde_json::json!({ "axes": file.axes, "points": points });
+    // What the points were run with, so a reader (the page) sets a point on the same scene.
+    let json = serde_json::json!({
+        "scene": file.scene, "sets": file.sets, "seeds": file.seeds, "until": file.until,
+        "axes": file.axes, "points": points,
+    });
     let write = |name: &str, text: &str| std::fs::write(dir.join(name), text).map_err(|e| format!("{name}: {e}"));
     write("map.json", &serde_json::to_string_pretty(&json).expect("json"))?;
     write("map.csv", &sweep::map_csv(&file.axes, &points))?;

@@ -43,7 +43,7 @@ def test_map_ring_follows_u_and_a_click_loads_the_point(tab):
     d = tab
     open_running(d)
     assert d.js(CHART_INK, "regime-map") > 5000, "the shipped map is drawn"
-    assert "shipped bubbling map" in d.text("map-info"), d.text("map-info")
+    assert "shipped bubbling" in d.text("map-info"), d.text("map-info")
     x0, y0 = ring(d)
     assert abs(x0 - 0.5) < 1e-6, f"sedimentation has no gas: the ring sits at u* 0 ({x0})"
     d.set_value("in-u", "0.3", ["change"])
@@ -100,7 +100,7 @@ def test_a_map_json_imports_through_the_file_chooser(tab):
     d = tab
     open_running(d)
     # A map as `stokesbed map` writes it: the shipped spout map, imported onto the running scene.
-    path = os.path.join(ROOT, "assets", "maps", "spout", "map.json")
+    path = os.path.join(ROOT, "assets", "maps", "spout-thesis", "map.json")
     d.driver.find_element("id", "map-import").send_keys(path)
     d.wait_for(lambda: "imported map map.json: 64 points" in d.status(), 10, lambda: d.status())
     assert d.text("map-info").startswith("imported map.json"), d.text("map-info")

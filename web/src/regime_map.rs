@@ -6,56 +6,62 @@ use stokesbed::parameters::{self, fmt, Parameter};
 use stokesbed::sweep::{json_value, Axis, MapPoint};
 use stokesbed::Scene;
 
-/// A shipped map: its family, the preset its sweep ran, the `--set`s every point shared, the
-/// presets that open it, and map.json.
+/// A shipped map: its family, the presets that open it, and map.json (which records the preset
+/// its sweep ran and the `--set`s every point shared, `stokesbed map`).
 pub struct Family {
     pub name: &'static str,
-    pub preset: &'static str,
-    pub sets: &'static [(&'static str, &'static str)],
     pub presets: &'static [&'static str],
     json: &'static str,
 }
 
-/// Every shipped map (assets/maps/README.md gives their commands). The bubbling map is the
-/// fallback of presets no family names: St and u* are in every scene.
+/// Every shipped map (assets/maps/README.md gives their commands); a family may ship a map per
+/// stepper, the first of a preset's maps being its default. The bubbling map is the fallback of
+/// presets no family names: St and u* are in every scene.
 pub const FAMILIES: [Family; 4] = [
     Family {
-        name: "bubbling",
-        preset: "bubbling",
-        sets: &[("fidelity.hydrodynamics", "full"), ("fidelity.stepper", "thesis-exponential")],
-        presets: &["bubbling", "channeling", "sedimentation"],
-        json: include_str!("../../assets/maps/bubbling/map.json"),
+        name: "bubbling-thesis",
+        presets: BUBBLING_PRESETS,
+        json: include_str!("../../assets/maps/bubbling-thesis/map.json"),
     },
     Family {
-        name: "slugging",
-        preset: "slugging",
-        sets: &[("fidelity.hydrodynamics", "full"), ("fidelity.stepper", "thesis-exponential")],
+        name: "slugging-thesis",
         presets: &["slugging"],
-        json: include_str!("../../assets/maps/slugging/map.json"),
+        json: include_str!("../../assets/maps/slugging-thesis/map.json"),
     },
     Family {
-        name: "spout",
-        preset: "spouted-bed",
-        sets: &[("fidelity.hydrodynamics", "full"), ("fidelity.stepper", "thesis-exponential")],
+        name: "spout-thesis",
         presets: &["spouted-bed"],
-        json: include_str!("../../assets/maps/spout/map.json"),
+        json: include_str!("../../assets/maps/spout-thesis/map.json"),
     },
     Family {
-        name: "cohesion",
-        preset: "mixed-cohesive",
-        sets: &[
-            ("cohesion.cohesive.fraction", "1"),
-            ("fidelity.hydrodynamics", "full"),
-            ("fidelity.stepper", "thesis-exponential"),
-        ],
-        presets: &["mixed-cohesive", "cohesive-sedimentation"],
-        json: include_str!("../../assets/maps/cohesion/map.json"),
+        name: "cohesion-thesis",
+        presets: COHESION_PRESETS,
+        json: include_str!("../../assets/maps/cohesion-thesis/map.json"),
     },
 ];
+const BUBBLING_PRESETS: &[&str] = &["bubbling", "channeling", "sedimentation"];
+const COHESION_PRESETS: &[&str] = &["mixed-cohesive", "cohesive-sedimentation"];
 
-/// The family of a preset (by the scene's name), the bubbling map when none names it.
-pub fn family_of(preset: &str) -> &'static Family {
-    FAMILIES.iter().find(|f| f.presets.contains(&preset)).unwrap_or(&FAMILIES[0])
+impl Family {
+    /// The scene the map's points are set on: the preset its sweep ran with the shared `--set`s,
+    /// both read from map.json.
+    pub fn base(&self) -> Result<Scene, String> {
+        let file: MapFile = serde_json::from_str(self.json).map_err(|e| format!("the {} map: {e}", self.name))?;
+        let scene = file.scene.ok_or_else(|| format!("the {} map does not name its scene", self.name))?;
+        let base = Scene::preset(&scene).map_err(|e| e.to_string())?;
+        base.with_sets(&file.sets).map_err(|e| e.to_string())
+    }
+}
+
+/// The map of a scene's family: of the families its preset opens, the one made with the scene's
+/// stepper, else the first; the bubbling map when no family names the preset.
+pub fn family_of(scene: &Scene) -> &'static Family {
+    let mut opened = FAMILIES.iter().filter(|f| f.presets.contains(&scene.name.as_str())).peekable();
+    let first = opened.peek().copied();
+    opened
+        .find(|f| f.base().is_ok_and(|b| b.fidelity.stepper == scene.fidelity.stepper))
+        .or(first)
+        .unwrap_or(&FAMILIES[0])
 }
 
 /// Most values per axis and points a map may have (an imported file is refused beyond them).
@@ -82,8 +88,14 @@ pub struct RegimeMap {
     pub base: Scene,
 }
 
+/// map.json: the preset and shared `--set`s of its sweep (absent in a map made before they were
+/// recorded), its axes and points.
 #[derive(serde::Deserialize, serde::Serialize)]
 struct MapFile {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    scene: Option<String>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    sets: Vec<(String, String)>,
     axes: Vec<Axis>,
     points: Vec<MapPoint>,
 }
@@ -91,11 +103,7 @@ struct MapFile {
 impl RegimeMap {
     /// The shipped map of a family (built into the page, so it always parses: a test reads all).
     pub fn shipped(family: &'static Family) -> Result<RegimeMap, String> {
-        let mut base = Scene::preset(family.preset).map_err(|e| e.to_string())?;
-        for (k, v) in family.sets {
-            base = base.apply_set(k, v).map_err(|e| e.to_string())?;
-        }
-        RegimeMap::parse(family.json, Source::Shipped(family.name), base)
+        RegimeMap::parse(family.json, Source::Shipped(family.name), family.base()?)
     }
 
     /// A map.json (the CLI's `stokesbed map`, or an export of this page), checked: one or two
@@ -129,7 +137,7 @@ impl RegimeMap {
 
     /// map.json in the CLI's format.
     pub fn to_json(&self) -> String {
-        let file = MapFile { axes: self.axes.clone(), points: self.points.clone() };
+        let file = MapFile { scene: None, sets: Vec::new(), axes: self.axes.clone(), points: self.points.clone() };
         serde_json::to_string_pretty(&file).unwrap_or_default()
     }
 

@@ -29,24 +29,32 @@ fn shipped(name: &str) -> RegimeMap {
 
 #[test]
 fn every_shipped_map_parses_and_every_preset_has_one() {
+    let stepped =
+        |name: &str, stepper: &str| Scene::preset(name).unwrap().with_set("fidelity.stepper", stepper).unwrap();
     for f in &FAMILIES {
         let map = RegimeMap::shipped(f).unwrap();
         assert_eq!(map.size(), (8, 8), "{}", f.name);
         assert!(map.points.iter().all(|p| p.label.is_some()), "{}", f.name);
+        let base = f.base().unwrap();
+        assert!(f.presets.contains(&base.name.as_str()), "{}: its sweep ran a preset that opens it", f.name);
         for preset in f.presets {
-            assert_eq!(family_of(preset).name, f.name);
+            let scene = stepped(preset, base.fidelity.stepper.name());
+            assert_eq!(family_of(&scene).name, f.name, "{preset} under {}", base.fidelity.stepper.name());
         }
     }
     for (name, _) in PRESETS {
-        assert!(FAMILIES.iter().any(|f| f.name == family_of(name).name), "{name}");
+        let scene = Scene::preset(name).unwrap();
+        assert!(FAMILIES.iter().any(|f| f.name == family_of(&scene).name), "{name}");
     }
-    assert_eq!(family_of("spouted-bed").name, "spout");
-    assert_eq!(family_of("fcc-riser").name, "bubbling", "the fallback");
+    let bubbling = Scene::preset("bubbling").unwrap();
+    assert_eq!(family_of(&bubbling).name, "bubbling-thesis", "no map of the preset's stepper: the first");
+    assert_eq!(family_of(&stepped("bubbling", "thesis-exponential")).name, "bubbling-thesis");
+    assert_eq!(family_of(&Scene::preset("fcc-riser").unwrap()).name, "bubbling-thesis", "the fallback");
 }
 
 #[test]
 fn the_operating_point_sits_between_the_axis_values_in_log_for_st() {
-    let map = shipped("bubbling");
+    let map = shipped("bubbling-thesis");
     let scene = Scene::preset("bubbling").unwrap(); // St 10, u* 0.2
     let ([x, y], inside) = map.operating_point(&scene).unwrap();
     // u* 0.2 is the fifth value (cell 4, centre 4.5); St 10 is the geometric mean of 5.179 and
@@ -61,7 +69,7 @@ fn the_operating_point_sits_between_the_axis_values_in_log_for_st() {
 
 #[test]
 fn the_pointer_finds_the_cell_through_the_layout() {
-    let map = shipped("bubbling");
+    let map = shipped("bubbling-thesis");
     let (w, h) = (440.0, 300.0);
     let [x0, y0, pw, ph] = MAP_LAYOUT.plot(w, h);
     // The centre of cell (2, 5): column 2 from the left, row 5 from the bottom.
@@ -76,7 +84,7 @@ fn the_pointer_finds_the_cell_through_the_layout() {
 
 #[test]
 fn a_local_grid_spans_a_factor_of_three_in_st_and_half_the_value_in_u() {
-    let map = shipped("bubbling");
+    let map = shipped("bubbling-thesis");
     let st = local_axis(&map.axes[1], 10.0, 4);
     assert_eq!(st.values, ["3.333", "6.934", "14.42", "30"]);
     let u = local_axis(&map.axes[0], 0.2, 4);
@@ -116,7 +124,7 @@ fn u_mf_of_the_pressure_drop_is_where_its_packed_line_reaches_the_weight() {
 
 #[test]
 fn the_shipped_map_gives_the_expansion_and_no_drag() {
-    let map = shipped("bubbling");
+    let map = shipped("bubbling-thesis");
     // St 15 reads the nearest row, St 19.31.
     let c = fluidization_curve(&map, &Scene::preset("bubbling").unwrap().with_set("st", "15").unwrap()).unwrap();
     assert_eq!(c.row, Some(("st".to_string(), "19.31".to_string())));
@@ -129,7 +137,7 @@ fn the_shipped_map_gives_the_expansion_and_no_drag() {
 
 #[test]
 fn map_files_round_trip_and_bad_ones_are_refused_with_the_reason() {
-    let map = shipped("spout");
+    let map = shipped("spout-thesis");
     let base = Scene::preset("spouted-bed").unwrap();
     let back = RegimeMap::parse(&map.to_json(), Source::Imported("m.json".into()), base.clone()).unwrap();
     assert_eq!((back.axes.clone(), back.points.clone()), (map.axes.clone(), map.points.clone()));
@@ -218,7 +226,7 @@ fn explore_runs_a_grid_around_the_point_on_the_workers_and_fills_the_map() {
     page.update(Event::ImportMap { name: "map.json".into(), text: Ok(text.clone()) });
     assert_eq!(page.panel.map.as_ref().unwrap().source, Source::Imported("map.json".into()));
     page.update(Event::ShippedMap);
-    assert_eq!(page.panel.map.as_ref().unwrap().source, Source::Shipped("bubbling"));
+    assert_eq!(page.panel.map.as_ref().unwrap().source, Source::Shipped("bubbling-thesis"));
 }
 
 #[test]
@@ -338,7 +346,7 @@ fn the_worker_runs_a_sweep_point_and_reports_progress_or_the_error() {
 #[test]
 fn a_click_on_the_map_asks_then_loads_that_point() {
     let mut page = page();
-    assert_eq!(page.panel.map.as_ref().unwrap().source, Source::Shipped("bubbling"));
+    assert_eq!(page.panel.map.as_ref().unwrap().source, Source::Shipped("bubbling-thesis"));
     // Hover, then click the centre of cell (4, 3): u* 0.2, St 5.179.
     let (fx, fy) = (4.5 / 8.0, 1.0 - 3.5 / 8.0);
     page.update(Event::MapHover(Some((fx, fy))));
@@ -377,7 +385,7 @@ fn the_panel_follows_the_preset_family_and_a_sweep_stays_within_it() {
     page.update(Event::Preset("spouted-bed".into()));
     page.update(Event::Confirm(true));
     let map = page.panel.map.as_ref().unwrap();
-    assert_eq!(map.source, Source::Shipped("spout"));
+    assert_eq!(map.source, Source::Shipped("spout-thesis"));
     assert_eq!(map.axes[1].key, "gas.width");
     // Its u* axis has no 0: the fluidization sweep adds it (the expansion's reference).
     page.update(Event::Explore(request(SweepKind::Fluidization, 1)));

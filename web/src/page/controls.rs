@@ -46,7 +46,8 @@ impl Page {
                 self.notice = None;
                 out.push(Effect::SetUrl(self.address()));
                 out.push(Effect::ShowFidelity);
-                out.push(Effect::ShowMap);
+                // A stepper change may open the family's map made with that stepper.
+                self.follow_family(out);
             }
             Change::Budget(n) => {
                 self.steps_per_frame = n;

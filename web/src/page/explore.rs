@@ -143,7 +143,7 @@ pub struct MapPanel {
 impl Page {
     /// The shipped map of the scene's family, unless a sweep or an import is shown.
     pub(super) fn follow_family(&mut self, out: &mut Vec<Effect>) {
-        let family = regime_map::family_of(&self.scene.name);
+        let family = regime_map::family_of(&self.scene);
         // A sweep or an import stays until the preset's family changes.
         let shown_other = self.panel.map.as_ref().is_some_and(|m| !matches!(m.source, Source::Shipped(_)))
             && self.panel.family == Some(family.name);
@@ -192,7 +192,11 @@ impl Page {
     pub fn map_info(&self) -> String {
         let Some(map) = &self.panel.map else { return String::new() };
         let caption = match &map.source {
-            Source::Shipped(name) => format!("shipped {name} map ({} stepper)", map.base.fidelity.stepper.name()),
+            Source::Shipped(name) => {
+                let (made, run) = (map.base.fidelity.stepper, self.scene.fidelity.stepper);
+                let other = if made == run { String::new() } else { format!("; this run: {}", run.name()) };
+                format!("shipped {name} map ({} stepper{other})", made.name())
+            }
             Source::Sweep => "local sweep".to_string(),
             Source::Imported(name) => format!("imported {name}"),
         };

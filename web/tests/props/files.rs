@@ -27,16 +27,7 @@ fn asset(path: &str) -> String {
 fn maps() -> &'static [(String, Scene)] {
     static MAPS: OnceLock<Vec<(String, Scene)>> = OnceLock::new();
     MAPS.get_or_init(|| {
-        FAMILIES
-            .iter()
-            .map(|f| {
-                let mut base = Scene::preset(f.preset).unwrap();
-                for (k, v) in f.sets {
-                    base = base.apply_set(k, v).unwrap();
-                }
-                (asset(&format!("maps/{}/map.json", f.name)), base)
-            })
-            .collect()
+        FAMILIES.iter().map(|f| (asset(&format!("maps/{}/map.json", f.name)), f.base().unwrap())).collect()
     })
 }
 
