@@ -31,7 +31,7 @@ What is checked, and the rules that keep it free of false positives:
    start with a heading's text (`§<section>` is a placeholder). In a Markdown file, a bare `§` followed by a capital letter refers
    to a heading of the same file (`§2.3`-style thesis sections, with a digit, are not checked).
 4. Facts docs/ARCHITECTURE.md states about the code: every "protocol version N" in it is
-   `PROTOCOL_VERSION` of web/src/protocol.rs.
+   `PROTOCOL_VERSION` of web/src/shared/protocol.rs.
 """
 from __future__ import annotations
 
@@ -212,9 +212,9 @@ def check_code(path: str, report: Report, cache: dict[str, list[str]]) -> None:
 
 def check_architecture_facts(report: Report) -> None:
     """Rule 4: the protocol version docs/ARCHITECTURE.md names is the code's."""
-    with open(os.path.join(ROOT, "web", "src", "protocol.rs"), encoding="utf-8") as f:
+    with open(os.path.join(ROOT, "web", "src", "shared", "protocol.rs"), encoding="utf-8") as f:
         code = re.search(r"pub const PROTOCOL_VERSION: u32 = (\d+);", f.read())
-    report.check(code is not None, "web/src/protocol.rs", "no PROTOCOL_VERSION")
+    report.check(code is not None, "web/src/shared/protocol.rs", "no PROTOCOL_VERSION")
     with open(os.path.join(ROOT, "docs", "ARCHITECTURE.md"), encoding="utf-8") as f:
         text = f.read()
     named = list(re.finditer(r"protocol version (\d+)", text))

@@ -78,7 +78,7 @@ def native(scene_json, out):
 
 
 def decode(link):
-    """The ShareState in a #z= link: base64url of raw-deflate JSON (web/src/share.rs)."""
+    """The ShareState in a #z= link: base64url of raw-deflate JSON (web/src/page/share/mod.rs)."""
     data = link[link.index("#z=") + 3:]
     packed = base64.urlsafe_b64decode(data + "=" * (-len(data) % 4))
     return json.loads(zlib.decompress(packed, -15))

@@ -10,12 +10,12 @@ mod common;
 use common::{cheap_default, now};
 use std::collections::VecDeque;
 use stokesbed::scene::Gas;
-use stokesbed_web::controls::Control;
-use stokesbed_web::engine::{Engine, Outgoing};
 use stokesbed_web::page::compare::{CompareKey, CompareSpec};
+use stokesbed_web::page::controls::Control;
+use stokesbed_web::page::share::ShareState;
 use stokesbed_web::page::{Effect, Event, Frame, Page};
-use stokesbed_web::protocol::ToWorker;
-use stokesbed_web::share::ShareState;
+use stokesbed_web::shared::protocol::ToWorker;
+use stokesbed_web::worker::engine::{Engine, Outgoing};
 
 /// A page with its two workers' engines.
 struct Pair {

@@ -10,9 +10,9 @@ use std::cell::Cell;
 use stokesbed::hydro::resistance::SolveInfo;
 use stokesbed::scene::Solver;
 use stokesbed::Scene;
-use stokesbed_web::engine::{Engine, Outgoing};
-use stokesbed_web::protocol::{BenchScope, ErrorCode, FromWorker, ToWorker, PROTOCOL_VERSION};
-use stokesbed_web::rate::RateMeter;
+use stokesbed_web::shared::protocol::{BenchScope, ErrorCode, FromWorker, ToWorker, PROTOCOL_VERSION};
+use stokesbed_web::worker::engine::{Engine, Outgoing};
+use stokesbed_web::worker::rate::RateMeter;
 
 thread_local! {
     static NOW: Cell<f64> = const { Cell::new(0.0) };
@@ -48,7 +48,7 @@ fn init() -> ToWorker {
     ToWorker::Init { version: PROTOCOL_VERSION, preset: Some("sedimentation".into()), scene: None, seed: Some(3) }
 }
 
-fn frames(out: &[Outgoing]) -> Vec<&stokesbed_web::protocol::FrameHeader> {
+fn frames(out: &[Outgoing]) -> Vec<&stokesbed_web::shared::protocol::FrameHeader> {
     out.iter().filter_map(|o| if let Outgoing::Frame(h, _, _) = o { Some(h.as_ref()) } else { None }).collect()
 }
 

@@ -10,11 +10,11 @@ mod common;
 use common::*;
 use stokesbed::scene::{Hydrodynamics, Mobile, Stepper};
 use stokesbed::Scene;
-use stokesbed_web::controls::Control;
-use stokesbed_web::engine::Engine;
+use stokesbed_web::page::controls::Control;
+use stokesbed_web::page::share::ShareState;
 use stokesbed_web::page::{Effect, Event, SHARE_REFRESH_MS};
-use stokesbed_web::protocol::ToWorker;
-use stokesbed_web::share::ShareState;
+use stokesbed_web::shared::protocol::ToWorker;
+use stokesbed_web::worker::engine::Engine;
 
 /// The dead worker's unanswered messages vanish with it; a new one starts empty.
 fn lose_worker(l: &mut Loop) -> Vec<Effect> {

@@ -7,12 +7,12 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 use stokesbed::scene::Gas;
-use stokesbed_web::controls::{Control, SLIDERS};
-use stokesbed_web::ids::{Chart, FULL_ONLY};
-use stokesbed_web::lesson::{self, Lesson, ViewMode, BASICS_CHARTS, BASICS_CONTROLS, LESSON_FILES};
+use stokesbed_web::page::controls::{Control, SLIDERS};
+use stokesbed_web::page::ids::{Chart, FULL_ONLY};
+use stokesbed_web::page::lesson::{self, Lesson, ViewMode, BASICS_CHARTS, BASICS_CONTROLS, LESSON_FILES};
+use stokesbed_web::page::share::ShareState;
 use stokesbed_web::page::{DisplayChange, Effect, Event, LessonEvent, Page};
-use stokesbed_web::protocol::ToWorker;
-use stokesbed_web::share::ShareState;
+use stokesbed_web::shared::protocol::ToWorker;
 
 fn now() -> f64 {
     0.0

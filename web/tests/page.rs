@@ -7,10 +7,10 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 use stokesbed::Scene;
-use stokesbed_web::controls::{self, Change, Control};
-use stokesbed_web::ids::Choice;
-use stokesbed_web::share::{base64url_decode, base64url_encode, ShareState};
-use stokesbed_web::units::Physical;
+use stokesbed_web::page::controls::{self, Change, Control};
+use stokesbed_web::page::ids::Choice;
+use stokesbed_web::page::share::{base64url_decode, base64url_encode, ShareState};
+use stokesbed_web::page::units::Physical;
 
 #[test]
 fn share_links_round_trip() {
@@ -159,17 +159,17 @@ fn chart_draws_on_a_page_canvas() {
     canvas.set_height(200);
     doc.body().unwrap().append_child(&canvas).unwrap();
     let points: Vec<(f64, f64)> = (0..100).map(|i| (i as f64 * 0.1, 25.0 - 0.1 * i as f64)).collect();
-    stokesbed_web::chart::draw_series("test-chart", "h", "h (a)", &points).unwrap();
+    stokesbed_web::shell::chart::draw_series("test-chart", "h", "h (a)", &points).unwrap();
     let ctx: web_sys::CanvasRenderingContext2d = canvas.get_context("2d").unwrap().unwrap().dyn_into().unwrap();
     let pixels = ctx.get_image_data(0.0, 0.0, 300.0, 200.0).unwrap().data();
     let ink = pixels.chunks(4).filter(|p| p[0] < 200 || p[1] < 200 || p[2] < 200).count();
     assert!(ink > 300, "the chart drew almost nothing ({ink} dark pixels)");
-    assert!(stokesbed_web::chart::draw_series("no-such-canvas", "h", "h", &points).is_err());
+    assert!(stokesbed_web::shell::chart::draw_series("no-such-canvas", "h", "h", &points).is_err());
 }
 
 #[test]
 fn the_cell_is_filled_one_path_per_colour_however_many_spheres() {
-    use stokesbed_web::cell_colours::{colour_batches, View, COHESIVE, FIXED, MOBILE, SPEED_LEVELS};
+    use stokesbed_web::page::cell_colours::{colour_batches, View, COHESIVE, FIXED, MOBILE, SPEED_LEVELS};
     let n = 10_000;
     let positions: Vec<f32> = (0..n + 10).flat_map(|k| [(k % 100) as f32 * 2.1, (k / 100) as f32 * 2.1]).collect();
     let velocities: Vec<f32> = (0..n).flat_map(|k| [0.0, k as f32 / n as f32 * 2.0]).collect();
@@ -197,7 +197,7 @@ fn the_cell_is_filled_one_path_per_colour_however_many_spheres() {
     assert_eq!(speeds.iter().map(|(_, d)| d.len()).sum::<usize>(), n + 10, "every disk once");
     assert_eq!(
         speeds.last().unwrap().0,
-        stokesbed_web::cell_colours::speed_colour(1.0),
+        stokesbed_web::page::cell_colours::speed_colour(1.0),
         "the fastest at the ramp's end"
     );
 }

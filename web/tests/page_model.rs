@@ -9,15 +9,15 @@ use std::cell::RefCell;
 use stokesbed::scene::{Gas, Mobile};
 use stokesbed::stats::regime::Regime;
 use stokesbed::Scene;
-use stokesbed_web::controls::Control;
-use stokesbed_web::engine::Engine;
-use stokesbed_web::ids::{Chart, Choice, Export};
-use stokesbed_web::mailbox::{Mailbox, Outbox};
+use stokesbed_web::page::controls::Control;
 use stokesbed_web::page::history::{Ring, TRAIL_FRAMES};
+use stokesbed_web::page::ids::{Chart, Choice, Export};
+use stokesbed_web::page::mailbox::{Mailbox, Outbox};
 use stokesbed_web::page::regime::{RegimeLog, FIRST_WINDOW_FALLS};
+use stokesbed_web::page::share::ShareState;
 use stokesbed_web::page::{key_event, DisplayChange, Download, Effect, Event, Page};
-use stokesbed_web::protocol::{BenchScope, ErrorCode, FromWorker, RegimeWindow, ToWorker, PROTOCOL_VERSION};
-use stokesbed_web::share::ShareState;
+use stokesbed_web::shared::protocol::{BenchScope, ErrorCode, FromWorker, RegimeWindow, ToWorker, PROTOCOL_VERSION};
+use stokesbed_web::worker::engine::Engine;
 
 mod common;
 use common::*;
@@ -538,7 +538,7 @@ fn messages_wait_for_the_worker_to_be_ready() {
 fn old_format_links_still_open() {
     let scene = Scene::preset("bubbling").unwrap();
     let json = serde_json::json!({"version": 2, "scene": scene, "paused": true, "steps_per_frame": 5});
-    let plain = format!("#s={}", stokesbed_web::share::base64url_encode(json.to_string().as_bytes()));
+    let plain = format!("#s={}", stokesbed_web::page::share::base64url_encode(json.to_string().as_bytes()));
     let (page, _) = Page::open(&plain, now).unwrap();
     assert_eq!(page.scene.name, "bubbling");
     assert!(!page.running && page.steps_per_frame == 5);

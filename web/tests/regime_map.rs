@@ -8,16 +8,16 @@ wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 use stokesbed::scene::PRESETS;
 use stokesbed::Scene;
-use stokesbed_web::controls::Control;
-use stokesbed_web::engine::{Engine, Outgoing};
-use stokesbed_web::ids::Export;
+use stokesbed_web::page::controls::Control;
 use stokesbed_web::page::explore::{JobState, SweepKind, SweepRequest};
-use stokesbed_web::page::{Download, Effect, Event, Page};
-use stokesbed_web::protocol::{FromWorker, ToWorker};
-use stokesbed_web::regime_map::{
+use stokesbed_web::page::ids::Export;
+use stokesbed_web::page::regime_map::{
     family_of, fluidization_curve, local_axis, minimum_fluidization, RegimeMap, Source, FAMILIES, MAP_LAYOUT,
 };
-use stokesbed_web::share::ShareState;
+use stokesbed_web::page::share::ShareState;
+use stokesbed_web::page::{Download, Effect, Event, Page};
+use stokesbed_web::shared::protocol::{FromWorker, ToWorker};
+use stokesbed_web::worker::engine::{Engine, Outgoing};
 
 fn now() -> f64 {
     0.0
@@ -116,10 +116,10 @@ fn u_mf_of_the_pressure_drop_is_where_its_packed_line_reaches_the_weight() {
     let p = [Some(0.39), Some(0.541), Some(0.654), Some(0.884), Some(0.99), Some(0.989)];
     // Least squares over the points below 0.8 (u* 0, 0.02, 0.05), by hand: b = 5.1605, ū = 0.023333,
     // p̄ = 0.528333, so u_mf = ū + (1 − p̄)/b = 0.11473.
-    let u_mf = stokesbed_web::regime_map::minimum_fluidization_of_pressure(&u, &p).unwrap();
+    let u_mf = stokesbed_web::page::regime_map::minimum_fluidization_of_pressure(&u, &p).unwrap();
     assert!((u_mf - 0.11473).abs() < 1e-4, "{u_mf}");
     let never = [Some(0.39), Some(0.5), Some(0.6), Some(0.7), Some(0.8), Some(0.9)];
-    assert_eq!(stokesbed_web::regime_map::minimum_fluidization_of_pressure(&u, &never), None);
+    assert_eq!(stokesbed_web::page::regime_map::minimum_fluidization_of_pressure(&u, &never), None);
 }
 
 #[test]

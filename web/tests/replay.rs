@@ -7,10 +7,10 @@ wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 mod common;
 use common::*;
-use stokesbed_web::engine::Outgoing;
 use stokesbed_web::page::{Effect, Event};
-use stokesbed_web::protocol::{FromWorker, ToWorker};
-use stokesbed_web::replay::{capacity, Replay, REPLAY_BUDGET, REPLAY_FRAMES};
+use stokesbed_web::shared::protocol::{FromWorker, ToWorker};
+use stokesbed_web::shared::replay::{capacity, Replay, REPLAY_BUDGET, REPLAY_FRAMES};
+use stokesbed_web::worker::engine::Outgoing;
 
 #[test]
 fn the_kept_frames_stay_within_their_budget_and_a_resumed_step_replaces_what_followed() {

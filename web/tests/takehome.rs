@@ -8,7 +8,7 @@ wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 mod common;
 use common::*;
-use stokesbed_web::ids::{Chart, Export};
+use stokesbed_web::page::ids::{Chart, Export};
 use stokesbed_web::page::{Download, Effect, Event, Page, LINK_SLOT};
 
 #[test]

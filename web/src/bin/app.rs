@@ -7,14 +7,14 @@ mod imp {
     use js_sys::Reflect;
     use std::cell::RefCell;
     use stokesbed::scene::PRESETS;
-    use stokesbed_web::dom::set_text;
-    use stokesbed_web::export;
-    use stokesbed_web::ids;
-    use stokesbed_web::link::Link;
-    use stokesbed_web::mailbox::Mailbox;
+    use stokesbed_web::page::ids;
+    use stokesbed_web::page::mailbox::Mailbox;
     use stokesbed_web::page::{Download, Effect, Event, Page};
-    use stokesbed_web::protocol::FromWorker;
-    use stokesbed_web::{ui, view, wiring};
+    use stokesbed_web::shared::protocol::FromWorker;
+    use stokesbed_web::shell::dom::set_text;
+    use stokesbed_web::shell::export;
+    use stokesbed_web::shell::link::Link;
+    use stokesbed_web::shell::{ui, view, wiring};
     use wasm_bindgen::prelude::*;
 
     struct App {
@@ -180,7 +180,7 @@ mod imp {
             web_sys::console::error_1(&text.clone().into());
             set_text(ids::STATUS, &text);
         }));
-        let lessons = stokesbed_web::lesson::Lesson::all().unwrap_or_else(|e| {
+        let lessons = stokesbed_web::page::lesson::Lesson::all().unwrap_or_else(|e| {
             web_sys::console::error_1(&e.clone().into());
             Vec::new()
         });
@@ -192,8 +192,8 @@ mod imp {
             JsValue::from_str(&e)
         })?;
         let link = Link::start(dispatch)?;
-        if let Some(i) = stokesbed_web::dom::input(ids::PROBE) {
-            i.set_value(&stokesbed_web::controls::fmt(page.history.probe_height));
+        if let Some(i) = stokesbed_web::shell::dom::input(ids::PROBE) {
+            i.set_value(&stokesbed_web::page::controls::fmt(page.history.probe_height));
         }
         APP.with(|a| *a.borrow_mut() = Some(App { page, link, sweepers: Vec::new(), compare: None }));
         APP.with(|a| {

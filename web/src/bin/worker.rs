@@ -5,8 +5,8 @@ mod imp {
     use js_sys::{Array, Float32Array, Object, Reflect};
     use std::cell::RefCell;
     use stokesbed::Simulation;
-    use stokesbed_web::engine::{Engine, Outgoing};
-    use stokesbed_web::protocol::{ErrorCode, FromWorker, PROTOCOL_VERSION};
+    use stokesbed_web::shared::protocol::{ErrorCode, FromWorker, PROTOCOL_VERSION};
+    use stokesbed_web::worker::engine::{Engine, Outgoing};
     use wasm_bindgen::prelude::*;
     use wasm_bindgen::JsCast;
     use web_sys::{DedicatedWorkerGlobalScope, MessageEvent};
@@ -91,7 +91,7 @@ mod imp {
         onmessage.forget();
         // Ready once the lifeline is held, so the page's watch of it cannot come first.
         let ready = || post(Outgoing::Message(FromWorker::Ready { version: PROTOCOL_VERSION }));
-        if !stokesbed_web::lifeline::hold(&scope().name(), ready) {
+        if !stokesbed_web::shell::lifeline::hold(&scope().name(), ready) {
             ready();
         }
     }

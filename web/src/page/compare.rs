@@ -5,9 +5,9 @@
 //! compared parameter only A. A share link holds the comparison.
 use super::history::History;
 use super::{Effect, Frame, Page};
-use crate::controls::{self, Change, Control, Values};
-use crate::ids::Choice;
-use crate::protocol::{FromWorker, ToWorker, PROTOCOL_VERSION};
+use crate::page::controls::{self, Change, Control, Values};
+use crate::page::ids::Choice;
+use crate::shared::protocol::{FromWorker, ToWorker, PROTOCOL_VERSION};
 use serde::{Deserialize, Serialize};
 use stokesbed::Scene;
 

@@ -3,9 +3,9 @@
 use super::explore::SweepRequest;
 use super::lesson::LessonEvent;
 use super::Frame;
-use crate::controls::Control;
-use crate::ids::{Chart, Choice, Export};
-use crate::protocol::{FromWorker, ToWorker};
+use crate::page::controls::Control;
+use crate::page::ids::{Chart, Choice, Export};
+use crate::shared::protocol::{FromWorker, ToWorker};
 
 /// A change of the display options.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -29,7 +29,7 @@ pub enum Event {
     WorkerGarbled(String),
     /// The worker's `error` event (a trap, a failed load).
     WorkerFailed(String),
-    /// The worker is gone without being asked to stop (its lifeline, `crate::lifeline`).
+    /// The worker is gone without being asked to stop (its lifeline, `crate::shell::lifeline`).
     WorkerLost,
     Play,
     Step,

@@ -4,8 +4,8 @@
 //! fluidization curve's u* sweep): one job per point, handed to whichever worker is free, points
 //! filled in as they finish, progress, time left, cancel.
 use super::{Download, Effect, Page, Pending};
-use crate::protocol::{FromWorker, ToWorker};
-use crate::regime_map::{self, local_axis, scene_value, RegimeMap, Source};
+use crate::page::regime_map::{self, local_axis, scene_value, RegimeMap, Source};
+use crate::shared::protocol::{FromWorker, ToWorker};
 use stokesbed::parameters::fmt;
 use stokesbed::scene::Hydrodynamics;
 use stokesbed::sweep::point::{GRID_SIZE, RUN_LENGTH};

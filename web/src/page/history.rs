@@ -1,6 +1,6 @@
 //! What the page keeps of a run between frames: bounded ring buffers of the samples, the
 //! probe's volume fraction and the trails, the page's own statistics, and the CSV export.
-use crate::protocol::FrameHeader;
+use crate::shared::protocol::FrameHeader;
 use std::collections::VecDeque;
 use stokesbed::stats::{profile, ObserverConfig, VelocityDistributions, VolumeFractionProfile};
 use stokesbed::Sample;

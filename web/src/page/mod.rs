@@ -3,25 +3,31 @@
 //! messages for the user), changed only by [`Page::update`], which turns one [`Event`] into the
 //! [`Effect`]s the page must carry out. No DOM here: `view` reads a `&Page` and writes the DOM,
 //! `wiring` turns DOM events into events, `link` posts to the worker. Tested natively.
+pub mod cell_colours;
 pub mod compare;
-mod controls;
+pub mod controls;
 mod events;
 pub mod explore;
+pub mod fidelity;
 pub mod history;
+pub mod ids;
 pub mod lesson;
+pub mod mailbox;
+mod playback;
 mod recovery;
 pub mod regime;
-mod replay;
-mod share;
+pub mod regime_map;
+pub mod share;
 mod takehome;
 mod text;
+pub mod units;
 
-use crate::controls::{Control, Values};
-use crate::engine::jobs::MAX_BENCH_REPEATS;
-use crate::ids::Chart;
-use crate::lesson::ViewMode;
-use crate::protocol::{BenchScope, ErrorCode, FrameHeader, FromWorker, ToWorker, PROTOCOL_VERSION};
-use crate::share::ShareState;
+use crate::page::controls::{Control, Values};
+use crate::page::ids::Chart;
+use crate::page::lesson::ViewMode;
+use crate::page::share::ShareState;
+use crate::shared::protocol::{BenchScope, ErrorCode, FrameHeader, FromWorker, ToWorker, PROTOCOL_VERSION};
+use crate::worker::engine::jobs::MAX_BENCH_REPEATS;
 pub use events::{key_event, DisplayChange, Download, Effect, Event};
 use explore::MapPanel;
 use history::History;
@@ -125,10 +131,10 @@ pub struct Page {
     /// Run B of a comparison.
     pub compare: Option<compare::CompareRun>,
     /// The last frames, for the replay slider, and the step of the one shown while scrubbing.
-    replay: crate::replay::Replay<Frame>,
+    replay: crate::shared::replay::Replay<Frame>,
     scrub: Option<u64>,
     /// The plots the Full view shows outside a lesson (kept while Basics or a lesson decides).
-    full_charts: BTreeSet<crate::ids::Chart>,
+    full_charts: BTreeSet<crate::page::ids::Chart>,
     /// The exact state (mobile spheres and time) of the last snapshot of this run, for links.
     resume: Option<Scene>,
     snapshots: VecDeque<(SnapshotFor, u64)>,
@@ -151,7 +157,7 @@ impl Page {
     /// link opens the defaults and says why.
     pub fn open(fragment: &str, clock: fn() -> f64) -> Result<(Page, Vec<Effect>), String> {
         let defaults = || Scene::preset(DEFAULT_PRESET).map_err(|e| e.to_string());
-        let lesson_link = crate::lesson::parse_fragment(fragment);
+        let lesson_link = crate::page::lesson::parse_fragment(fragment);
         let share = match &lesson_link {
             Ok(None) => ShareState::from_fragment(fragment),
             _ => Ok(None),
@@ -161,7 +167,7 @@ impl Page {
             Ok(Some(s)) => {
                 compare = s.compare.clone();
                 let notice = if s.scene.time > 0.0 {
-                    format!("opened a run shared at time {}", crate::controls::fmt(s.scene.time))
+                    format!("opened a run shared at time {}", crate::page::controls::fmt(s.scene.time))
                 } else {
                     "opened a shared run".to_string()
                 };
@@ -179,7 +185,7 @@ impl Page {
             None => (scene, paused),
         };
         let mut page = Page {
-            values: crate::controls::values_of(&scene, &Values::new(), steps_per_frame),
+            values: crate::page::controls::values_of(&scene, &Values::new(), steps_per_frame),
             // A shared state is the scene itself; `resume` holds later snapshots of this run.
             resume: None,
             scene,
@@ -202,10 +208,10 @@ impl Page {
             lesson: None,
             recording: false,
             compare: None,
-            replay: crate::replay::Replay::default(),
+            replay: crate::shared::replay::Replay::default(),
             scrub: None,
             mode,
-            full_charts: crate::ids::Chart::SHOWN_AT_START.into_iter().collect(),
+            full_charts: crate::page::ids::Chart::SHOWN_AT_START.into_iter().collect(),
             snapshots: VecDeque::new(),
             generation: 0,
             resync: false,
@@ -489,7 +495,7 @@ impl Page {
         let v = text.trim().parse::<f64>().unwrap_or(f64::NAN);
         let l3 = self.scene.cell[2];
         if !(v.is_finite() && (0.0..l3).contains(&v)) {
-            let msg = format!("probe height must be between 0 and {}", crate::controls::fmt(l3));
+            let msg = format!("probe height must be between 0 and {}", crate::page::controls::fmt(l3));
             out.push(Effect::Message { slot: "probe", text: msg.clone() });
             return self.notify(msg, out);
         }
@@ -509,7 +515,7 @@ impl Page {
         if self.running {
             out.push(Effect::Post(ToWorker::Run));
         }
-        self.values = crate::controls::values_of(&self.scene, &self.values, self.steps_per_frame);
+        self.values = crate::page::controls::values_of(&self.scene, &self.values, self.steps_per_frame);
         out.push(Effect::ShowScene);
         out.push(Effect::SetUrl(self.address()));
         self.follow_family(out);

@@ -4,8 +4,8 @@
 //! clock of the last snapshot), and says so. The series goes on from that time; a worker that is
 //! lost again before it makes a step counts towards [`MAX_RECOVERIES`], then the page gives up.
 use super::{Effect, Frame, Page};
-use crate::controls::fmt;
-use crate::protocol::ToWorker;
+use crate::page::controls::fmt;
+use crate::shared::protocol::ToWorker;
 
 /// New workers started in a row without one of them making a step; then the page stops trying.
 pub const MAX_RECOVERIES: u32 = 3;

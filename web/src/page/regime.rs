@@ -1,6 +1,6 @@
 //! The run's regime as the worker classifies it (the core's labels, docs/REGIMES.md): the
 //! windows so far, for the strip under h(t), and the badge's words.
-use crate::protocol::RegimeWindow;
+use crate::shared::protocol::RegimeWindow;
 use std::collections::VecDeque;
 use stokesbed::stats::regime::{Regime, WINDOW};
 

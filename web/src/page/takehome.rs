@@ -2,7 +2,7 @@
 //! stopped by one button) and a printable one-page summary of the run (parameters, regime, the
 //! cell and the shown plots, the lesson step, the share link), as an HTML file.
 use super::{Download, Effect, Page};
-use crate::ids::{self, Chart};
+use crate::page::ids::{self, Chart};
 
 /// Where the DOM edge puts each image (`data-canvas="ID"` becomes the canvas's PNG) and the
 /// run's link (`{{link}}` becomes the page's address with the share fragment).

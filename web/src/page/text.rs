@@ -1,9 +1,9 @@
 //! The page's sentences: the status line, the applied parameters, the performance line, the
 //! fidelity panel and the cost table, all from the `Page` (so they are tested natively).
 use super::Page;
-use crate::controls::fmt;
-use crate::fidelity;
-use crate::protocol::{BenchScope, Params};
+use crate::page::controls::fmt;
+use crate::page::fidelity;
+use crate::shared::protocol::{BenchScope, Params};
 use stokesbed::hydro::resistance::SolveInfo;
 use stokesbed::scene::{FarField, Gas};
 use stokesbed::study::{Cost, COST_SCENE, COST_STEPS, COST_WARMUP};
@@ -62,12 +62,12 @@ impl Page {
             }
             None => String::new(),
         };
-        let memory = match (h.memory, crate::memory::wasm_bytes()) {
+        let memory = match (h.memory, crate::shared::memory::wasm_bytes()) {
             (Some(worker), Some(page)) => {
                 format!(
                     " · memory: worker {}, page {}",
-                    crate::memory::megabytes(worker),
-                    crate::memory::megabytes(page)
+                    crate::shared::memory::megabytes(worker),
+                    crate::shared::memory::megabytes(page)
                 )
             }
             _ => String::new(),

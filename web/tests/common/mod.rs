@@ -5,10 +5,10 @@
 use std::cell::Cell;
 use std::collections::VecDeque;
 use stokesbed::Scene;
-use stokesbed_web::engine::{Engine, Outgoing};
+use stokesbed_web::page::share::ShareState;
 use stokesbed_web::page::{Effect, Event, Frame, Page};
-use stokesbed_web::protocol::ToWorker;
-use stokesbed_web::share::ShareState;
+use stokesbed_web::shared::protocol::ToWorker;
+use stokesbed_web::worker::engine::{Engine, Outgoing};
 
 thread_local! {
     static NOW: Cell<f64> = const { Cell::new(0.0) };

@@ -8,9 +8,9 @@ use proptest::prelude::*;
 use std::sync::OnceLock;
 use stokesbed::scene::PRESETS;
 use stokesbed::Scene;
-use stokesbed_web::lesson::{Lesson, MAX_STEPS};
+use stokesbed_web::page::lesson::{Lesson, MAX_STEPS};
+use stokesbed_web::page::regime_map::{self, RegimeMap, Source, FAMILIES, MAX_AXIS_VALUES, MAX_POINTS};
 use stokesbed_web::page::{Event, Page};
-use stokesbed_web::regime_map::{self, RegimeMap, Source, FAMILIES, MAX_AXIS_VALUES, MAX_POINTS};
 
 /// The heap one file may take while it parses: a map point's `params` is a B-tree node (about
 /// 600 bytes) for some 25 characters of JSON, a lesson or scene a few times less; ×3 at the peak
@@ -53,7 +53,8 @@ fn scenes() -> &'static [String] {
     static SCENES: OnceLock<Vec<String>> = OnceLock::new();
     SCENES.get_or_init(|| {
         let mut all: Vec<String> = PRESETS.iter().map(|(_, json)| json.to_string()).collect();
-        let state = serde_json::from_str::<stokesbed_web::share::ShareState>(super::share::seeds().last().unwrap());
+        let state =
+            serde_json::from_str::<stokesbed_web::page::share::ShareState>(super::share::seeds().last().unwrap());
         all.push(state.unwrap().scene.to_json());
         all
     })

@@ -8,12 +8,12 @@ use proptest::prelude::*;
 use std::sync::OnceLock;
 use stokesbed::scene::PRESETS;
 use stokesbed::Scene;
-use stokesbed_web::engine::Engine;
-use stokesbed_web::lesson::{self, ViewMode};
 use stokesbed_web::page::compare::{CompareKey, CompareSpec};
+use stokesbed_web::page::lesson::{self, ViewMode};
+use stokesbed_web::page::share::{base64url_encode, ShareState, MAX_FRAGMENT, MAX_JSON, SHARE_VERSION};
 use stokesbed_web::page::Page;
-use stokesbed_web::protocol::{FromWorker, ToWorker, MAX_STEPS_PER_FRAME, PROTOCOL_VERSION};
-use stokesbed_web::share::{base64url_encode, ShareState, MAX_FRAGMENT, MAX_JSON, SHARE_VERSION};
+use stokesbed_web::shared::protocol::{FromWorker, ToWorker, MAX_STEPS_PER_FRAME, PROTOCOL_VERSION};
+use stokesbed_web::worker::engine::Engine;
 
 /// The heap one parse of a link may take: the fragment a few times over (its base64 digits, 4 bytes a character,
 /// its text), the inflated JSON (at most `MAX_JSON`, ×1.5 while its buffer doubles) and what it
@@ -60,7 +60,7 @@ fn snapshot() -> Scene {
     e.collect(init, &now);
     e.collect(ToWorker::Step { n: 20 }, &now);
     match e.collect(ToWorker::Snapshot, &now).pop() {
-        Some(stokesbed_web::engine::Outgoing::Message(FromWorker::Snapshot { scene, .. })) => *scene,
+        Some(stokesbed_web::worker::engine::Outgoing::Message(FromWorker::Snapshot { scene, .. })) => *scene,
         other => panic!("no snapshot: {other:?}"),
     }
 }

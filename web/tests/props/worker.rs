@@ -6,9 +6,9 @@ use super::{config, now};
 use proptest::prelude::*;
 use std::sync::OnceLock;
 use stokesbed::Scene;
-use stokesbed_web::engine::{Engine, Outgoing};
 use stokesbed_web::page::{Event, Page};
-use stokesbed_web::protocol::{BenchScope, ErrorCode, FromWorker, ToWorker, PROTOCOL_VERSION};
+use stokesbed_web::shared::protocol::{BenchScope, ErrorCode, FromWorker, ToWorker, PROTOCOL_VERSION};
+use stokesbed_web::worker::engine::{Engine, Outgoing};
 
 /// The heap one message may take while it parses: serde buffers an internally tagged enum
 /// (`"type": …`) as `Content` before it picks the variant, up to 32 bytes for a number of two

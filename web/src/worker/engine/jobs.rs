@@ -1,7 +1,7 @@
 //! The worker's jobs that run to the end inside one message: `stokesbed::bench` and
 //! `stokesbed::study::cost` timed with the engine's clock, and a sweep point.
 use super::Outgoing;
-use crate::protocol::{BenchScope, ErrorCode, FromWorker};
+use crate::shared::protocol::{BenchScope, ErrorCode, FromWorker};
 use stokesbed::study;
 use stokesbed::sweep::point::PointRun;
 

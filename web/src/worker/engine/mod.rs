@@ -4,11 +4,11 @@
 //! clock. Keeps at most one frame in flight.
 pub mod jobs;
 
-use crate::protocol::{
+use crate::shared::protocol::{
     ErrorCode, FrameHeader, FromWorker, Params, RegimeWindow, ToWorker, MAX_STEPS_PER_FRAME, PROTOCOL_VERSION,
 };
-use crate::rate::RateMeter;
-use crate::replay::Replay;
+use crate::shared::replay::Replay;
+use crate::worker::rate::RateMeter;
 use stokesbed::stats::regime_run::SampledRegime;
 use stokesbed::{Sample, Scene, Simulation};
 
@@ -372,7 +372,7 @@ impl Engine {
             regime: std::mem::take(&mut self.closed),
             solver: sim.solve_info(),
             far_field_used: sim.hydro_choice().map(|c| c.far_field),
-            memory: crate::memory::wasm_bytes(),
+            memory: crate::shared::memory::wasm_bytes(),
         };
         self.cohesion_changed = false;
         let kept = Kept { t: sim.time(), pos: sim.positions().to_vec(), vel: sim.velocities().to_vec() };

@@ -1,12 +1,12 @@
 //! Maps DOM events to page events (wasm only): every listener reads what the user did and
 //! dispatches one [`Event`]; nothing here decides anything.
-use crate::controls::{Apply, SLIDERS};
-use crate::dom::{self, input, listen, listen_id};
-use crate::export;
-use crate::ids::{self, Chart, Choice, Export};
+use crate::page::controls::{Apply, SLIDERS};
 use crate::page::explore::{SweepKind, SweepRequest, MAX_WORKERS};
+use crate::page::ids::{self, Chart, Choice, Export};
 use crate::page::{key_event, DisplayChange, Event, LessonEvent};
-use crate::view;
+use crate::shell::dom::{self, input, listen, listen_id};
+use crate::shell::export;
+use crate::shell::view;
 use stokesbed::sweep::point::{GRID_SIZE, RUN_LENGTH};
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
@@ -90,7 +90,7 @@ pub fn wire(dispatch: fn(Event)) {
     }
     listen_id(ids::APPLY_ST, "click", move |_| {
         if let Some(value) = view::show_units() {
-            dispatch(Event::Value { control: crate::controls::Control::St, value });
+            dispatch(Event::Value { control: crate::page::controls::Control::St, value });
         }
     });
     if let Some(doc) = dom::document() {
@@ -158,7 +158,7 @@ fn wire_map(dispatch: fn(Event)) {
         // The canvas may be drawn smaller than its pixels (CSS max-width): back to canvas pixels.
         let scale = canvas.width() as f64 / canvas.client_width().max(1) as f64;
         let (x, y) = (m.offset_x() as f64 * scale, m.offset_y() as f64 * scale);
-        crate::regime_map::MAP_LAYOUT.fraction(x, y, canvas.width() as f64, canvas.height() as f64)
+        crate::page::regime_map::MAP_LAYOUT.fraction(x, y, canvas.width() as f64, canvas.height() as f64)
     };
     listen_id(ids::REGIME_MAP, "mousemove", move |e| dispatch(Event::MapHover(at(&e))));
     listen_id(ids::REGIME_MAP, "mouseleave", move |_| dispatch(Event::MapHover(None)));
@@ -202,9 +202,9 @@ fn wire_map(dispatch: fn(Event)) {
         (ids::EXPLORE_WORKERS, [1.0, MAX_WORKERS as f64], workers),
     ] {
         if let Some(i) = input(id) {
-            i.set_min(&crate::controls::fmt(lo));
-            i.set_max(&crate::controls::fmt(hi));
-            i.set_value(&crate::controls::fmt(default));
+            i.set_min(&crate::page::controls::fmt(lo));
+            i.set_max(&crate::page::controls::fmt(hi));
+            i.set_value(&crate::page::controls::fmt(default));
         }
     }
 }

@@ -300,7 +300,7 @@ pub struct FrameHeader {
     /// the bed's size in place of the scene's (`HydroConfig::for_size`); none when free-draining.
     #[serde(default)]
     pub far_field_used: Option<String>,
-    /// The worker's wasm linear memory in bytes (`crate::memory`; none natively).
+    /// The worker's wasm linear memory in bytes (`crate::shared::memory`; none natively).
     #[serde(default)]
     pub memory: Option<u64>,
 }

@@ -1,11 +1,11 @@
 //! Writes the DOM from a `&Page`, one view effect at a time (wasm only). Reads nothing but the
 //! page (and, for the units panel, its own inputs).
-use crate::controls::{self, fmt, SLIDERS};
-use crate::dom::{self, by_id, input, set_text};
-use crate::ids::{self, Choice};
+use crate::page::controls::{self, fmt, SLIDERS};
+use crate::page::ids::{self, Choice};
+use crate::page::units::Physical;
 use crate::page::{Effect, Page};
-use crate::units::Physical;
-use crate::{plots, ui};
+use crate::shell::dom::{self, by_id, input, set_text};
+use crate::shell::{plots, ui};
 use wasm_bindgen::JsCast;
 use web_sys::HtmlCanvasElement;
 
@@ -16,7 +16,7 @@ pub fn show(page: &Page, effect: &Effect) {
         Effect::DrawCharts => plots::draw_charts(page),
         Effect::ShowStatus => set_text(ids::STATUS, &page.status_text()),
         Effect::ShowRegime => show_regime(page),
-        Effect::ShowMap => crate::map_view::show(page),
+        Effect::ShowMap => crate::shell::map_view::show(page),
         Effect::ShowRun => show_run(page),
         Effect::ShowScene => show_scene(page),
         Effect::ShowValues { except } => ui::show_values(&page.values, *except),
@@ -101,9 +101,9 @@ fn show_layout(page: &Page) {
     for (id, shown) in layout.panels {
         dom::set_hidden(id, !shown);
     }
-    ui::set_select(ids::VIEW_MODE, if page.mode == crate::lesson::ViewMode::Basics { "basics" } else { "full" });
+    ui::set_select(ids::VIEW_MODE, if page.mode == crate::page::lesson::ViewMode::Basics { "basics" } else { "full" });
     if let Some(body) = dom::document().and_then(|d| d.body()) {
-        let _ = body.class_list().toggle_with_force("basics", page.mode == crate::lesson::ViewMode::Basics);
+        let _ = body.class_list().toggle_with_force("basics", page.mode == crate::page::lesson::ViewMode::Basics);
     }
 }
 

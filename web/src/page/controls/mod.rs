@@ -1,9 +1,9 @@
 //! The control panel's model: every slider's range and scale, and how a new value becomes a
 //! change of the run (mid-run `Set`, a restart that needs confirming, or the speed). Pure Rust,
 //! so the range checks are tested natively; `ui.rs` builds the DOM from [`SLIDERS`].
-use crate::fidelity;
-use crate::ids::Choice;
-use crate::protocol::MAX_STEPS_PER_FRAME;
+use crate::page::fidelity;
+use crate::page::ids::Choice;
+use crate::shared::protocol::MAX_STEPS_PER_FRAME;
 use serde::{Deserialize, Serialize};
 use serde_json::json;
 use std::collections::BTreeMap;
@@ -405,3 +405,5 @@ pub fn apply_choice(choice: Choice, value: &str, scene: &Scene) -> Result<Change
     let next = scene.with_set(key, &json).map_err(|e| e.to_string())?;
     Ok(Change::Live { key: key.to_string(), value: json, scene: next })
 }
+
+mod apply;

@@ -1,6 +1,6 @@
 //! Downloads: text files through a Blob URL, canvases as PNG data URLs; the plots are stacked
 //! into one PNG. Each download is also recorded in `window.stokesbedLastExport` for tests.
-use crate::dom::{by_id, document};
+use crate::shell::dom::{by_id, document};
 use js_sys::{Array, Object, Reflect};
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
@@ -118,7 +118,7 @@ const CLIP_FPS: f64 = 30.0;
 
 /// Starts recording the cell canvas (WebM); `name` is the file the clip is saved as on stop.
 pub fn start_clip(name: &str, on_error: fn(String)) -> Result<(), String> {
-    let c = canvas(crate::ids::CELL).ok_or("no cell canvas")?;
+    let c = canvas(crate::page::ids::CELL).ok_or("no cell canvas")?;
     let stream = c.capture_stream_with_frame_request_rate(CLIP_FPS).map_err(js_error)?;
     let options = web_sys::MediaRecorderOptions::new();
     options.set_mime_type("video/webm");

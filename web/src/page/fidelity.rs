@@ -7,7 +7,7 @@ use stokesbed::integrate::{contact_lambda_max, rk4_stiffness, RK4_STABILITY_LIMI
 use stokesbed::scene::{FarField, Fidelity, Stepper};
 use stokesbed::study::{Cost, Measure, Row, StudyFile};
 
-const STUDY_JSON: &str = include_str!("../../docs/accuracy/study.json");
+const STUDY_JSON: &str = include_str!("../../../docs/accuracy/study.json");
 
 /// Far-field evaluations offered, as the study labels them.
 pub const FAR_FIELDS: &[&str] =

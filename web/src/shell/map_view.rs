@@ -1,12 +1,12 @@
 //! Draws the map panel from a `&Page` (wasm only): the map's cells on a 2-D canvas (label colour
 //! faded by agreement, as `stokesbed map` draws map.png), the legend, the operating point as a
 //! ring, the hovered cell; the sweep's progress; the fluidization curve with plotters.
-use crate::chart::LINE_COLOURS;
-use crate::dom::{by_id, set_text};
-use crate::ids;
 use crate::page::explore::JobState;
+use crate::page::ids;
+use crate::page::regime_map::{self, fluidization_curve, short_key, RegimeMap, MAP_LAYOUT};
 use crate::page::Page;
-use crate::regime_map::{self, fluidization_curve, short_key, RegimeMap, MAP_LAYOUT};
+use crate::shell::chart::LINE_COLOURS;
+use crate::shell::dom::{by_id, set_text};
 use plotters::prelude::*;
 use plotters_canvas::CanvasBackend;
 use stokesbed::stats::regime::{faded, Regime};

@@ -237,7 +237,7 @@ mod tests {
     /// ids the enumerations and unit lists make.
     #[test]
     fn every_id_is_in_index_html() {
-        let html = include_str!("../../index.html");
+        let html = include_str!("../../../index.html");
         let mut ids: Vec<String> = include_str!("ids.rs")
             .lines()
             .filter_map(|l| l.strip_prefix("pub const ")?.split_once(": &str = \"")?.1.strip_suffix("\";"))

@@ -21,22 +21,22 @@ pub const FAMILIES: [Family; 4] = [
     Family {
         name: "bubbling-thesis",
         presets: BUBBLING_PRESETS,
-        json: include_str!("../../assets/maps/bubbling-thesis/map.json"),
+        json: include_str!("../../../assets/maps/bubbling-thesis/map.json"),
     },
     Family {
         name: "slugging-thesis",
         presets: &["slugging"],
-        json: include_str!("../../assets/maps/slugging-thesis/map.json"),
+        json: include_str!("../../../assets/maps/slugging-thesis/map.json"),
     },
     Family {
         name: "spout-thesis",
         presets: &["spouted-bed"],
-        json: include_str!("../../assets/maps/spout-thesis/map.json"),
+        json: include_str!("../../../assets/maps/spout-thesis/map.json"),
     },
     Family {
         name: "cohesion-thesis",
         presets: COHESION_PRESETS,
-        json: include_str!("../../assets/maps/cohesion-thesis/map.json"),
+        json: include_str!("../../../assets/maps/cohesion-thesis/map.json"),
     },
 ];
 const BUBBLING_PRESETS: &[&str] = &["bubbling", "channeling", "sedimentation"];

@@ -1,8 +1,8 @@
-//! Replay in the page: the last few thousand frames kept (`crate::replay`), a time slider that
+//! Replay in the page: the last few thousand frames kept (`crate::shared::replay`), a time slider that
 //! scrubs back through them (the run pauses), and "Resume from here", which forks the run from
 //! the frame shown with the current settings (the worker keeps the exact states).
 use super::{Effect, Frame, Page};
-use crate::protocol::ToWorker;
+use crate::shared::protocol::ToWorker;
 
 /// Positions of the replay slider (0 the oldest kept frame, this the newest).
 pub const SCRUB_TRAVEL: f64 = 1000.0;
@@ -57,7 +57,7 @@ impl Page {
         out.extend([Effect::ShowReplay, Effect::ShowRegime]);
         self.charts_dirty = true;
         self.notify(
-            format!("resumed from t = {}: the run forks here with the current settings", crate::controls::fmt(t)),
+            format!("resumed from t = {}: the run forks here with the current settings", crate::page::controls::fmt(t)),
             out,
         );
     }

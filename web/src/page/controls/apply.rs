@@ -1,14 +1,14 @@
 //! How the page's controls change the run: a live value becomes a `Set`, a new configuration
 //! waits for the user's confirmation, the fidelity panel's selects and automatic choice.
-use super::{Effect, Page, Pending};
-use crate::controls::{self, Apply, Change, Control};
-use crate::fidelity;
-use crate::ids::Choice;
-use crate::protocol::{Params, ToWorker};
+use crate::page::controls::{self, Apply, Change, Control};
+use crate::page::fidelity;
+use crate::page::ids::Choice;
+use crate::page::{Effect, Page, Pending};
+use crate::shared::protocol::{Params, ToWorker};
 use stokesbed::Scene;
 
 impl Page {
-    pub(super) fn on_slide(&mut self, control: Control, position: f64, released: bool, out: &mut Vec<Effect>) {
+    pub(in crate::page) fn on_slide(&mut self, control: Control, position: f64, released: bool, out: &mut Vec<Effect>) {
         let Some(slider) = controls::slider(control) else { return };
         let value = slider.from_position(position);
         out.push(Effect::ShowNumber { control, value });
@@ -19,7 +19,7 @@ impl Page {
     }
 
     /// A new value for a control, checked against its range and the whole scene.
-    pub(super) fn on_value(&mut self, control: Control, value: f64, out: &mut Vec<Effect>) {
+    pub(in crate::page) fn on_value(&mut self, control: Control, value: f64, out: &mut Vec<Effect>) {
         match controls::apply(control, value, &self.scene, &self.values) {
             Ok(change) => {
                 out.push(Effect::Message { slot: control.name(), text: String::new() });
@@ -65,7 +65,7 @@ impl Page {
         out.push(Effect::ShowStatus);
     }
 
-    pub(super) fn on_confirm(&mut self, yes: bool, out: &mut Vec<Effect>) {
+    pub(in crate::page) fn on_confirm(&mut self, yes: bool, out: &mut Vec<Effect>) {
         out.push(Effect::CloseConfirm);
         let Some(Pending { scene, control }) = self.pending.take() else { return };
         if yes {
@@ -88,14 +88,14 @@ impl Page {
         }
     }
 
-    pub(super) fn on_preset(&mut self, name: &str, out: &mut Vec<Effect>) {
+    pub(in crate::page) fn on_preset(&mut self, name: &str, out: &mut Vec<Effect>) {
         match Scene::preset(name) {
             Ok(scene) => self.apply_change(Change::Restart { scene, what: format!("the scene to {name}") }, None, out),
             Err(e) => self.notify(e.to_string(), out),
         }
     }
 
-    pub(super) fn on_choice(&mut self, choice: Choice, value: &str, out: &mut Vec<Effect>) {
+    pub(in crate::page) fn on_choice(&mut self, choice: Choice, value: &str, out: &mut Vec<Effect>) {
         match controls::apply_choice(choice, value, &self.scene) {
             Ok(change) => {
                 self.apply_change(change, None, out);
@@ -108,12 +108,12 @@ impl Page {
         }
     }
 
-    pub(super) fn on_y_images(&mut self, on: bool, out: &mut Vec<Effect>) {
+    pub(in crate::page) fn on_y_images(&mut self, on: bool, out: &mut Vec<Effect>) {
         let change = controls::apply_y_images(on, &self.scene);
         self.apply_checkbox(change, out);
     }
 
-    pub(super) fn on_rotation(&mut self, on: bool, out: &mut Vec<Effect>) {
+    pub(in crate::page) fn on_rotation(&mut self, on: bool, out: &mut Vec<Effect>) {
         let change = controls::apply_rotation(on, &self.scene);
         self.apply_checkbox(change, out);
     }
@@ -130,7 +130,7 @@ impl Page {
     }
 
     /// "Choose": the cheapest studied setting within the error target, applied mid-run.
-    pub(super) fn on_auto(&mut self, measure: &str, target: &str, out: &mut Vec<Effect>) {
+    pub(in crate::page) fn on_auto(&mut self, measure: &str, target: &str, out: &mut Vec<Effect>) {
         let chosen = (|| -> Result<(stokesbed::study::Setting, String), String> {
             let study = fidelity::study()?;
             let measure = fidelity::parse_measure(measure)?;
@@ -173,7 +173,7 @@ impl Page {
     }
 
     /// Takes the worker's applied parameters as the page's (after it refused a change).
-    pub(super) fn sync_from_echo(&mut self, p: &Params) {
+    pub(in crate::page) fn sync_from_echo(&mut self, p: &Params) {
         let s = &mut self.scene;
         s.st = p.st;
         s.dt = p.dt;

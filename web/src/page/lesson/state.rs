@@ -1,11 +1,11 @@
 //! Lessons and the view mode in the page: opening a lesson (menu or `#lesson=NAME&step=K`),
 //! Next and Back, the answer behind a click, Basics or Full, and which sliders, plots and panels
 //! show (`Page::layout`). The run and the shown sliders stay live throughout.
-use super::{Effect, Page};
-use crate::controls::{self, Change, Control, SLIDERS};
-use crate::ids::{self, Chart};
-use crate::lesson::{self, Lesson, ViewMode, BASICS_CHARTS, BASICS_CONTROLS};
-use crate::protocol::ToWorker;
+use crate::page::controls::{self, Change, Control, SLIDERS};
+use crate::page::ids::{self, Chart};
+use crate::page::lesson::{self, Lesson, ViewMode, BASICS_CHARTS, BASICS_CONTROLS};
+use crate::page::{Effect, Page};
+use crate::shared::protocol::ToWorker;
 use std::collections::BTreeSet;
 use stokesbed::Scene;
 
@@ -37,7 +37,7 @@ pub struct Layout {
 }
 
 impl Page {
-    pub(super) fn on_lesson(&mut self, event: LessonEvent, out: &mut Vec<Effect>) {
+    pub(in crate::page) fn on_lesson(&mut self, event: LessonEvent, out: &mut Vec<Effect>) {
         match event {
             LessonEvent::Open(name) if name.is_empty() => self.exit_lesson(out),
             LessonEvent::Open(name) => self.open_lesson(&name, 0, out),
@@ -68,7 +68,7 @@ impl Page {
     }
 
     /// Opens lesson `name` at step `k` (0-based; past the end: its last step).
-    pub(super) fn open_lesson(&mut self, name: &str, k: usize, out: &mut Vec<Effect>) {
+    pub(in crate::page) fn open_lesson(&mut self, name: &str, k: usize, out: &mut Vec<Effect>) {
         match Lesson::find(name) {
             Ok(lesson) => {
                 let k = k.min(lesson.steps.len() - 1);
@@ -107,7 +107,7 @@ impl Page {
     }
 
     /// The step's view, plots, panel and link (its scene already runs).
-    pub(super) fn show_step(&mut self, out: &mut Vec<Effect>) {
+    pub(in crate::page) fn show_step(&mut self, out: &mut Vec<Effect>) {
         let Some(state) = &self.lesson else { return };
         let (k, n, title) = (state.step, state.lesson.steps.len(), state.lesson.title.clone());
         let step = state.lesson.steps[k].clone();
@@ -119,7 +119,9 @@ impl Page {
 
     /// A lesson link's lesson, step and scene, to open the page on (the worker then starts
     /// with the step's scene, not the default one first); `None` for anything else.
-    pub(super) fn lesson_opening(link: &Result<Option<(String, usize)>, String>) -> Option<(LessonState, Scene)> {
+    pub(in crate::page) fn lesson_opening(
+        link: &Result<Option<(String, usize)>, String>,
+    ) -> Option<(LessonState, Scene)> {
         let Ok(Some((name, k))) = link else { return None };
         let lesson = Lesson::find(name).ok()?;
         let k = (*k).min(lesson.steps.len() - 1);
@@ -147,7 +149,7 @@ impl Page {
     }
 
     /// Ends the lesson, if one is open, saying `why`; back to the view's own plots and link.
-    pub(super) fn leave_lesson(&mut self, why: &str, out: &mut Vec<Effect>) {
+    pub(in crate::page) fn leave_lesson(&mut self, why: &str, out: &mut Vec<Effect>) {
         if self.lesson.take().is_some() {
             self.notify(why, out);
         }
@@ -166,7 +168,7 @@ impl Page {
 
     /// The view select: Basics or Full. Outside a lesson, Basics shows its two plots and Full
     /// brings back the plots chosen before.
-    pub(super) fn on_mode(&mut self, value: &str, out: &mut Vec<Effect>) {
+    pub(in crate::page) fn on_mode(&mut self, value: &str, out: &mut Vec<Effect>) {
         let mode = match ViewMode::parse(value) {
             Ok(m) => m,
             Err(e) => return self.notify(e, out),
@@ -177,7 +179,7 @@ impl Page {
     }
 
     /// Switches the view (and, outside a lesson, its plots).
-    pub(super) fn set_mode(&mut self, mode: ViewMode, out: &mut Vec<Effect>) {
+    pub(in crate::page) fn set_mode(&mut self, mode: ViewMode, out: &mut Vec<Effect>) {
         self.mode = mode;
         if self.lesson.is_none() {
             self.show_mode_charts(out);
@@ -200,7 +202,7 @@ impl Page {
     }
 
     /// The user ticked a plot: in Full outside a lesson it is the Full view's choice.
-    pub(super) fn remember_charts(&mut self) {
+    pub(in crate::page) fn remember_charts(&mut self) {
         if self.lesson.is_none() && self.mode == ViewMode::Full {
             self.full_charts = self.display.charts.clone();
         }

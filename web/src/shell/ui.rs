@@ -1,8 +1,8 @@
 //! Builds the control panel's DOM from `controls::SLIDERS` (one source for ranges and labels):
 //! for each a label, a range slider, a typed number entry and a message slot.
-use crate::controls::{self, Control, Slider, Values, SLIDERS};
-use crate::dom::{append, by_id, element, input, select};
-use crate::ids::{self, Choice};
+use crate::page::controls::{self, Control, Slider, Values, SLIDERS};
+use crate::page::ids::{self, Choice};
+use crate::shell::dom::{append, by_id, element, input, select};
 
 /// Fills `#sliders`, the selects and the lesson menu (value: the lesson's name); safe to call
 /// once at start.
@@ -93,7 +93,7 @@ pub fn show_values(values: &Values, except: Option<Control>) {
 
 /// Shows a message beside a control or panel ("" clears it).
 pub fn show_message(slot: &str, text: &str) {
-    crate::dom::set_text(&ids::message(slot), text);
+    crate::shell::dom::set_text(&ids::message(slot), text);
     if let Some(n) = input(&ids::number(slot)) {
         let _ =
             if text.is_empty() { n.remove_attribute("aria-invalid") } else { n.set_attribute("aria-invalid", "true") };

@@ -3,8 +3,8 @@
 //! `#z=…`. A link taken from a running page also holds the mobile spheres' positions and
 //! velocities and the clock (`Mobile::Positions`, `Scene::time`), so opening it resumes the run
 //! where it was shared. Links of format 2 (`#s=…`, plain JSON) still open.
-use crate::lesson::ViewMode;
 use crate::page::compare::CompareSpec;
+use crate::page::lesson::ViewMode;
 use serde::{Deserialize, Serialize};
 use stokesbed::Scene;
 
@@ -97,7 +97,7 @@ impl ShareState {
         let mut state: ShareState = serde_json::from_str(&text)
             .map_err(|e| format!("this share link does not hold a valid run ({e}); opened the defaults"))?;
         state.scene.validate().map_err(|e| format!("the shared scene is invalid ({e}); opened the defaults"))?;
-        if state.steps_per_frame == 0 || state.steps_per_frame > crate::protocol::MAX_STEPS_PER_FRAME {
+        if state.steps_per_frame == 0 || state.steps_per_frame > crate::shared::protocol::MAX_STEPS_PER_FRAME {
             return Err("the shared speed is out of range; opened the defaults".into());
         }
         state.version = SHARE_VERSION;
@@ -146,3 +146,6 @@ pub fn base64url_decode(text: &str) -> Option<Vec<u8>> {
     }
     Some(out)
 }
+
+mod snapshot;
+pub(super) use snapshot::SnapshotFor;

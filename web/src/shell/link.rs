@@ -1,11 +1,11 @@
 //! The page's end of a worker (wasm only): starts the module worker, holds messages until it is
 //! Ready (`mailbox::Outbox`), and turns what it posts into page events: the main run's worker,
 //! and the sweep workers (the same worker script, each its own wasm instance, numbered). A worker
-//! that goes away unasked is reported as `WorkerLost` (`crate::lifeline`).
-use crate::lifeline;
-use crate::mailbox::Outbox;
+//! that goes away unasked is reported as `WorkerLost` (`crate::shell::lifeline`).
+use crate::page::mailbox::Outbox;
 use crate::page::{Event, Frame};
-use crate::protocol::FromWorker;
+use crate::shared::protocol::FromWorker;
+use crate::shell::lifeline;
 use js_sys::{Float32Array, Reflect};
 use std::cell::Cell;
 use std::rc::Rc;

@@ -1,12 +1,12 @@
 //! Draws the page's cell and live plots from a `&Page` (wasm only): the cell with `render`, the
 //! plots with `chart`.
-use crate::chart::{self, Line};
-use crate::controls::fmt;
-use crate::dom::by_id;
-use crate::ids::{self, Chart};
+use crate::page::controls::fmt;
 use crate::page::history::History;
+use crate::page::ids::{self, Chart};
 use crate::page::Page;
-use crate::render::{self, View};
+use crate::shell::chart::{self, Line};
+use crate::shell::dom::by_id;
+use crate::shell::render::{self, View};
 use stokesbed::Sample;
 use wasm_bindgen::JsCast;
 use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement};

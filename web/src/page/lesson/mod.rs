@@ -3,9 +3,9 @@
 //! changes sliders, says what to look for, may ask a question with its answer behind a click,
 //! and names the sliders and plots it shows and the view (Basics or Full). Everything is checked
 //! when read, each error naming the lesson, the step and the field. The page walks them
-//! (page/lesson.rs); this file has no DOM.
-use crate::controls::{self, Change, Control, Values};
-use crate::ids::Chart;
+//! (state.rs); this file has no DOM.
+use crate::page::controls::{self, Change, Control, Values};
+use crate::page::ids::Chart;
 use serde::{Deserialize, Serialize};
 use stokesbed::Scene;
 
@@ -226,3 +226,6 @@ pub fn parse_fragment(fragment: &str) -> Result<Option<(String, usize)>, String>
     }
     Ok(Some((name.to_string(), step - 1)))
 }
+
+mod state;
+pub use state::{Layout, LessonEvent, LessonState, LessonText};

@@ -4,8 +4,8 @@
 use stokesbed::scene::Gas;
 use web_sys::CanvasRenderingContext2d;
 
-use crate::cell_colours::colour_batches;
-pub use crate::cell_colours::{speed_colour, View, COHESIVE, FIXED, MOBILE, SPEED_LEVELS, SPEED_SCALE};
+use crate::page::cell_colours::colour_batches;
+pub use crate::page::cell_colours::{speed_colour, View, COHESIVE, FIXED, MOBILE, SPEED_LEVELS, SPEED_SCALE};
 
 /// Room around the cell in canvas pixels: the z ticks on the left, the x ticks below, the gas
 /// caption above.

@@ -1,21 +1,21 @@
 //! Exports and share links: what a snapshot of the worker's state is for (a scene file, the
 //! share box, the address bar), and the link of the run.
-use super::{Download, Effect, Page};
-use crate::ids::Export;
-use crate::protocol::ToWorker;
-use crate::share::ShareState;
+use crate::page::ids::Export;
+use crate::page::share::ShareState;
+use crate::page::{Download, Effect, Page};
+use crate::shared::protocol::ToWorker;
 use stokesbed::Scene;
 
 /// Why a snapshot was asked for; answers come back in order.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(super) enum SnapshotFor {
+pub(in crate::page) enum SnapshotFor {
     Export,
     Share,
     Url,
 }
 
 impl Page {
-    pub(super) fn on_export(&mut self, kind: Export, out: &mut Vec<Effect>) {
+    pub(in crate::page) fn on_export(&mut self, kind: Export, out: &mut Vec<Effect>) {
         let name = &self.scene.name;
         let download = match kind {
             Export::Scene => return self.ask_snapshot(SnapshotFor::Export, out),
@@ -35,16 +35,16 @@ impl Page {
         self.notify(format!("exported the {}", kind.name()), out);
     }
 
-    pub(super) fn ask_snapshot(&mut self, purpose: SnapshotFor, out: &mut Vec<Effect>) {
+    pub(in crate::page) fn ask_snapshot(&mut self, purpose: SnapshotFor, out: &mut Vec<Effect>) {
         self.snapshots.push_back((purpose, self.generation));
         self.snapshot_asked_at = (self.clock)();
         out.push(Effect::Post(ToWorker::Snapshot));
     }
 
-    pub(super) fn on_snapshot(&mut self, t: f64, scene: Scene, out: &mut Vec<Effect>) {
+    pub(in crate::page) fn on_snapshot(&mut self, t: f64, scene: Scene, out: &mut Vec<Effect>) {
         let Some((purpose, generation)) = self.snapshots.pop_front() else { return };
         if purpose == SnapshotFor::Export {
-            let name = format!("{}-t{}.json", scene.name, crate::controls::fmt(t));
+            let name = format!("{}-t{}.json", scene.name, crate::page::controls::fmt(t));
             out.push(Effect::Download(Download::Text {
                 name: name.clone(),
                 mime: "application/json",
@@ -60,7 +60,7 @@ impl Page {
         out.push(Effect::SetUrl(self.address()));
         if purpose == SnapshotFor::Share {
             out.push(Effect::ShowShareLink(fragment));
-            self.notify(format!("share link below: it resumes the run at t = {}", crate::controls::fmt(t)), out);
+            self.notify(format!("share link below: it resumes the run at t = {}", crate::page::controls::fmt(t)), out);
         }
     }
 
