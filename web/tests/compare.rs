@@ -1,6 +1,7 @@
 //! Compare: run B beside run A from the same configuration and seed with one parameter
 //! different, the two kept in step, changes reaching both but the compared one, the comparison
 //! in share links. The page model against two real engines standing in for the two workers.
+use stokesbed_web::page::ShellEffect;
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 #[cfg(target_arch = "wasm32")]
@@ -37,10 +38,12 @@ impl Pair {
     fn carry(&mut self, effects: Vec<Effect>) {
         for e in effects {
             match e {
-                Effect::Post(m) => self.to_page.extend(self.a.collect(m, &now).into_iter().map(|o| (false, o))),
-                Effect::StartCompareWorker => self.b = Some(Engine::default()),
-                Effect::StopCompareWorker => self.b = None,
-                Effect::PostCompare(m) => {
+                Effect::Shell(ShellEffect::Post(m)) => {
+                    self.to_page.extend(self.a.collect(m, &now).into_iter().map(|o| (false, o)))
+                }
+                Effect::Shell(ShellEffect::StartCompareWorker) => self.b = Some(Engine::default()),
+                Effect::Shell(ShellEffect::StopCompareWorker) => self.b = None,
+                Effect::Shell(ShellEffect::PostCompare(m)) => {
                     self.posted_b.push(m.clone());
                     let b = self.b.as_mut().expect("B's worker started before it is posted to");
                     self.to_page.extend(b.collect(m, &now).into_iter().map(|o| (true, o)));
@@ -89,8 +92,11 @@ fn run_b_starts_beside_a_from_the_same_start_and_they_advance_in_step() {
     let mut p = Pair::open(&cheap_default());
     p.deliver(20);
     let effects = compare(&mut p, "st", "30");
-    assert!(effects.contains(&Effect::StartCompareWorker));
-    assert!(effects.iter().any(|e| matches!(e, Effect::Post(ToWorker::Init { .. }))), "A starts again");
+    assert!(effects.contains(&Effect::Shell(ShellEffect::StartCompareWorker)));
+    assert!(
+        effects.iter().any(|e| matches!(e, Effect::Shell(ShellEffect::Post(ToWorker::Init { .. })))),
+        "A starts again"
+    );
     let (a, b) = (p.a.simulation().unwrap(), p.b.as_ref().unwrap().simulation().unwrap());
     assert_eq!((a.scene().st, b.scene().st), (10.0, 30.0));
     assert_eq!(a.positions(), b.positions(), "same configuration and seed");
@@ -150,7 +156,7 @@ fn the_comparison_is_in_share_links_and_bad_values_are_refused() {
         [("st", "-3", "between"), ("tier", "warp", "tier"), ("cell", "3", "cannot compare"), ("u", "x", "number")]
     {
         let effects = compare(&mut q, key, value);
-        assert!(!effects.contains(&Effect::StartCompareWorker), "{key} = {value}");
+        assert!(!effects.contains(&Effect::Shell(ShellEffect::StartCompareWorker)), "{key} = {value}");
         let notice = q.page.notice.clone().unwrap_or_default();
         assert!(notice.contains(needle), "{key} = {value}: {notice}");
     }
@@ -162,7 +168,7 @@ fn stopping_or_losing_run_b_leaves_a_running_unheld() {
     compare(&mut p, "u", "0.3");
     p.deliver(6);
     let stop = p.send(Event::StopCompare);
-    assert!(stop.contains(&Effect::StopCompareWorker) && p.page.compare.is_none());
+    assert!(stop.contains(&Effect::Shell(ShellEffect::StopCompareWorker)) && p.page.compare.is_none());
     p.to_page.retain(|(from_b, _)| !from_b);
     let before = p.steps().0;
     p.deliver(10);

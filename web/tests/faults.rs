@@ -1,6 +1,8 @@
 //! Faults on the page's side: a worker that is lost mid-run is replaced by a new one resuming
 //! the last good state (and the page says so, and gives up after `MAX_RECOVERIES` in a row); a
 //! step that fails keeps the last good state on the page.
+use stokesbed_web::page::ShellEffect;
+use stokesbed_web::page::ViewEffect;
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 #[cfg(target_arch = "wasm32")]
@@ -49,7 +51,11 @@ fn a_benchmark_or_cost_measurement_lost_with_the_worker_says_so() {
     l.page.update(Event::MeasureCost);
     assert!(l.page.bench_text().starts_with("running the benchmark"), "{}", l.page.bench_text());
     let effects = lose_worker(&mut l);
-    assert!(effects.contains(&Effect::ShowBench) && effects.contains(&Effect::ShowCosts), "{effects:?}");
+    assert!(
+        effects.contains(&Effect::View(ViewEffect::ShowBench))
+            && effects.contains(&Effect::View(ViewEffect::ShowCosts)),
+        "{effects:?}"
+    );
     assert_eq!(l.page.bench_text(), "the worker stopped during the benchmark; run it again");
     assert!(l.page.costs_text().contains("not measured yet"), "{}", l.page.costs_text());
     let status = l.page.status_text();
@@ -70,7 +76,7 @@ fn a_lost_worker_is_replaced_by_one_resuming_the_last_good_state() {
     assert!(l.page.history.series.iter().any(|s| s.t > t_good + 1e-9), "samples after the snapshot");
 
     let effects = lose_worker(&mut l);
-    assert!(effects.contains(&Effect::RestartWorker), "{effects:?}");
+    assert!(effects.contains(&Effect::Shell(ShellEffect::RestartWorker)), "{effects:?}");
     let resumed = init_scene(&effects).expect("the new worker is initialised");
     assert_eq!(resumed.time, t_good, "it resumes the snapshot's clock");
     assert_eq!(resumed.mobile, good.mobile, "and its exact spheres");
@@ -103,10 +109,10 @@ fn a_worker_lost_again_before_a_step_is_given_up_on() {
     for k in 0..stokesbed_web::page::MAX_RECOVERIES {
         // Each new worker dies before it answers.
         let effects = l.page.update(Event::WorkerLost);
-        assert!(effects.contains(&Effect::RestartWorker), "replacement {k}");
+        assert!(effects.contains(&Effect::Shell(ShellEffect::RestartWorker)), "replacement {k}");
     }
     let effects = l.page.update(Event::WorkerLost);
-    assert!(!effects.contains(&Effect::RestartWorker));
+    assert!(!effects.contains(&Effect::Shell(ShellEffect::RestartWorker)));
     let status = l.page.status_text();
     assert!(status.contains("stopped 4 times in a row") && status.contains("reload"), "{status}");
     // One that makes steps resets the count.

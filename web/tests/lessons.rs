@@ -1,6 +1,8 @@
 //! Lessons and the Basics view: the shipped lessons read and check, a lesson opens from a
 //! link and walks Next and Back with the right sliders, plots and panels, the view survives in
 //! share links. The page model alone (no engine): what it posts and shows.
+use stokesbed_web::page::ShellEffect;
+use stokesbed_web::page::ViewEffect;
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 #[cfg(target_arch = "wasm32")]
@@ -19,7 +21,7 @@ fn now() -> f64 {
 }
 
 fn posts(effects: &[Effect]) -> Vec<&ToWorker> {
-    effects.iter().filter_map(|e| if let Effect::Post(m) = e { Some(m) } else { None }).collect()
+    effects.iter().filter_map(|e| if let Effect::Shell(ShellEffect::Post(m)) = e { Some(m) } else { None }).collect()
 }
 
 fn restarted(effects: &[Effect]) -> bool {
@@ -113,7 +115,10 @@ fn a_lesson_opens_from_a_link_at_its_step_with_only_the_named_controls() {
     assert!(text.position.starts_with("step 2 of 4"), "{}", text.position);
     assert!(text.text.contains("St = 1"), "{}", text.text);
     assert_eq!(page.address(), "#lesson=sedimentation&step=2", "a reload reopens the step");
-    assert!(effects.contains(&Effect::ShowLesson) && effects.contains(&Effect::ShowLayout));
+    assert!(
+        effects.contains(&Effect::View(ViewEffect::ShowLesson))
+            && effects.contains(&Effect::View(ViewEffect::ShowLayout))
+    );
 }
 
 #[test]
@@ -194,7 +199,11 @@ fn another_preset_leaves_the_lesson_once_confirmed() {
         page.lesson.is_none() && page.lesson_text().is_none(),
         "the spouted-bed text would describe a bubbling run"
     );
-    assert!(confirmed.contains(&Effect::ShowLesson) && page.address().starts_with("#z="), "{}", page.address());
+    assert!(
+        confirmed.contains(&Effect::View(ViewEffect::ShowLesson)) && page.address().starts_with("#z="),
+        "{}",
+        page.address()
+    );
     // The lesson's own preset restarts it within the lesson (e.g. to start the step afresh).
     let (mut page, _) = Page::open("#lesson=spouted-bed", now).unwrap();
     let own = page.scene.name.clone();
@@ -214,11 +223,17 @@ fn basics_shows_st_u_and_two_plots_and_full_brings_back_the_users_plots() {
     assert_eq!(shown_sliders(&page), BASICS_CONTROLS.to_vec());
     assert!(!panels_shown(&page));
     assert_eq!(page.display.charts, BASICS_CHARTS.into_iter().collect());
-    assert!(basics.contains(&Effect::ShowChart(Chart::Hist, false)) && basics.contains(&Effect::ShowLayout));
+    assert!(
+        basics.contains(&Effect::View(ViewEffect::ShowChart(Chart::Hist, false)))
+            && basics.contains(&Effect::View(ViewEffect::ShowLayout))
+    );
     assert!(posts(&basics).is_empty(), "the run is untouched");
     page.update(Event::Mode("full".into()));
     assert!(page.display.charts.contains(&Chart::Hist), "the user's choice comes back");
-    assert!(page.update(Event::Mode("simple".into())).iter().any(|e| matches!(e, Effect::ShowStatus)));
+    assert!(page
+        .update(Event::Mode("simple".into()))
+        .iter()
+        .any(|e| matches!(e, Effect::View(ViewEffect::ShowStatus))));
     assert_eq!(page.mode, ViewMode::Full);
 }
 

@@ -1,5 +1,7 @@
 //! The page model (`stokesbed_web::page`), natively and in the browser page: events in, effects
 //! out, with a real engine on the other end of the loop where a worker would be.
+use stokesbed_web::page::ShellEffect;
+use stokesbed_web::page::ViewEffect;
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 #[cfg(target_arch = "wasm32")]
@@ -31,7 +33,10 @@ fn opens_the_default_preset_running() {
     assert!(matches!(p[0], ToWorker::Init { version: PROTOCOL_VERSION, scene: Some(_), .. }));
     assert_eq!(p[1], &ToWorker::SetBudget { steps_per_frame: 10 });
     assert_eq!(p[2], &ToWorker::Run);
-    assert!(effects.contains(&Effect::ShowScene) && effects.contains(&Effect::ShowStatus));
+    assert!(
+        effects.contains(&Effect::View(ViewEffect::ShowScene))
+            && effects.contains(&Effect::View(ViewEffect::ShowStatus))
+    );
     assert_eq!(page.status_text(), "loading the worker…");
 }
 
@@ -48,8 +53,8 @@ fn a_bad_share_link_opens_the_defaults_and_says_why() {
 fn every_frame_is_acknowledged_before_anything_else() {
     let mut l = Loop::open("");
     let effects = l.send(Event::Step);
-    assert!(effects.iter().any(|e| matches!(e, Effect::Post(ToWorker::Step { n: 10 }))));
-    let first_frame = l.effects.iter().position(|e| *e == Effect::Post(ToWorker::FrameAck));
+    assert!(effects.iter().any(|e| matches!(e, Effect::Shell(ShellEffect::Post(ToWorker::Step { n: 10 })))));
+    let first_frame = l.effects.iter().position(|e| *e == Effect::Shell(ShellEffect::Post(ToWorker::FrameAck)));
     assert!(first_frame.is_some(), "no frame acknowledged");
     assert!(l.page.frame.is_some());
 }
@@ -151,11 +156,11 @@ fn a_live_slider_sets_the_value_mid_run_and_updates_the_link() {
 fn sliding_shows_the_number_and_applies_live_values_at_once() {
     let mut l = Loop::open("");
     let effects = l.send(Event::Slide { control: Control::U, position: 500.0, released: false });
-    assert!(effects.iter().any(|e| matches!(e, Effect::ShowNumber { control: Control::U, .. })));
+    assert!(effects.iter().any(|e| matches!(e, Effect::View(ViewEffect::ShowNumber { control: Control::U, .. }))));
     assert!(matches!(l.page.scene.gas, Gas::Uniform { u } if u > 0.0));
     // A restart control asks only when released.
     let effects = l.send(Event::Slide { control: Control::Count, position: 100.0, released: false });
-    assert!(l.page.pending.is_none() && !effects.iter().any(|e| matches!(e, Effect::AskRestart(_))));
+    assert!(l.page.pending.is_none() && !effects.iter().any(|e| matches!(e, Effect::View(ViewEffect::AskRestart(_)))));
     l.send(Event::Slide { control: Control::Count, position: 100.0, released: true });
     assert!(l.page.pending.is_some());
 }
@@ -167,7 +172,7 @@ fn an_out_of_range_value_is_refused_beside_the_control_and_posts_nothing() {
     let effects = l.send(Event::Typed { control: Control::St, text: "1e300".into() });
     assert!(posts(&effects).is_empty());
     let msg = effects.iter().find_map(|e| match e {
-        Effect::Message { slot: "st", text } if !text.is_empty() => Some(text.clone()),
+        Effect::View(ViewEffect::Message { slot: "st", text }) if !text.is_empty() => Some(text.clone()),
         _ => None,
     });
     let msg = msg.expect("a message beside St");
@@ -182,10 +187,10 @@ fn an_out_of_range_value_is_refused_beside_the_control_and_posts_nothing() {
 fn a_restart_waits_for_confirmation_and_cancel_keeps_the_run() {
     let mut l = Loop::open("");
     let effects = l.send(Event::Typed { control: Control::Seed, text: "7".into() });
-    assert!(effects.iter().any(|e| matches!(e, Effect::AskRestart(t) if t.contains("seed 7"))));
+    assert!(effects.iter().any(|e| matches!(e, Effect::View(ViewEffect::AskRestart(t)) if t.contains("seed 7"))));
     assert!(posts(&effects).is_empty(), "nothing restarts before the answer");
     let effects = l.send(Event::Confirm(false));
-    assert!(effects.contains(&Effect::CloseConfirm) && posts(&effects).is_empty());
+    assert!(effects.contains(&Effect::View(ViewEffect::CloseConfirm)) && posts(&effects).is_empty());
     assert_ne!(l.page.scene.seed, 7);
     assert!(l.page.status_text().contains("change cancelled"));
     l.send(Event::Typed { control: Control::Seed, text: "7".into() });
@@ -219,7 +224,7 @@ fn a_refused_change_takes_the_workers_echo() {
         l.effects.clone()
     };
     assert_eq!(l.page.scene.st, st, "synced from the echo");
-    assert!(effects.contains(&Effect::ShowScene));
+    assert!(effects.contains(&Effect::View(ViewEffect::ShowScene)));
 }
 
 #[test]
@@ -270,7 +275,7 @@ fn a_shared_link_resumes_the_run_where_it_was() {
         .effects
         .iter()
         .rev()
-        .find_map(|e| if let Effect::ShowShareLink(f) = e { Some(f.clone()) } else { None })
+        .find_map(|e| if let Effect::View(ViewEffect::ShowShareLink(f)) = e { Some(f.clone()) } else { None })
         .expect("a share link");
     let a = l.engine.simulation().unwrap();
     assert!(a.time() > 0.0);
@@ -347,7 +352,8 @@ fn a_snapshot_asked_for_before_a_restart_does_not_reach_the_link() {
 fn the_running_link_is_refreshed_every_few_seconds() {
     let mut l = Loop::open("");
     l.frame();
-    let asked = |l: &Loop| l.effects.iter().filter(|e| **e == Effect::Post(ToWorker::Snapshot)).count();
+    let asked =
+        |l: &Loop| l.effects.iter().filter(|e| **e == Effect::Shell(ShellEffect::Post(ToWorker::Snapshot))).count();
     let before = asked(&l);
     l.frame();
     assert_eq!(asked(&l), before, "not on every frame");
@@ -361,12 +367,16 @@ fn exports_save_the_scene_the_series_the_cell_and_the_shown_plots() {
     let mut l = Loop::open("");
     l.frame();
     let effects = l.send(Event::Export(Export::Csv));
-    assert!(matches!(&effects[0], Effect::Download(Download::Text { name, mime: "text/csv", text })
-        if name == "sedimentation-series.csv" && text.starts_with("t,")));
+    assert!(
+        matches!(&effects[0], Effect::Shell(ShellEffect::Download(Download::Text { name, mime: "text/csv", text }))
+        if name == "sedimentation-series.csv" && text.starts_with("t,"))
+    );
     let before = l.effects.len();
     l.send(Event::Export(Export::Scene));
     let scene = l.effects[before..].iter().find_map(|e| match e {
-        Effect::Download(Download::Text { name, text, .. }) if name.ends_with(".json") => Some(text.clone()),
+        Effect::Shell(ShellEffect::Download(Download::Text { name, text, .. })) if name.ends_with(".json") => {
+            Some(text.clone())
+        }
         _ => None,
     });
     let scene = Scene::from_json(&scene.expect("a scene download")).unwrap();
@@ -374,10 +384,12 @@ fn exports_save_the_scene_the_series_the_cell_and_the_shown_plots() {
     l.send(Event::Display(DisplayChange::Chart(Chart::Hist, true)));
     l.send(Event::Display(DisplayChange::Chart(Chart::Ke, false)));
     let effects = l.send(Event::Export(Export::Plots));
-    let Effect::Download(Download::Plots { charts, .. }) = &effects[0] else { panic!("{effects:?}") };
+    let Effect::Shell(ShellEffect::Download(Download::Plots { charts, .. })) = &effects[0] else {
+        panic!("{effects:?}")
+    };
     assert_eq!(charts, &[Chart::Com, Chart::Spread, Chart::Profile, Chart::Hist]);
     let effects = l.send(Event::EffectFailed("export failed: no canvas".into()));
-    assert!(effects.contains(&Effect::ShowStatus) && l.page.status_text().contains("no canvas"));
+    assert!(effects.contains(&Effect::View(ViewEffect::ShowStatus)) && l.page.status_text().contains("no canvas"));
 }
 
 #[test]
@@ -388,9 +400,9 @@ fn import_restarts_from_a_scene_file_or_says_what_is_wrong() {
     l.send(Event::Import(Ok(s.to_json())));
     assert_eq!(l.engine.simulation().unwrap().scene().name, "mine");
     let effects = l.send(Event::Import(Ok("{\"st\": 1".into())));
-    assert!(effects
-        .iter()
-        .any(|e| matches!(e, Effect::Message { slot: "import", text } if text.contains("import failed"))));
+    assert!(effects.iter().any(
+        |e| matches!(e, Effect::View(ViewEffect::Message { slot: "import", text }) if text.contains("import failed"))
+    ));
     assert_eq!(l.page.scene.name, "mine");
 }
 
@@ -399,17 +411,27 @@ fn redraws_are_asked_once_and_charts_are_throttled() {
     let mut l = Loop::open("");
     l.frame();
     l.frame();
-    let asked = l.effects.iter().filter(|e| **e == Effect::RequestDraw).count();
+    let asked = l.effects.iter().filter(|e| **e == Effect::Shell(ShellEffect::RequestDraw)).count();
     assert_eq!(asked, 1, "one animation frame pending at a time");
     let effects = l.send(Event::AnimationFrame);
-    assert!(effects.contains(&Effect::DrawCell) && effects.contains(&Effect::DrawCharts));
-    assert!(effects.contains(&Effect::FirstFrameDrawn));
+    assert!(
+        effects.contains(&Effect::View(ViewEffect::DrawCell))
+            && effects.contains(&Effect::View(ViewEffect::DrawCharts))
+    );
+    assert!(effects.contains(&Effect::Shell(ShellEffect::FirstFrameDrawn)));
     l.frame();
     let effects = l.send(Event::AnimationFrame);
-    assert!(effects.contains(&Effect::DrawCell) && !effects.contains(&Effect::DrawCharts), "charts wait 100 ms");
-    assert!(effects.contains(&Effect::RequestDraw) && !effects.contains(&Effect::FirstFrameDrawn));
+    assert!(
+        effects.contains(&Effect::View(ViewEffect::DrawCell))
+            && !effects.contains(&Effect::View(ViewEffect::DrawCharts)),
+        "charts wait 100 ms"
+    );
+    assert!(
+        effects.contains(&Effect::Shell(ShellEffect::RequestDraw))
+            && !effects.contains(&Effect::Shell(ShellEffect::FirstFrameDrawn))
+    );
     advance_clock(stokesbed_web::page::CHART_INTERVAL_MS);
-    assert!(l.send(Event::AnimationFrame).contains(&Effect::DrawCharts));
+    assert!(l.send(Event::AnimationFrame).contains(&Effect::View(ViewEffect::DrawCharts)));
 }
 
 #[test]
@@ -418,9 +440,9 @@ fn display_options_change_the_drawing_only() {
     let effects = l.send(Event::Display(DisplayChange::Trails(true)));
     assert!(l.page.display.trails && posts(&effects).is_empty());
     let effects = l.send(Event::Display(DisplayChange::ToggleLarge));
-    assert!(effects.contains(&Effect::ResizeCharts(true)) && l.page.display.large);
+    assert!(effects.contains(&Effect::View(ViewEffect::ResizeCharts(true))) && l.page.display.large);
     let effects = l.send(Event::Display(DisplayChange::Chart(Chart::Probe, true)));
-    assert!(effects.contains(&Effect::ShowChart(Chart::Probe, true)));
+    assert!(effects.contains(&Effect::View(ViewEffect::ShowChart(Chart::Probe, true))));
 }
 
 #[test]
@@ -429,7 +451,9 @@ fn the_probe_height_is_checked_and_restarts_the_statistics() {
     l.frame();
     l.frame();
     let effects = l.send(Event::Probe("-3".into()));
-    assert!(effects.iter().any(|e| matches!(e, Effect::Message { slot: "probe", text } if text.contains("between 0"))));
+    assert!(effects
+        .iter()
+        .any(|e| matches!(e, Effect::View(ViewEffect::Message { slot: "probe", text }) if text.contains("between 0"))));
     let t = l.t();
     l.send(Event::Probe("12".into()));
     assert_eq!(l.page.history.probe_height, 12.0);
@@ -579,7 +603,7 @@ fn the_regime_badge_shows_the_last_window_in_words_and_a_reset_clears_it() {
         l.frame();
     }
     let w = l.page.regimes.latest().expect("a window by t = 51").clone();
-    assert!(l.effects.contains(&Effect::ShowRegime));
+    assert!(l.effects.contains(&Effect::View(ViewEffect::ShowRegime)));
     let badge = l.page.regimes.badge();
     let when = match w.label {
         Regime::Settling => format!("(t 0–49: {FIRST_WINDOW_FALLS})"),

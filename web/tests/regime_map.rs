@@ -1,6 +1,8 @@
 //! The map panel: shipped maps, the operating point, the grids of a local sweep, the
 //! fluidization curve's u_mf, map files, and the page's sweep run against real engines standing
 //! in for its workers; natively and in a browser page.
+use stokesbed_web::page::ShellEffect;
+use stokesbed_web::page::ViewEffect;
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 #[cfg(target_arch = "wasm32")]
@@ -175,7 +177,7 @@ fn run_sweep(page: &mut Page, first: Vec<Effect>, workers: &mut [Engine]) -> Vec
     let mut ran = vec![0; workers.len()];
     let mut queue = first;
     while let Some(effect) = queue.pop() {
-        if let Effect::PostSweep { worker, message } = effect {
+        if let Effect::Shell(ShellEffect::PostSweep { worker, message }) = effect {
             ran[worker] += 1;
             for out in workers[worker].collect(message, &now) {
                 let Outgoing::Message(m) = out else { panic!("a sweep worker sends no frames") };
@@ -190,11 +192,11 @@ fn run_sweep(page: &mut Page, first: Vec<Effect>, workers: &mut [Engine]) -> Vec
 fn explore_runs_a_grid_around_the_point_on_the_workers_and_fills_the_map() {
     let mut page = page();
     let effects = page.update(Event::Explore(request(SweepKind::Around, 2)));
-    assert!(effects.contains(&Effect::StartSweepWorkers(2)));
+    assert!(effects.contains(&Effect::Shell(ShellEffect::StartSweepWorkers(2))));
     let first: Vec<u32> = effects
         .iter()
         .filter_map(|e| match e {
-            Effect::PostSweep { message: ToWorker::Sweep { id, .. }, .. } => Some(*id),
+            Effect::Shell(ShellEffect::PostSweep { message: ToWorker::Sweep { id, .. }, .. }) => Some(*id),
             _ => None,
         })
         .collect();
@@ -219,7 +221,9 @@ fn explore_runs_a_grid_around_the_point_on_the_workers_and_fills_the_map() {
     assert!(map.points.iter().all(|p| p.label.is_some() && p.gas_drag.is_some()));
     // Export: the CLI's map.json, which imports back.
     let out = page.update(Event::Export(Export::Map));
-    let Some(Effect::Download(Download::Text { name, text, .. })) = out.first() else { panic!("{out:?}") };
+    let Some(Effect::Shell(ShellEffect::Download(Download::Text { name, text, .. }))) = out.first() else {
+        panic!("{out:?}")
+    };
     assert_eq!(name, "map.json");
     let back = RegimeMap::parse(text, Source::Imported(name.clone()), page.scene.clone()).unwrap();
     assert_eq!(back.points, map.points);
@@ -250,7 +254,9 @@ fn the_fluidization_sweep_runs_the_maps_u_values_and_marks_u_mf_when_reached() {
 fn cancel_stops_the_workers_and_keeps_the_points_done() {
     let mut page = page();
     let effects = page.update(Event::Explore(request(SweepKind::Around, 1)));
-    let Some(Effect::PostSweep { message, .. }) = effects.iter().find(|e| matches!(e, Effect::PostSweep { .. })) else {
+    let Some(Effect::Shell(ShellEffect::PostSweep { message, .. })) =
+        effects.iter().find(|e| matches!(e, Effect::Shell(ShellEffect::PostSweep { .. })))
+    else {
         panic!()
     };
     let mut engine = Engine::default();
@@ -260,13 +266,13 @@ fn cancel_stops_the_workers_and_keeps_the_points_done() {
         page.update(Event::SweepWorker { worker: 0, message: m });
     }
     let out = page.update(Event::CancelSweep);
-    assert!(out.contains(&Effect::StopSweepWorkers));
+    assert!(out.contains(&Effect::Shell(ShellEffect::StopSweepWorkers)));
     assert_eq!(page.sweep_text(), "1 of 4 points; cancelled");
     let late = FromWorker::SweepPoint { id: 1 << 16 | 1, result: None, error: Some("late".into()), seconds: 1.0 };
     assert!(!page
         .update(Event::SweepWorker { worker: 0, message: late })
         .iter()
-        .any(|e| matches!(e, Effect::PostSweep { .. })));
+        .any(|e| matches!(e, Effect::Shell(ShellEffect::PostSweep { .. }))));
 }
 
 #[test]
@@ -277,9 +283,10 @@ fn a_failed_point_is_marked_and_the_sweep_goes_on() {
     assert!(
         matches!(&page.panel.sweep.as_ref().unwrap().jobs[0].state, JobState::Failed(e) if e.contains("unreachable"))
     );
-    assert!(out
-        .iter()
-        .any(|e| matches!(e, Effect::PostSweep { worker: 0, message: ToWorker::Sweep { id: 65537, .. } })));
+    assert!(out.iter().any(|e| matches!(
+        e,
+        Effect::Shell(ShellEffect::PostSweep { worker: 0, message: ToWorker::Sweep { id: 65537, .. } })
+    )));
     let blew =
         FromWorker::SweepPoint { id: 65537, result: None, error: Some("blow-up at step 3".into()), seconds: 0.1 };
     page.update(Event::SweepWorker { worker: 0, message: blew });
@@ -312,10 +319,12 @@ fn a_bad_request_is_refused_beside_the_controls() {
         };
         let out = page.update(Event::Explore(req));
         assert!(
-            out.iter().any(|e| matches!(e, Effect::Message { slot: "explore", text } if text.contains(why))),
+            out.iter().any(
+                |e| matches!(e, Effect::View(ViewEffect::Message { slot: "explore", text }) if text.contains(why))
+            ),
             "{why}: {out:?}"
         );
-        assert!(!out.iter().any(|e| matches!(e, Effect::StartSweepWorkers(_))), "{why}");
+        assert!(!out.iter().any(|e| matches!(e, Effect::Shell(ShellEffect::StartSweepWorkers(_)))), "{why}");
     }
 }
 
@@ -352,10 +361,10 @@ fn a_click_on_the_map_asks_then_loads_that_point() {
     page.update(Event::MapHover(Some((fx, fy))));
     assert!(page.map_info().contains("u* 0.2, St 5.179:"), "{}", page.map_info());
     let out = page.update(Event::MapClick { x: fx, y: fy });
-    assert!(out.iter().any(|e| matches!(e, Effect::AskRestart(t) if t.contains("u* 0.2, St 5.179"))));
+    assert!(out.iter().any(|e| matches!(e, Effect::View(ViewEffect::AskRestart(t)) if t.contains("u* 0.2, St 5.179"))));
     let out = page.update(Event::Confirm(true));
     let init = out.iter().find_map(|e| match e {
-        Effect::Post(ToWorker::Init { scene: Some(s), .. }) => Some(s),
+        Effect::Shell(ShellEffect::Post(ToWorker::Init { scene: Some(s), .. })) => Some(s),
         _ => None,
     });
     let s = init.expect("the run restarts on the point");
@@ -368,7 +377,7 @@ fn the_marker_follows_the_u_slider() {
     let mut page = page();
     let before = page.panel.map.as_ref().unwrap().operating_point(&page.scene).unwrap().0;
     let out = page.update(Event::Value { control: Control::U, value: 0.3 });
-    assert!(out.contains(&Effect::ShowMap));
+    assert!(out.contains(&Effect::View(ViewEffect::ShowMap)));
     let after = page.panel.map.as_ref().unwrap().operating_point(&page.scene).unwrap().0;
     assert!((after[0] - 5.5).abs() < 1e-9 && after[1] == before[1], "{before:?} → {after:?}");
 }

@@ -1,5 +1,6 @@
 //! Replay: kept frames within their memory budget, scrubbing back pauses and shows a kept
 //! frame, "Resume from here" forks the run in the worker from that frame's exact state.
+use stokesbed_web::page::ShellEffect;
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 #[cfg(target_arch = "wasm32")]
@@ -76,7 +77,10 @@ fn resume_from_here_forks_the_run_from_the_frame_shown() {
     let positions: Vec<f32> =
         sim.positions().iter().chain(sim.fixed()).flat_map(|p| [p[0] as f32, p[1] as f32]).collect();
     assert_eq!(positions, frame.positions, "the exact state of the frame shown");
-    let rest = resume.into_iter().filter(|e| !matches!(e, Effect::Post(ToWorker::Rewind { .. }))).collect();
+    let rest = resume
+        .into_iter()
+        .filter(|e| !matches!(e, Effect::Shell(ShellEffect::Post(ToWorker::Rewind { .. }))))
+        .collect();
     l.carry(rest);
     l.deliver(3);
     assert!(l.t() > t, "running again");

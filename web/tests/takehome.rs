@@ -1,6 +1,8 @@
 //! Take-home: the clip button starts and stops the recorder, a failure says why; the printable
 //! summary holds the run's name, parameters, regime, the lesson step, the cell and the shown
 //! plots, and the run's link, with the scene's own text escaped.
+use stokesbed_web::page::ShellEffect;
+use stokesbed_web::page::ViewEffect;
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 #[cfg(target_arch = "wasm32")]
@@ -15,10 +17,15 @@ use stokesbed_web::page::{Download, Effect, Event, Page, LINK_SLOT};
 fn the_clip_button_records_then_saves_and_a_failure_says_why() {
     let mut l = Loop::open("");
     let start = l.send(Event::Export(Export::Clip));
-    assert!(start.iter().any(|e| matches!(e, Effect::Record(Some(n)) if n == "sedimentation-clip.webm")), "{start:?}");
-    assert!(l.page.recording && start.contains(&Effect::ShowRecording));
+    assert!(
+        start
+            .iter()
+            .any(|e| matches!(e, Effect::Shell(ShellEffect::Record(Some(n))) if n == "sedimentation-clip.webm")),
+        "{start:?}"
+    );
+    assert!(l.page.recording && start.contains(&Effect::View(ViewEffect::ShowRecording)));
     let stop = l.send(Event::Export(Export::Clip));
-    assert!(stop.contains(&Effect::Record(None)) && !l.page.recording);
+    assert!(stop.contains(&Effect::Shell(ShellEffect::Record(None))) && !l.page.recording);
     l.send(Event::Export(Export::Clip));
     l.send(Event::ClipFailed("MediaRecorder is not supported".into()));
     assert!(!l.page.recording);
@@ -31,7 +38,7 @@ fn the_summary_holds_the_run_the_plots_shown_and_its_link() {
     l.deliver(6);
     let effects = l.send(Event::Export(Export::Summary));
     let Some(Download::Summary { name, html, canvases }) = effects.iter().find_map(|e| match e {
-        Effect::Download(d @ Download::Summary { .. }) => Some(d.clone()),
+        Effect::Shell(ShellEffect::Download(d @ Download::Summary { .. })) => Some(d.clone()),
         _ => None,
     }) else {
         panic!("{effects:?}")

@@ -7,6 +7,8 @@ use super::history::History;
 use super::{Effect, Frame, Page};
 use crate::page::controls::{self, Change, Control, Values};
 use crate::page::ids::Choice;
+use crate::page::ShellEffect;
+use crate::page::ViewEffect;
 use crate::shared::protocol::{FromWorker, ToWorker, PROTOCOL_VERSION};
 use serde::{Deserialize, Serialize};
 use stokesbed::Scene;
@@ -131,7 +133,7 @@ impl Page {
     /// Sets up run B for `spec` (started by the next `restart`).
     pub(super) fn start_compare(&mut self, spec: CompareSpec, out: &mut Vec<Effect>) {
         if self.compare.is_none() {
-            out.push(Effect::StartCompareWorker);
+            out.push(Effect::Shell(ShellEffect::StartCompareWorker));
         }
         self.compare = Some(CompareRun {
             scene: self.scene.clone(),
@@ -149,7 +151,7 @@ impl Page {
             started_b: false,
             error: None,
         });
-        out.push(Effect::ShowCompare);
+        out.push(Effect::View(ViewEffect::ShowCompare));
     }
 
     /// Restarts B beside a restarted A (from `restart`); a configuration B cannot take ends it.
@@ -168,12 +170,14 @@ impl Page {
                     scene: Some(Box::new(scene)),
                     seed: None,
                 };
-                out.push(Effect::PostCompare(init));
-                out.push(Effect::PostCompare(ToWorker::SetBudget { steps_per_frame: self.steps_per_frame }));
+                out.push(Effect::Shell(ShellEffect::PostCompare(init)));
+                out.push(Effect::Shell(ShellEffect::PostCompare(ToWorker::SetBudget {
+                    steps_per_frame: self.steps_per_frame,
+                })));
                 if self.running {
-                    out.push(Effect::PostCompare(ToWorker::Run));
+                    out.push(Effect::Shell(ShellEffect::PostCompare(ToWorker::Run)));
                 }
-                out.push(Effect::ShowCompare);
+                out.push(Effect::View(ViewEffect::ShowCompare));
             }
             Err(e) => {
                 self.stop_compare(out);
@@ -185,9 +189,13 @@ impl Page {
     pub(super) fn stop_compare(&mut self, out: &mut Vec<Effect>) {
         let Some(c) = self.compare.take() else { return };
         if c.held_a {
-            out.push(Effect::Post(ToWorker::FrameAck));
+            out.push(Effect::Shell(ShellEffect::Post(ToWorker::FrameAck)));
         }
-        out.extend([Effect::StopCompareWorker, Effect::ShowCompare, Effect::SetUrl(self.address())]);
+        out.extend([
+            Effect::Shell(ShellEffect::StopCompareWorker),
+            Effect::View(ViewEffect::ShowCompare),
+            Effect::Shell(ShellEffect::SetUrl(self.address())),
+        ]);
         self.charts_dirty = true;
         self.request_draw(out);
     }
@@ -204,7 +212,7 @@ impl Page {
         (c.step_a, c.running_a) = (step, frame.header.running);
         if c.held_b && c.step_b <= step {
             c.held_b = false;
-            out.push(Effect::PostCompare(ToWorker::FrameAck));
+            out.push(Effect::Shell(ShellEffect::PostCompare(ToWorker::FrameAck)));
         }
         c.held_a = step > c.step_b && c.running_b;
         !c.held_a
@@ -214,7 +222,7 @@ impl Page {
         let Some(c) = &mut self.compare else { return };
         c.started_b |= frame.header.fresh;
         if !c.started_b {
-            return out.push(Effect::PostCompare(ToWorker::FrameAck));
+            return out.push(Effect::Shell(ShellEffect::PostCompare(ToWorker::FrameAck)));
         }
         let (step, running) = (frame.header.step, frame.header.running);
         let previous = c.frame.take().filter(|p| p.header.step != step).map(|p| p.positions);
@@ -223,11 +231,11 @@ impl Page {
         c.frame = Some(frame);
         if c.held_a && c.step_a <= step {
             c.held_a = false;
-            out.push(Effect::Post(ToWorker::FrameAck));
+            out.push(Effect::Shell(ShellEffect::Post(ToWorker::FrameAck)));
         }
         c.held_b = step > c.step_a && c.running_a;
         if !c.held_b {
-            out.push(Effect::PostCompare(ToWorker::FrameAck));
+            out.push(Effect::Shell(ShellEffect::PostCompare(ToWorker::FrameAck)));
         }
         self.charts_dirty = true;
         self.request_draw(out);
@@ -250,18 +258,18 @@ impl Page {
         c.error = Some(message.clone());
         c.running_b = false;
         if std::mem::take(&mut c.held_a) {
-            out.push(Effect::Post(ToWorker::FrameAck));
+            out.push(Effect::Shell(ShellEffect::Post(ToWorker::FrameAck)));
         }
-        out.push(Effect::ShowCompare);
+        out.push(Effect::View(ViewEffect::ShowCompare));
         self.notify(format!("run B: {message}"), out);
     }
 
     /// A message for both runs (play, pause, step, reset, steps per frame).
     pub(super) fn post_both(&mut self, msg: ToWorker, out: &mut Vec<Effect>) {
         if self.compare.is_some() {
-            out.push(Effect::PostCompare(msg.clone()));
+            out.push(Effect::Shell(ShellEffect::PostCompare(msg.clone())));
         }
-        out.push(Effect::Post(msg));
+        out.push(Effect::Shell(ShellEffect::Post(msg)));
     }
 
     /// A live slider change of A made on B too, unless it is the compared parameter.
@@ -273,7 +281,7 @@ impl Page {
         if let Ok(Change::Live { key, value: json, scene }) = controls::apply(control, value, &c.scene, &c.values) {
             c.scene = scene;
             c.values.insert(control, value);
-            out.push(Effect::PostCompare(ToWorker::Set { key, value: json }));
+            out.push(Effect::Shell(ShellEffect::PostCompare(ToWorker::Set { key, value: json })));
         }
     }
 
@@ -285,7 +293,7 @@ impl Page {
         }
         if let Ok(Change::Live { key, value: json, scene }) = controls::apply_choice(choice, value, &c.scene) {
             c.scene = scene;
-            out.push(Effect::PostCompare(ToWorker::Set { key, value: json }));
+            out.push(Effect::Shell(ShellEffect::PostCompare(ToWorker::Set { key, value: json })));
         }
     }
 

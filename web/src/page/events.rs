@@ -171,31 +171,25 @@ pub enum Download {
     },
 }
 
-/// What the page must do after an event. View effects name what to redraw from the `Page`.
+/// What the page must do after an event: redraw part of the view from the `Page`, or have the
+/// shell act on the browser (post, start workers, the address bar, downloads).
 #[derive(Clone, Debug, PartialEq)]
 pub enum Effect {
-    Post(ToWorker),
-    PostRaw(String),
-    /// Ask for an animation frame (answered by `Event::AnimationFrame`).
-    RequestDraw,
+    View(ViewEffect),
+    Shell(ShellEffect),
+}
+
+/// What the view redraws from the `Page` (shell/view.rs matches every one).
+#[derive(Clone, Debug, PartialEq)]
+pub enum ViewEffect {
     DrawCell,
     DrawCharts,
-    /// The first frame is on screen (the page records the time for benchmarks).
-    FirstFrameDrawn,
     ShowStatus,
     /// The regime badge (`#regime`): the latest window's label and evidence.
     ShowRegime,
     /// The map panel: the map, the operating point, the hovered cell, the sweep's progress, the
     /// fluidization curve.
     ShowMap,
-    /// Start `n` sweep workers (each its own wasm instance), numbered from 0.
-    StartSweepWorkers(usize),
-    /// Terminate every sweep worker.
-    StopSweepWorkers,
-    PostSweep {
-        worker: usize,
-        message: ToWorker,
-    },
     /// The play button, the applied parameters and the performance line, from the last frame.
     ShowRun,
     /// Every control from the page's scene and values; clears the controls' messages.
@@ -225,23 +219,42 @@ pub enum Effect {
     ShowLayout,
     /// The replay slider, its caption and the resume button.
     ShowReplay,
-    /// Start recording the cell into a clip to be saved as this name, or stop and save it.
-    Record(Option<String>),
     /// The clip button's label.
     ShowRecording,
+    /// The compare panel, run B's cell and the caption over the cells.
+    ShowCompare,
+    ShowChart(Chart, bool),
+    ResizeCharts(bool),
+    /// Show the share link (the fragment; the view adds the page's address).
+    ShowShareLink(String),
+}
+
+/// What the shell does in the browser (shell/effects.rs matches every one).
+#[derive(Clone, Debug, PartialEq)]
+pub enum ShellEffect {
+    Post(ToWorker),
+    PostRaw(String),
+    /// Ask for an animation frame (answered by `Event::AnimationFrame`).
+    RequestDraw,
+    /// The first frame is on screen (the page records the time for benchmarks).
+    FirstFrameDrawn,
+    /// Start `n` sweep workers (each its own wasm instance), numbered from 0.
+    StartSweepWorkers(usize),
+    /// Terminate every sweep worker.
+    StopSweepWorkers,
+    PostSweep {
+        worker: usize,
+        message: ToWorker,
+    },
+    /// Start recording the cell into a clip to be saved as this name, or stop and save it.
+    Record(Option<String>),
     /// Start a new main worker in place of one that was lost (messages wait until it is Ready).
     RestartWorker,
     /// Start and stop run B's worker, post to it.
     StartCompareWorker,
     StopCompareWorker,
     PostCompare(ToWorker),
-    /// The compare panel, run B's cell and the caption over the cells.
-    ShowCompare,
-    ShowChart(Chart, bool),
-    ResizeCharts(bool),
     /// Replace the address bar's fragment.
     SetUrl(String),
-    /// Show the share link (the fragment; the view adds the page's address).
-    ShowShareLink(String),
     Download(Download),
 }

@@ -5,6 +5,8 @@
 //! filled in as they finish, progress, time left, cancel.
 use super::{Download, Effect, Page, Pending};
 use crate::page::regime_map::{self, local_axis, scene_value, RegimeMap, Source};
+use crate::page::ShellEffect;
+use crate::page::ViewEffect;
 use crate::shared::protocol::{FromWorker, ToWorker};
 use stokesbed::parameters::fmt;
 use stokesbed::scene::Hydrodynamics;
@@ -156,7 +158,7 @@ impl Page {
             }
             self.panel.hover = None;
         }
-        out.push(Effect::ShowMap);
+        out.push(Effect::View(ViewEffect::ShowMap));
     }
 
     pub(super) fn on_shipped_map(&mut self, out: &mut Vec<Effect>) {
@@ -169,7 +171,7 @@ impl Page {
         let cell = at.and_then(|(x, y)| self.panel.map.as_ref()?.cell_at(x, y));
         if cell != self.panel.hover {
             self.panel.hover = cell;
-            out.push(Effect::ShowMap);
+            out.push(Effect::View(ViewEffect::ShowMap));
         }
     }
 
@@ -180,7 +182,9 @@ impl Page {
         match map.scene_of(p) {
             Ok(scene) => {
                 let what = map.describe(p);
-                out.push(Effect::AskRestart(format!("Load the map point {what}? This restarts the run.")));
+                out.push(Effect::View(ViewEffect::AskRestart(format!(
+                    "Load the map point {what}? This restarts the run."
+                ))));
                 self.pending = Some(Pending { scene, control: None });
                 self.notify(format!("load {what}: confirm or cancel"), out);
             }
@@ -214,16 +218,16 @@ impl Page {
                 let points = sweep.jobs.len();
                 self.panel.map = Some(sweep.map(&self.scene));
                 self.panel.sweep = Some(sweep);
-                out.push(Effect::StopSweepWorkers);
-                out.push(Effect::StartSweepWorkers(n));
+                out.push(Effect::Shell(ShellEffect::StopSweepWorkers));
+                out.push(Effect::Shell(ShellEffect::StartSweepWorkers(n)));
                 for w in 0..n {
                     self.next_job(w, out);
                 }
                 self.notify(format!("sweep of {points} points started on {n} worker{}", plural(n)), out);
-                out.push(Effect::ShowMap);
+                out.push(Effect::View(ViewEffect::ShowMap));
             }
             Err(e) => {
-                out.push(Effect::Message { slot: "explore", text: e.clone() });
+                out.push(Effect::View(ViewEffect::Message { slot: "explore", text: e.clone() }));
                 self.notify(e, out);
             }
         }
@@ -296,13 +300,13 @@ impl Page {
             let job = &mut sweep.jobs[k];
             job.state = JobState::Running { worker: w, fraction: 0.0 };
             let msg = ToWorker::Sweep { id, scene: Box::new(job.scene.clone()), until: sweep.until };
-            out.push(Effect::PostSweep { worker: w, message: msg });
+            out.push(Effect::Shell(ShellEffect::PostSweep { worker: w, message: msg }));
         } else if sweep.done() == sweep.jobs.len() {
             sweep.finished = true;
             let failed = sweep.count(|s| matches!(s, JobState::Failed(_)));
             let secs = ((self.clock)() - sweep.started_at) / 1000.0;
             let n = sweep.jobs.len();
-            out.push(Effect::StopSweepWorkers);
+            out.push(Effect::Shell(ShellEffect::StopSweepWorkers));
             let failed = if failed > 0 { format!(", {failed} failed") } else { String::new() };
             self.notify(format!("sweep done: {n} points in {}{failed}", duration(secs)), out);
         }
@@ -332,7 +336,7 @@ impl Page {
             FromWorker::Error { message, .. } => self.fail_worker_job(w, message, out),
             _ => {}
         }
-        out.push(Effect::ShowMap);
+        out.push(Effect::View(ViewEffect::ShowMap));
     }
 
     /// Worker `w` failed (a panic, a trap): its point is failed and the sweep goes on.
@@ -345,7 +349,7 @@ impl Page {
         }
         self.refresh_sweep_map();
         self.next_job(w, out);
-        out.push(Effect::ShowMap);
+        out.push(Effect::View(ViewEffect::ShowMap));
     }
 
     fn refresh_sweep_map(&mut self) {
@@ -367,8 +371,8 @@ impl Page {
             }
         }
         let done = sweep.count(|s| matches!(s, JobState::Done(_)));
-        out.push(Effect::StopSweepWorkers);
-        out.push(Effect::ShowMap);
+        out.push(Effect::Shell(ShellEffect::StopSweepWorkers));
+        out.push(Effect::View(ViewEffect::ShowMap));
         self.notify(format!("sweep cancelled: {done} points finished"), out);
     }
 
@@ -378,13 +382,13 @@ impl Page {
                 let n = map.points.len();
                 self.panel.map = Some(map);
                 self.panel.hover = None;
-                out.push(Effect::Message { slot: "map-import", text: String::new() });
-                out.push(Effect::ShowMap);
+                out.push(Effect::View(ViewEffect::Message { slot: "map-import", text: String::new() }));
+                out.push(Effect::View(ViewEffect::ShowMap));
                 self.notify(format!("imported map {name}: {n} points"), out);
             }
             Err(e) => {
                 let msg = format!("map import failed: {e}");
-                out.push(Effect::Message { slot: "map-import", text: msg.clone() });
+                out.push(Effect::View(ViewEffect::Message { slot: "map-import", text: msg.clone() }));
                 self.notify(msg, out);
             }
         }
@@ -392,11 +396,11 @@ impl Page {
 
     pub(super) fn export_map(&mut self, out: &mut Vec<Effect>) {
         match &self.panel.map {
-            Some(map) => out.push(Effect::Download(Download::Text {
+            Some(map) => out.push(Effect::Shell(ShellEffect::Download(Download::Text {
                 name: "map.json".into(),
                 mime: "application/json",
                 text: map.to_json(),
-            })),
+            }))),
             None => self.notify("no map to export", out),
         }
     }

@@ -28,7 +28,7 @@ use crate::page::lesson::ViewMode;
 use crate::page::share::ShareState;
 use crate::shared::protocol::{BenchScope, ErrorCode, FrameHeader, FromWorker, ToWorker, PROTOCOL_VERSION};
 use crate::worker::engine::jobs::MAX_BENCH_REPEATS;
-pub use events::{key_event, DisplayChange, Download, Effect, Event};
+pub use events::{key_event, DisplayChange, Download, Effect, Event, ShellEffect, ViewEffect};
 use explore::MapPanel;
 use history::History;
 pub use lesson::{Layout, LessonEvent, LessonState, LessonText};
@@ -223,11 +223,14 @@ impl Page {
             snapshot_asked_at: clock(),
             clock,
         };
-        let mut out = vec![Effect::Post(page.init()), Effect::Post(ToWorker::SetBudget { steps_per_frame })];
+        let mut out = vec![
+            Effect::Shell(ShellEffect::Post(page.init())),
+            Effect::Shell(ShellEffect::Post(ToWorker::SetBudget { steps_per_frame })),
+        ];
         if page.running {
-            out.push(Effect::Post(ToWorker::Run));
+            out.push(Effect::Shell(ShellEffect::Post(ToWorker::Run)));
         }
-        out.extend([Effect::ShowScene, Effect::ShowStatus]);
+        out.extend([Effect::View(ViewEffect::ShowScene), Effect::View(ViewEffect::ShowStatus)]);
         page.follow_family(&mut out);
         if let Some(spec) = compare {
             page.start_compare(spec, &mut out);
@@ -241,7 +244,7 @@ impl Page {
         } else if page.mode == ViewMode::Basics {
             page.set_mode(ViewMode::Basics, &mut out);
         }
-        out.push(Effect::ShowLayout);
+        out.push(Effect::View(ViewEffect::ShowLayout));
         Ok((page, out))
     }
 
@@ -267,7 +270,7 @@ impl Page {
                 if self.error.is_none() {
                     self.error = Some(format!("worker error: {e}"));
                 }
-                out.push(Effect::ShowStatus);
+                out.push(Effect::View(ViewEffect::ShowStatus));
             }
             Event::Play => {
                 self.stop_scrubbing(&mut out);
@@ -275,15 +278,15 @@ impl Page {
                 self.notice = None;
                 let msg = if self.running { ToWorker::Pause } else { ToWorker::Run };
                 self.post_both(msg, &mut out);
-                out.push(Effect::ShowStatus);
+                out.push(Effect::View(ViewEffect::ShowStatus));
             }
             Event::Step => self.post_both(ToWorker::Step { n: self.steps_per_frame }, &mut out),
             Event::Reset => {
                 if self.recovery.take_resumed() {
                     // A new worker's own start is the state it resumed; the run's start is ours.
-                    out.push(Effect::Post(self.init()));
+                    out.push(Effect::Shell(ShellEffect::Post(self.init())));
                     if self.running {
-                        out.push(Effect::Post(ToWorker::Run));
+                        out.push(Effect::Shell(ShellEffect::Post(ToWorker::Run)));
                     }
                 } else {
                     self.post_both(ToWorker::Reset { seed: None }, &mut out);
@@ -305,16 +308,18 @@ impl Page {
             Event::MeasureCost => {
                 self.costs.clear();
                 self.costs_done = Some(false);
-                out.push(Effect::ShowCosts);
-                out.push(Effect::Post(ToWorker::Cost { steps: stokesbed::study::COST_STEPS as u32 }));
+                out.push(Effect::View(ViewEffect::ShowCosts));
+                out.push(Effect::Shell(ShellEffect::Post(ToWorker::Cost {
+                    steps: stokesbed::study::COST_STEPS as u32,
+                })));
             }
             Event::Bench { repeats, scope } => {
                 let repeats = repeats.trim().parse::<u32>().unwrap_or(5).clamp(1, MAX_BENCH_REPEATS);
                 self.bench = None;
                 self.bench_running = true;
                 self.bench_scope = BenchScope::parse(&scope);
-                out.push(Effect::ShowBench);
-                out.push(Effect::Post(ToWorker::Bench { repeats, scope: self.bench_scope }));
+                out.push(Effect::View(ViewEffect::ShowBench));
+                out.push(Effect::Shell(ShellEffect::Post(ToWorker::Bench { repeats, scope: self.bench_scope })));
             }
             Event::Display(change) => self.on_display(change, &mut out),
             Event::Probe(text) => self.on_probe(&text, &mut out),
@@ -323,7 +328,7 @@ impl Page {
             Event::Import(Ok(text)) => self.on_import(&text, &mut out),
             Event::Import(Err(e)) => self.notify(format!("import failed: {e}"), &mut out),
             Event::AnimationFrame => self.on_animation_frame(&mut out),
-            Event::Raw(text) => out.push(Effect::PostRaw(text)),
+            Event::Raw(text) => out.push(Effect::Shell(ShellEffect::PostRaw(text))),
             Event::Explore(req) => self.on_explore(req, &mut out),
             Event::CancelSweep => self.on_cancel_sweep(&mut out),
             Event::SweepWorker { worker, message } => self.on_sweep_worker(worker, message, &mut out),
@@ -350,7 +355,7 @@ impl Page {
 
     fn on_frame(&mut self, mut frame: Frame, out: &mut Vec<Effect>) {
         if self.ack_a(&frame, out) {
-            out.push(Effect::Post(ToWorker::FrameAck));
+            out.push(Effect::Shell(ShellEffect::Post(ToWorker::FrameAck)));
         }
         self.continue_after_recovery(&mut frame, out);
         let started = (self.clock)();
@@ -362,24 +367,24 @@ impl Page {
         if frame.header.fresh {
             self.resume = None;
             self.regimes.clear();
-            out.push(Effect::ShowRegime);
+            out.push(Effect::View(ViewEffect::ShowRegime));
         }
         if self.regimes.extend(&frame.header.regime) {
-            out.push(Effect::ShowRegime);
+            out.push(Effect::View(ViewEffect::ShowRegime));
         }
         if std::mem::take(&mut self.resync) {
             self.sync_from_echo(&frame.header.params);
-            out.extend([Effect::ShowScene]);
+            out.extend([Effect::View(ViewEffect::ShowScene)]);
         }
         let was_running = self.running;
         self.running = frame.header.running;
         self.frame = Some(frame);
         self.charts_dirty = true;
-        out.push(Effect::ShowRun);
+        out.push(Effect::View(ViewEffect::ShowRun));
         if was_running && !self.running {
             self.ask_snapshot(SnapshotFor::Url, out);
         } else if was_running != self.running {
-            out.push(Effect::SetUrl(self.address()));
+            out.push(Effect::Shell(ShellEffect::SetUrl(self.address())));
         } else if self.running && now - self.snapshot_asked_at >= SHARE_REFRESH_MS {
             self.ask_snapshot(SnapshotFor::Url, out);
         }
@@ -391,7 +396,7 @@ impl Page {
             FromWorker::Ready { version } => {
                 if version != PROTOCOL_VERSION {
                     self.error = Some(format!("worker protocol {version} ≠ page {PROTOCOL_VERSION}; reload"));
-                    out.push(Effect::ShowStatus);
+                    out.push(Effect::View(ViewEffect::ShowStatus));
                 }
             }
             FromWorker::Frame(header) => {
@@ -402,67 +407,67 @@ impl Page {
             FromWorker::Cost { rows, done } => {
                 self.costs = rows;
                 self.costs_done = Some(done);
-                out.push(Effect::ShowCosts);
+                out.push(Effect::View(ViewEffect::ShowCosts));
                 if done {
-                    out.push(Effect::ShowFidelity);
+                    out.push(Effect::View(ViewEffect::ShowFidelity));
                     self.notice = Some("cost measured in this browser".into());
-                    out.push(Effect::ShowStatus);
+                    out.push(Effect::View(ViewEffect::ShowStatus));
                 }
             }
             FromWorker::Bench { text } => {
                 self.bench = Some(text);
                 self.bench_running = false;
-                out.push(Effect::ShowBench);
+                out.push(Effect::View(ViewEffect::ShowBench));
                 self.notice = Some("benchmark done".into());
-                out.push(Effect::ShowStatus);
+                out.push(Effect::View(ViewEffect::ShowStatus));
             }
             // The main worker runs no sweep points; sweep workers' messages come as `SweepWorker`.
             FromWorker::SweepProgress { .. } | FromWorker::SweepPoint { .. } => {}
             FromWorker::Error { code, message } => {
                 self.resync |= matches!(code, ErrorCode::Invalid | ErrorCode::RestartNeeded);
                 self.error = Some(format!("{message} [{}]", code.as_str()));
-                out.push(Effect::ShowStatus);
+                out.push(Effect::View(ViewEffect::ShowStatus));
             }
         }
     }
 
     fn fail(&mut self, e: String, out: &mut Vec<Effect>) {
         self.error = Some(e);
-        out.push(Effect::ShowStatus);
+        out.push(Effect::View(ViewEffect::ShowStatus));
     }
 
     /// Shows `text` as the message of the moment (and clears the last error).
     fn notify(&mut self, text: impl Into<String>, out: &mut Vec<Effect>) {
         self.error = None;
         self.notice = Some(text.into());
-        out.push(Effect::ShowStatus);
+        out.push(Effect::View(ViewEffect::ShowStatus));
     }
 
     fn request_draw(&mut self, out: &mut Vec<Effect>) {
         if !self.draw_pending {
             self.draw_pending = true;
-            out.push(Effect::RequestDraw);
+            out.push(Effect::Shell(ShellEffect::RequestDraw));
         }
     }
 
     fn on_animation_frame(&mut self, out: &mut Vec<Effect>) {
         self.draw_pending = false;
         if self.frame.is_some() {
-            out.push(Effect::DrawCell);
+            out.push(Effect::View(ViewEffect::DrawCell));
             if !self.first_frame_drawn {
                 self.first_frame_drawn = true;
-                out.push(Effect::FirstFrameDrawn);
+                out.push(Effect::Shell(ShellEffect::FirstFrameDrawn));
             }
             let now = (self.clock)();
             if self.charts_dirty && now - self.chart_drawn_at >= CHART_INTERVAL_MS {
                 self.chart_drawn_at = now;
                 self.charts_dirty = false;
-                out.push(Effect::DrawCharts);
+                out.push(Effect::View(ViewEffect::DrawCharts));
             } else if self.charts_dirty {
                 self.request_draw(out);
             }
         }
-        out.push(Effect::ShowStatus);
+        out.push(Effect::View(ViewEffect::ShowStatus));
     }
 
     fn on_display(&mut self, change: DisplayChange, out: &mut Vec<Effect>) {
@@ -478,13 +483,13 @@ impl Page {
                 } else {
                     d.charts.remove(&chart);
                 }
-                out.push(Effect::ShowChart(chart, on));
+                out.push(Effect::View(ViewEffect::ShowChart(chart, on)));
                 self.remember_charts();
                 self.charts_dirty = true;
             }
             DisplayChange::ToggleLarge => {
                 d.large = !d.large;
-                out.push(Effect::ResizeCharts(d.large));
+                out.push(Effect::View(ViewEffect::ResizeCharts(d.large)));
                 self.charts_dirty = true;
             }
         }
@@ -496,10 +501,10 @@ impl Page {
         let l3 = self.scene.cell[2];
         if !(v.is_finite() && (0.0..l3).contains(&v)) {
             let msg = format!("probe height must be between 0 and {}", crate::page::controls::fmt(l3));
-            out.push(Effect::Message { slot: "probe", text: msg.clone() });
+            out.push(Effect::View(ViewEffect::Message { slot: "probe", text: msg.clone() }));
             return self.notify(msg, out);
         }
-        out.push(Effect::Message { slot: "probe", text: String::new() });
+        out.push(Effect::View(ViewEffect::Message { slot: "probe", text: String::new() }));
         self.history.probe_height = v;
         if let Some(cell) = self.frame.as_ref().map(|f| f.header.cell) {
             self.history.restart_stats(cell);
@@ -511,13 +516,13 @@ impl Page {
         self.scene = scene;
         self.generation += 1;
         self.resume = None;
-        out.push(Effect::Post(self.init()));
+        out.push(Effect::Shell(ShellEffect::Post(self.init())));
         if self.running {
-            out.push(Effect::Post(ToWorker::Run));
+            out.push(Effect::Shell(ShellEffect::Post(ToWorker::Run)));
         }
         self.values = crate::page::controls::values_of(&self.scene, &self.values, self.steps_per_frame);
-        out.push(Effect::ShowScene);
-        out.push(Effect::SetUrl(self.address()));
+        out.push(Effect::View(ViewEffect::ShowScene));
+        out.push(Effect::Shell(ShellEffect::SetUrl(self.address())));
         self.follow_family(out);
         self.restart_compare(out);
     }
@@ -525,14 +530,14 @@ impl Page {
     fn on_import(&mut self, text: &str, out: &mut Vec<Effect>) {
         match Scene::from_json(text) {
             Ok(scene) => {
-                out.push(Effect::Message { slot: "import", text: String::new() });
+                out.push(Effect::View(ViewEffect::Message { slot: "import", text: String::new() }));
                 let name = scene.name.clone();
                 self.restart(scene, out);
                 self.notify(format!("imported scene {name}"), out);
             }
             Err(e) => {
                 let msg = format!("import failed: {e}");
-                out.push(Effect::Message { slot: "import", text: msg.clone() });
+                out.push(Effect::View(ViewEffect::Message { slot: "import", text: msg.clone() }));
                 self.notify(msg, out);
             }
         }

@@ -2,6 +2,8 @@
 //! scrubs back through them (the run pauses), and "Resume from here", which forks the run from
 //! the frame shown with the current settings (the worker keeps the exact states).
 use super::{Effect, Frame, Page};
+use crate::page::ShellEffect;
+use crate::page::ViewEffect;
 use crate::shared::protocol::ToWorker;
 
 /// Positions of the replay slider (0 the oldest kept frame, this the newest).
@@ -34,8 +36,8 @@ impl Page {
             self.post_both(ToWorker::Pause, out);
         }
         self.scrub = Some(step);
-        out.push(Effect::ShowReplay);
-        out.push(Effect::ShowStatus);
+        out.push(Effect::View(ViewEffect::ShowReplay));
+        out.push(Effect::View(ViewEffect::ShowStatus));
         self.request_draw(out);
     }
 
@@ -49,12 +51,12 @@ impl Page {
             return self.notify("scrub back with the replay slider first", out);
         };
         let t = self.replay.find(step).map_or(0.0, |f| f.header.t);
-        out.push(Effect::Post(ToWorker::Rewind { step }));
-        out.push(Effect::Post(ToWorker::Run));
+        out.push(Effect::Shell(ShellEffect::Post(ToWorker::Rewind { step })));
+        out.push(Effect::Shell(ShellEffect::Post(ToWorker::Run)));
         self.replay.truncate_after(step);
         self.history.truncate_after(t);
         self.regimes.clear();
-        out.extend([Effect::ShowReplay, Effect::ShowRegime]);
+        out.extend([Effect::View(ViewEffect::ShowReplay), Effect::View(ViewEffect::ShowRegime)]);
         self.charts_dirty = true;
         self.notify(
             format!("resumed from t = {}: the run forks here with the current settings", crate::page::controls::fmt(t)),
@@ -65,7 +67,7 @@ impl Page {
     /// Back to the live end of the run (Play while scrubbing).
     pub(super) fn stop_scrubbing(&mut self, out: &mut Vec<Effect>) {
         if self.scrub.take().is_some() {
-            out.push(Effect::ShowReplay);
+            out.push(Effect::View(ViewEffect::ShowReplay));
             self.request_draw(out);
         }
     }

@@ -5,6 +5,8 @@
 //! lost again before it makes a step counts towards [`MAX_RECOVERIES`], then the page gives up.
 use super::{Effect, Frame, Page};
 use crate::page::controls::fmt;
+use crate::page::ShellEffect;
+use crate::page::ViewEffect;
 use crate::shared::protocol::ToWorker;
 
 /// New workers started in a row without one of them making a step; then the page stops trying.
@@ -41,7 +43,7 @@ impl Page {
                 self.recovery.in_a_row + 1,
                 fmt(self.last_good_state().time)
             ));
-            return out.push(Effect::ShowStatus);
+            return out.push(Effect::View(ViewEffect::ShowStatus));
         }
         self.recovery.in_a_row += 1;
         let state = self.last_good_state();
@@ -52,11 +54,11 @@ impl Page {
         if self.compare.is_some() {
             self.stop_compare(out);
         }
-        out.push(Effect::RestartWorker);
-        out.push(Effect::Post(Page::init_of(state)));
-        out.push(Effect::Post(ToWorker::SetBudget { steps_per_frame: self.steps_per_frame }));
+        out.push(Effect::Shell(ShellEffect::RestartWorker));
+        out.push(Effect::Shell(ShellEffect::Post(Page::init_of(state))));
+        out.push(Effect::Shell(ShellEffect::Post(ToWorker::SetBudget { steps_per_frame: self.steps_per_frame })));
         if self.running {
-            out.push(Effect::Post(ToWorker::Run));
+            out.push(Effect::Shell(ShellEffect::Post(ToWorker::Run)));
         }
         self.recovery.resuming = Some(t);
         self.recovery.resumed = true;
@@ -67,12 +69,12 @@ impl Page {
         let mut lost = Vec::new();
         if std::mem::take(&mut self.bench_running) {
             self.bench = Some("the worker stopped during the benchmark; run it again".into());
-            out.push(Effect::ShowBench);
+            out.push(Effect::View(ViewEffect::ShowBench));
             lost.push("the benchmark");
         }
         if self.costs_done == Some(false) {
             (self.costs_done, self.costs) = (None, Vec::new());
-            out.push(Effect::ShowCosts);
+            out.push(Effect::View(ViewEffect::ShowCosts));
             lost.push("the cost measurement");
         }
         let lost = if lost.is_empty() { String::new() } else { format!(" ({} stopped with it)", lost.join(" and ")) };
@@ -95,8 +97,8 @@ impl Page {
             // from 0 in the new worker, so the kept frames of the old one cannot be resumed.
             self.replay.clear();
             self.regimes.clear();
-            out.push(Effect::ShowReplay);
-            out.push(Effect::ShowRegime);
+            out.push(Effect::View(ViewEffect::ShowReplay));
+            out.push(Effect::View(ViewEffect::ShowRegime));
         } else if !frame.header.fresh && self.recovery.resuming.is_none() {
             self.recovery.in_a_row = 0;
         }

@@ -3,6 +3,8 @@
 //! cell and the shown plots, the lesson step, the share link), as an HTML file.
 use super::{Download, Effect, Page};
 use crate::page::ids::{self, Chart};
+use crate::page::ShellEffect;
+use crate::page::ViewEffect;
 
 /// Where the DOM edge puts each image (`data-canvas="ID"` becomes the canvas's PNG) and the
 /// run's link (`{{link}}` becomes the page's address with the share fragment).
@@ -13,19 +15,19 @@ impl Page {
     pub(super) fn on_clip(&mut self, out: &mut Vec<Effect>) {
         self.recording = !self.recording;
         if self.recording {
-            out.push(Effect::Record(Some(format!("{}-clip.webm", self.scene.name))));
+            out.push(Effect::Shell(ShellEffect::Record(Some(format!("{}-clip.webm", self.scene.name)))));
             self.notify("recording the cell: press the button again to save the clip", out);
         } else {
-            out.push(Effect::Record(None));
+            out.push(Effect::Shell(ShellEffect::Record(None)));
             self.notify("saving the clip", out);
         }
-        out.push(Effect::ShowRecording);
+        out.push(Effect::View(ViewEffect::ShowRecording));
     }
 
     /// The recorder could not start or save (unsupported browser, no canvas): why.
     pub(super) fn clip_failed(&mut self, why: String, out: &mut Vec<Effect>) {
         self.recording = false;
-        out.push(Effect::ShowRecording);
+        out.push(Effect::View(ViewEffect::ShowRecording));
         self.notify(format!("clip: {why}"), out);
     }
 

@@ -117,7 +117,7 @@ thread_local! {
 const CLIP_FPS: f64 = 30.0;
 
 /// Starts recording the cell canvas (WebM); `name` is the file the clip is saved as on stop.
-pub fn start_clip(name: &str, on_error: fn(String)) -> Result<(), String> {
+pub fn start_clip(name: &str, on_error: impl Fn(String) + 'static) -> Result<(), String> {
     let c = canvas(crate::page::ids::CELL).ok_or("no cell canvas")?;
     let stream = c.capture_stream_with_frame_request_rate(CLIP_FPS).map_err(js_error)?;
     let options = web_sys::MediaRecorderOptions::new();

@@ -2,6 +2,7 @@
 //! carries out its effects; no logic of its own that a native test could not reach.
 pub mod chart;
 pub mod dom;
+pub mod effects;
 pub mod export;
 pub mod lifeline;
 pub mod link;

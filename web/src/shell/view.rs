@@ -3,51 +3,51 @@
 use crate::page::controls::{self, fmt, SLIDERS};
 use crate::page::ids::{self, Choice};
 use crate::page::units::Physical;
-use crate::page::{Effect, Page};
+use crate::page::{Page, ViewEffect};
 use crate::shell::dom::{self, by_id, input, set_text};
 use crate::shell::{plots, ui};
 use wasm_bindgen::JsCast;
 use web_sys::HtmlCanvasElement;
 
-/// Carries out one view effect (the others are the shell's: posting, downloads, the URL).
-pub fn show(page: &Page, effect: &Effect) {
+/// Carries out one view effect (the shell's own are shell/effects.rs's).
+pub fn show(page: &Page, effect: &ViewEffect) {
     match effect {
-        Effect::DrawCell => plots::draw_cell(page),
-        Effect::DrawCharts => plots::draw_charts(page),
-        Effect::ShowStatus => set_text(ids::STATUS, &page.status_text()),
-        Effect::ShowRegime => show_regime(page),
-        Effect::ShowMap => crate::shell::map_view::show(page),
-        Effect::ShowRun => show_run(page),
-        Effect::ShowScene => show_scene(page),
-        Effect::ShowValues { except } => ui::show_values(&page.values, *except),
-        Effect::ShowNumber { control, value } => {
+        ViewEffect::DrawCell => plots::draw_cell(page),
+        ViewEffect::DrawCharts => plots::draw_charts(page),
+        ViewEffect::ShowStatus => set_text(ids::STATUS, &page.status_text()),
+        ViewEffect::ShowRegime => show_regime(page),
+        ViewEffect::ShowMap => crate::shell::map_view::show(page),
+        ViewEffect::ShowRun => show_run(page),
+        ViewEffect::ShowScene => show_scene(page),
+        ViewEffect::ShowValues { except } => ui::show_values(&page.values, *except),
+        ViewEffect::ShowNumber { control, value } => {
             if let Some(n) = input(&ids::number(control.name())) {
                 n.set_value(&fmt(*value));
             }
         }
-        Effect::Message { slot, text } => ui::show_message(slot, text),
-        Effect::AskRestart(text) => {
+        ViewEffect::Message { slot, text } => ui::show_message(slot, text),
+        ViewEffect::AskRestart(text) => {
             set_text(ids::CONFIRM_TEXT, text);
             dom::set_hidden(ids::CONFIRM, false);
             if let Some(b) = by_id(ids::CONFIRM_YES).and_then(|e| e.dyn_into::<web_sys::HtmlElement>().ok()) {
                 let _ = b.focus();
             }
         }
-        Effect::CloseConfirm => dom::set_hidden(ids::CONFIRM, true),
-        Effect::ShowFidelity => show_fidelity(page),
-        Effect::ShowCosts => set_text(ids::COST_OUT, &page.costs_text()),
-        Effect::ShowBench => set_text(ids::BENCH_OUT, &page.bench_text()),
-        Effect::ShowLesson => show_lesson(page),
-        Effect::ShowReplay => show_replay(page),
-        Effect::ShowCompare => show_compare(page),
-        Effect::ShowRecording => {
+        ViewEffect::CloseConfirm => dom::set_hidden(ids::CONFIRM, true),
+        ViewEffect::ShowFidelity => show_fidelity(page),
+        ViewEffect::ShowCosts => set_text(ids::COST_OUT, &page.costs_text()),
+        ViewEffect::ShowBench => set_text(ids::BENCH_OUT, &page.bench_text()),
+        ViewEffect::ShowLesson => show_lesson(page),
+        ViewEffect::ShowReplay => show_replay(page),
+        ViewEffect::ShowCompare => show_compare(page),
+        ViewEffect::ShowRecording => {
             let label = if page.recording { "Stop and save clip" } else { "Record clip" };
             set_text(&ids::Export::Clip.button(), label);
         }
-        Effect::ShowLayout => show_layout(page),
-        Effect::ShowChart(chart, shown) => dom::set_hidden(&chart.figure(), !shown),
-        Effect::ResizeCharts(large) => resize_charts(*large),
-        Effect::ShowShareLink(fragment) => {
+        ViewEffect::ShowLayout => show_layout(page),
+        ViewEffect::ShowChart(chart, shown) => dom::set_hidden(&chart.figure(), !shown),
+        ViewEffect::ResizeCharts(large) => resize_charts(*large),
+        ViewEffect::ShowShareLink(fragment) => {
             let base = web_sys::window().and_then(|w| w.location().href().ok()).unwrap_or_default();
             let base = base.split('#').next().unwrap_or_default().to_string();
             if let Some(i) = input(ids::SHARE_URL) {
@@ -55,20 +55,6 @@ pub fn show(page: &Page, effect: &Effect) {
                 i.select();
             }
         }
-        Effect::Post(_)
-        | Effect::PostRaw(_)
-        | Effect::RequestDraw
-        | Effect::FirstFrameDrawn
-        | Effect::SetUrl(_)
-        | Effect::StartSweepWorkers(_)
-        | Effect::StopSweepWorkers
-        | Effect::PostSweep { .. }
-        | Effect::StartCompareWorker
-        | Effect::RestartWorker
-        | Effect::StopCompareWorker
-        | Effect::PostCompare(_)
-        | Effect::Record(_)
-        | Effect::Download(_) => {}
     }
 }
 

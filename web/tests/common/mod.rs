@@ -6,6 +6,7 @@ use std::cell::Cell;
 use std::collections::VecDeque;
 use stokesbed::Scene;
 use stokesbed_web::page::share::ShareState;
+use stokesbed_web::page::ShellEffect;
 use stokesbed_web::page::{Effect, Event, Frame, Page};
 use stokesbed_web::shared::protocol::ToWorker;
 use stokesbed_web::worker::engine::{Engine, Outgoing};
@@ -23,11 +24,11 @@ pub fn advance_clock(ms: f64) {
 }
 
 pub fn posts(effects: &[Effect]) -> Vec<&ToWorker> {
-    effects.iter().filter_map(|e| if let Effect::Post(m) = e { Some(m) } else { None }).collect()
+    effects.iter().filter_map(|e| if let Effect::Shell(ShellEffect::Post(m)) = e { Some(m) } else { None }).collect()
 }
 
 pub fn url(effects: &[Effect]) -> Option<&String> {
-    effects.iter().rev().find_map(|e| if let Effect::SetUrl(f) = e { Some(f) } else { None })
+    effects.iter().rev().find_map(|e| if let Effect::Shell(ShellEffect::SetUrl(f)) = e { Some(f) } else { None })
 }
 
 /// A page and an engine wired back to back, as the worker link would wire them. What the engine
@@ -68,7 +69,7 @@ impl Loop {
     /// Posts the page's messages to the engine.
     pub fn carry(&mut self, effects: Vec<Effect>) {
         for e in &effects {
-            if let Effect::Post(msg) = e {
+            if let Effect::Shell(ShellEffect::Post(msg)) = e {
                 self.inbox.extend(self.engine.collect(msg.clone(), &now));
             }
         }

@@ -3,6 +3,8 @@
 use crate::page::controls::{self, Apply, Change, Control};
 use crate::page::fidelity;
 use crate::page::ids::Choice;
+use crate::page::ShellEffect;
+use crate::page::ViewEffect;
 use crate::page::{Effect, Page, Pending};
 use crate::shared::protocol::{Params, ToWorker};
 use stokesbed::Scene;
@@ -11,7 +13,7 @@ impl Page {
     pub(in crate::page) fn on_slide(&mut self, control: Control, position: f64, released: bool, out: &mut Vec<Effect>) {
         let Some(slider) = controls::slider(control) else { return };
         let value = slider.from_position(position);
-        out.push(Effect::ShowNumber { control, value });
+        out.push(Effect::View(ViewEffect::ShowNumber { control, value }));
         // A restart asks once, when the slider is let go; a live value follows the slider.
         if released || slider.apply != Apply::Restart {
             self.on_value(control, value, out);
@@ -22,12 +24,12 @@ impl Page {
     pub(in crate::page) fn on_value(&mut self, control: Control, value: f64, out: &mut Vec<Effect>) {
         match controls::apply(control, value, &self.scene, &self.values) {
             Ok(change) => {
-                out.push(Effect::Message { slot: control.name(), text: String::new() });
+                out.push(Effect::View(ViewEffect::Message { slot: control.name(), text: String::new() }));
                 self.apply_change(change, Some((control, value)), out);
             }
             Err(msg) => {
-                out.push(Effect::Message { slot: control.name(), text: msg.clone() });
-                out.push(Effect::ShowValues { except: Some(control) });
+                out.push(Effect::View(ViewEffect::Message { slot: control.name(), text: msg.clone() }));
+                out.push(Effect::View(ViewEffect::ShowValues { except: Some(control) }));
                 self.notify(msg, out);
             }
         }
@@ -41,11 +43,11 @@ impl Page {
                     self.values.insert(c, v);
                     self.mirror_control(c, v, out);
                 }
-                out.push(Effect::Post(ToWorker::Set { key, value }));
+                out.push(Effect::Shell(ShellEffect::Post(ToWorker::Set { key, value })));
                 self.error = None;
                 self.notice = None;
-                out.push(Effect::SetUrl(self.address()));
-                out.push(Effect::ShowFidelity);
+                out.push(Effect::Shell(ShellEffect::SetUrl(self.address())));
+                out.push(Effect::View(ViewEffect::ShowFidelity));
                 // A stepper change may open the family's map made with that stepper.
                 self.follow_family(out);
             }
@@ -53,20 +55,22 @@ impl Page {
                 self.steps_per_frame = n;
                 self.values.insert(Control::Speed, n as f64);
                 self.post_both(ToWorker::SetBudget { steps_per_frame: n }, out);
-                out.push(Effect::SetUrl(self.address()));
+                out.push(Effect::Shell(ShellEffect::SetUrl(self.address())));
             }
             Change::Restart { scene, what } => {
-                out.push(Effect::AskRestart(format!("Changing {what} needs a new configuration. Restart the run?")));
+                out.push(Effect::View(ViewEffect::AskRestart(format!(
+                    "Changing {what} needs a new configuration. Restart the run?"
+                ))));
                 self.pending = Some(Pending { scene, control });
                 self.notify(format!("changing {what} restarts the run: confirm or cancel"), out);
                 return;
             }
         }
-        out.push(Effect::ShowStatus);
+        out.push(Effect::View(ViewEffect::ShowStatus));
     }
 
     pub(in crate::page) fn on_confirm(&mut self, yes: bool, out: &mut Vec<Effect>) {
-        out.push(Effect::CloseConfirm);
+        out.push(Effect::View(ViewEffect::CloseConfirm));
         let Some(Pending { scene, control }) = self.pending.take() else { return };
         if yes {
             if let Some((c, v)) = control {
@@ -83,7 +87,7 @@ impl Page {
             }
         } else {
             self.values = controls::values_of(&self.scene, &self.values, self.steps_per_frame);
-            out.push(Effect::ShowScene);
+            out.push(Effect::View(ViewEffect::ShowScene));
             self.notify("change cancelled", out);
         }
     }
@@ -102,7 +106,7 @@ impl Page {
                 self.mirror_choice(choice, value, out);
             }
             Err(e) => {
-                out.push(Effect::ShowScene);
+                out.push(Effect::View(ViewEffect::ShowScene));
                 self.notify(e, out);
             }
         }
@@ -123,7 +127,7 @@ impl Page {
         match change {
             Ok(change) => self.apply_change(change, None, out),
             Err(e) => {
-                out.push(Effect::ShowScene);
+                out.push(Effect::View(ViewEffect::ShowScene));
                 self.notify(e, out);
             }
         }
@@ -153,20 +157,20 @@ impl Page {
                 .and_then(|s| s.with_set("dt", &dt))
                 .map_err(|e| e.to_string())?;
             self.scene = scene;
-            out.push(Effect::Post(ToWorker::Set { key: "fidelity".into(), value: json }));
-            out.push(Effect::Post(ToWorker::Set { key: "dt".into(), value: dt }));
+            out.push(Effect::Shell(ShellEffect::Post(ToWorker::Set { key: "fidelity".into(), value: json })));
+            out.push(Effect::Shell(ShellEffect::Post(ToWorker::Set { key: "dt".into(), value: dt })));
             Ok(why)
         });
         match applied {
             Ok(why) => {
                 self.values = controls::values_of(&self.scene, &self.values, self.steps_per_frame);
-                out.push(Effect::ShowScene);
-                out.push(Effect::Message { slot: "auto", text: String::new() });
-                out.push(Effect::SetUrl(self.address()));
+                out.push(Effect::View(ViewEffect::ShowScene));
+                out.push(Effect::View(ViewEffect::Message { slot: "auto", text: String::new() }));
+                out.push(Effect::Shell(ShellEffect::SetUrl(self.address())));
                 self.notify(why, out);
             }
             Err(e) => {
-                out.push(Effect::Message { slot: "auto", text: e.clone() });
+                out.push(Effect::View(ViewEffect::Message { slot: "auto", text: e.clone() }));
                 self.notify(e, out);
             }
         }

@@ -4,6 +4,8 @@
 use crate::page::controls::{self, Change, Control, SLIDERS};
 use crate::page::ids::{self, Chart};
 use crate::page::lesson::{self, Lesson, ViewMode, BASICS_CHARTS, BASICS_CONTROLS};
+use crate::page::ShellEffect;
+use crate::page::ViewEffect;
 use crate::page::{Effect, Page};
 use crate::shared::protocol::ToWorker;
 use std::collections::BTreeSet;
@@ -60,7 +62,7 @@ impl Page {
             LessonEvent::ShowAnswer => {
                 if let Some(l) = &mut self.lesson {
                     l.answer_shown = true;
-                    out.push(Effect::ShowLesson);
+                    out.push(Effect::View(ViewEffect::ShowLesson));
                 }
             }
             LessonEvent::Exit => self.exit_lesson(out),
@@ -76,7 +78,7 @@ impl Page {
                 self.enter_step(k, false, out);
             }
             Err(e) => {
-                out.push(Effect::ShowLesson);
+                out.push(Effect::View(ViewEffect::ShowLesson));
                 self.notify(e, out)
             }
         }
@@ -113,7 +115,11 @@ impl Page {
         let step = state.lesson.steps[k].clone();
         self.mode = step.view;
         self.show_charts(step.plots.iter().copied().collect(), out);
-        out.extend([Effect::ShowLesson, Effect::ShowLayout, Effect::SetUrl(self.address())]);
+        out.extend([
+            Effect::View(ViewEffect::ShowLesson),
+            Effect::View(ViewEffect::ShowLayout),
+            Effect::Shell(ShellEffect::SetUrl(self.address())),
+        ]);
         self.notify(format!("lesson: {title}, step {} of {n}", k + 1), out);
     }
 
@@ -137,11 +143,11 @@ impl Page {
             {
                 self.scene = scene;
                 self.values.insert(control, value);
-                out.push(Effect::Post(ToWorker::Set { key, value: json }));
+                out.push(Effect::Shell(ShellEffect::Post(ToWorker::Set { key, value: json })));
             }
         }
         self.values = controls::values_of(&self.scene, &self.values, self.steps_per_frame);
-        out.push(Effect::ShowScene);
+        out.push(Effect::View(ViewEffect::ShowScene));
     }
 
     fn exit_lesson(&mut self, out: &mut Vec<Effect>) {
@@ -154,7 +160,11 @@ impl Page {
             self.notify(why, out);
         }
         self.show_mode_charts(out);
-        out.extend([Effect::ShowLesson, Effect::ShowLayout, Effect::SetUrl(self.address())]);
+        out.extend([
+            Effect::View(ViewEffect::ShowLesson),
+            Effect::View(ViewEffect::ShowLayout),
+            Effect::Shell(ShellEffect::SetUrl(self.address())),
+        ]);
     }
 
     /// The plots of the view outside a lesson: Basics its two, Full the ones chosen before.
@@ -184,7 +194,7 @@ impl Page {
         if self.lesson.is_none() {
             self.show_mode_charts(out);
         }
-        out.extend([Effect::ShowLayout, Effect::SetUrl(self.address())]);
+        out.extend([Effect::View(ViewEffect::ShowLayout), Effect::Shell(ShellEffect::SetUrl(self.address()))]);
     }
 
     /// Shows exactly `charts`; the Full view's own choice is kept while Basics or a lesson
@@ -194,7 +204,7 @@ impl Page {
             self.full_charts = charts.clone();
         }
         for chart in Chart::ALL {
-            out.push(Effect::ShowChart(chart, charts.contains(&chart)));
+            out.push(Effect::View(ViewEffect::ShowChart(chart, charts.contains(&chart))));
         }
         self.display.charts = charts;
         self.charts_dirty = true;

@@ -2,6 +2,8 @@
 //! share box, the address bar), and the link of the run.
 use crate::page::ids::Export;
 use crate::page::share::ShareState;
+use crate::page::ShellEffect;
+use crate::page::ViewEffect;
 use crate::page::{Download, Effect, Page};
 use crate::shared::protocol::ToWorker;
 use stokesbed::Scene;
@@ -31,25 +33,25 @@ impl Page {
                 charts: self.display.charts.iter().copied().collect(),
             },
         };
-        out.push(Effect::Download(download));
+        out.push(Effect::Shell(ShellEffect::Download(download)));
         self.notify(format!("exported the {}", kind.name()), out);
     }
 
     pub(in crate::page) fn ask_snapshot(&mut self, purpose: SnapshotFor, out: &mut Vec<Effect>) {
         self.snapshots.push_back((purpose, self.generation));
         self.snapshot_asked_at = (self.clock)();
-        out.push(Effect::Post(ToWorker::Snapshot));
+        out.push(Effect::Shell(ShellEffect::Post(ToWorker::Snapshot)));
     }
 
     pub(in crate::page) fn on_snapshot(&mut self, t: f64, scene: Scene, out: &mut Vec<Effect>) {
         let Some((purpose, generation)) = self.snapshots.pop_front() else { return };
         if purpose == SnapshotFor::Export {
             let name = format!("{}-t{}.json", scene.name, crate::page::controls::fmt(t));
-            out.push(Effect::Download(Download::Text {
+            out.push(Effect::Shell(ShellEffect::Download(Download::Text {
                 name: name.clone(),
                 mime: "application/json",
                 text: scene.to_json(),
-            }));
+            })));
             return self.notify(format!("exported {name}"), out);
         }
         if generation != self.generation {
@@ -57,9 +59,9 @@ impl Page {
         }
         self.resume = Some(scene);
         let fragment = self.fragment();
-        out.push(Effect::SetUrl(self.address()));
+        out.push(Effect::Shell(ShellEffect::SetUrl(self.address())));
         if purpose == SnapshotFor::Share {
-            out.push(Effect::ShowShareLink(fragment));
+            out.push(Effect::View(ViewEffect::ShowShareLink(fragment)));
             self.notify(format!("share link below: it resumes the run at t = {}", crate::page::controls::fmt(t)), out);
         }
     }
