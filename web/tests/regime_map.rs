@@ -49,9 +49,11 @@ fn every_shipped_map_parses_and_every_preset_has_one() {
         assert!(FAMILIES.iter().any(|f| f.name == family_of(&scene).name), "{name}");
     }
     let bubbling = Scene::preset("bubbling").unwrap();
-    assert_eq!(family_of(&bubbling).name, "bubbling-thesis", "no map of the preset's stepper: the first");
+    assert_eq!(family_of(&bubbling).name, "bubbling", "the preset's own stepper");
     assert_eq!(family_of(&stepped("bubbling", "thesis-exponential")).name, "bubbling-thesis");
-    assert_eq!(family_of(&Scene::preset("fcc-riser").unwrap()).name, "bubbling-thesis", "the fallback");
+    assert_eq!(family_of(&stepped("bubbling", "rk4")).name, "bubbling", "no map of that stepper: the first");
+    assert_eq!(family_of(&Scene::preset("spouted-bed").unwrap()).name, "spout-thesis", "its only map");
+    assert_eq!(family_of(&Scene::preset("fcc-riser").unwrap()).name, "bubbling", "the fallback");
 }
 
 #[test]
@@ -135,6 +137,33 @@ fn the_shipped_map_gives_the_expansion_and_no_drag() {
     assert!(c.expansion[7].unwrap() > 1.3, "the bed expands at u* 0.6: {:?}", c.expansion);
     assert!(c.drag.iter().all(Option::is_none) && c.u_mf.is_none(), "made before the drag was measured");
     assert!(c.pressure.iter().all(Option::is_none) && !c.held.iter().any(|&h| h), "and before the pressure drop");
+}
+
+/// The backward-Euler bubbling map carries the moving bed's pressure drop. Its St 5.179 row is
+/// held to the momentum balance (gas force + contact force = weight, the bed's momentum change
+/// negligible at that St) and to a packed branch linear in u* (Stokes flow through a fixed bed).
+#[test]
+fn the_backward_euler_map_gives_the_pressure_drop_of_the_moving_bed() {
+    let map = shipped("bubbling");
+    assert_eq!(map.base.fidelity.stepper.name(), "backward-euler");
+    let c = fluidization_curve(&map, &Scene::preset("bubbling").unwrap().with_set("st", "5").unwrap()).unwrap();
+    assert_eq!(c.row, Some(("st".to_string(), "5.179".to_string())));
+    let pressure: Vec<f64> = c.pressure.iter().map(|p| p.unwrap()).collect();
+    for (i, u) in c.u.iter().enumerate() {
+        let p = map.points.iter().find(|p| p.params["gas.u"] == *u && p.params["st"] == 5.179).unwrap();
+        let balance = p.pressure_drop.unwrap() + p.contact.unwrap();
+        assert!(
+            (balance - 1.0).abs() < 2e-3,
+            "u* {u}: gas {} + contact {} = {balance}",
+            pressure[i],
+            p.contact.unwrap()
+        );
+    }
+    let (d1, d2) = (pressure[1] - pressure[0], pressure[2] - pressure[1]);
+    assert!((d1 - d2).abs() < 0.1 * d1, "the packed branch is linear in u*: {pressure:?}");
+    let u_mf = c.u_mf.unwrap();
+    assert!((0.08..0.2).contains(&u_mf), "u_mf {u_mf} between the last packed point and bubbling");
+    assert!(!c.held[4] && c.held[5..].iter().all(|&h| h), "held from above from u* 0.3: {:?}", c.held);
 }
 
 #[test]
@@ -230,7 +259,7 @@ fn explore_runs_a_grid_around_the_point_on_the_workers_and_fills_the_map() {
     page.update(Event::ImportMap { name: "map.json".into(), text: Ok(text.clone()) });
     assert_eq!(page.panel.map.as_ref().unwrap().source, Source::Imported("map.json".into()));
     page.update(Event::ShippedMap);
-    assert_eq!(page.panel.map.as_ref().unwrap().source, Source::Shipped("bubbling-thesis"));
+    assert_eq!(page.panel.map.as_ref().unwrap().source, Source::Shipped("bubbling"));
 }
 
 #[test]
@@ -355,7 +384,7 @@ fn the_worker_runs_a_sweep_point_and_reports_progress_or_the_error() {
 #[test]
 fn a_click_on_the_map_asks_then_loads_that_point() {
     let mut page = page();
-    assert_eq!(page.panel.map.as_ref().unwrap().source, Source::Shipped("bubbling-thesis"));
+    assert_eq!(page.panel.map.as_ref().unwrap().source, Source::Shipped("bubbling"));
     // Hover, then click the centre of cell (4, 3): u* 0.2, St 5.179.
     let (fx, fy) = (4.5 / 8.0, 1.0 - 3.5 / 8.0);
     page.update(Event::MapHover(Some((fx, fy))));

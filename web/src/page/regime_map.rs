@@ -14,15 +14,22 @@ pub struct Family {
     json: &'static str,
 }
 
-/// Every shipped map (assets/maps/README.md gives their commands); a family may ship a map per
-/// stepper, the first of a preset's maps being its default. The bubbling map is the fallback of
-/// presets no family names: St and u* are in every scene.
-pub const FAMILIES: [Family; 4] = [
+/// Every shipped map (assets/maps/README.md gives their commands): each family's map made with
+/// backward Euler (the presets' stepper) first, the one made with the thesis stepper beside it;
+/// the spouted bed's backward-Euler map (dt 0.025, four times the others' cost) is not made yet.
+/// The bubbling map is the fallback of presets no family names: St and u* are in every scene.
+pub const FAMILIES: [Family; 7] = [
+    Family {
+        name: "bubbling",
+        presets: BUBBLING_PRESETS,
+        json: include_str!("../../../assets/maps/bubbling/map.json"),
+    },
     Family {
         name: "bubbling-thesis",
         presets: BUBBLING_PRESETS,
         json: include_str!("../../../assets/maps/bubbling-thesis/map.json"),
     },
+    Family { name: "slugging", presets: &["slugging"], json: include_str!("../../../assets/maps/slugging/map.json") },
     Family {
         name: "slugging-thesis",
         presets: &["slugging"],
@@ -32,6 +39,11 @@ pub const FAMILIES: [Family; 4] = [
         name: "spout-thesis",
         presets: &["spouted-bed"],
         json: include_str!("../../../assets/maps/spout-thesis/map.json"),
+    },
+    Family {
+        name: "cohesion",
+        presets: COHESION_PRESETS,
+        json: include_str!("../../../assets/maps/cohesion/map.json"),
     },
     Family {
         name: "cohesion-thesis",
