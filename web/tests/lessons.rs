@@ -16,9 +16,8 @@ use stokesbed_web::page::share::ShareState;
 use stokesbed_web::page::{DisplayChange, Effect, Event, LessonEvent, Page};
 use stokesbed_web::shared::protocol::ToWorker;
 
-fn now() -> f64 {
-    0.0
-}
+mod common;
+use common::now;
 
 fn posts(effects: &[Effect]) -> Vec<&ToWorker> {
     effects.iter().filter_map(|e| if let Effect::Shell(ShellEffect::Post(m)) = e { Some(m) } else { None }).collect()

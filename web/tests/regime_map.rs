@@ -21,9 +21,8 @@ use stokesbed_web::page::{Download, Effect, Event, Page};
 use stokesbed_web::shared::protocol::{FromWorker, ToWorker};
 use stokesbed_web::worker::engine::{Engine, Outgoing};
 
-fn now() -> f64 {
-    0.0
-}
+mod common;
+use common::now;
 
 fn shipped(name: &str) -> RegimeMap {
     RegimeMap::shipped(FAMILIES.iter().find(|f| f.name == name).unwrap()).unwrap()
