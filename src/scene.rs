@@ -314,6 +314,21 @@ pub const ST_RANGE: [f64; 2] = par::ST.range();
 pub const DT_RANGE: [f64; 2] = par::DT.range();
 
 impl Scene {
+    /// The bed as the regime classifier sees it: the cell, the top of the fixed spheres, the
+    /// spout's width, and whether a cohesive force acts (a block with F_max = 0 has none).
+    pub fn bed(&self) -> crate::stats::regime::Bed {
+        let top = self.fixed.iter().map(|p| p[1] + 1.0).fold(f64::NEG_INFINITY, f64::max);
+        crate::stats::regime::Bed {
+            cell: self.cell,
+            floor: (!self.fixed.is_empty()).then_some(top),
+            spout_width: match self.gas {
+                Gas::Spout { width, .. } => Some(width),
+                _ => None,
+            },
+            cohesive: self.cohesion.as_ref().is_some_and(|c| c.f_max > 0.0),
+        }
+    }
+
     /// A preset by name.
     pub fn preset(name: &str) -> Result<Scene> {
         let (_, json) = PRESETS.iter().find(|(n, _)| *n == name).ok_or_else(|| {

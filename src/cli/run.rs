@@ -80,7 +80,7 @@ pub fn run(opts: RunOptions) -> Result<PathBuf, String> {
     let io = |e: std::io::Error| format!("series.csv: {e}");
     writeln!(series, "{},regime", Row::HEADER).map_err(io)?;
     // Rows wait for their window's label (at most one window of lines, docs/REGIMES.md).
-    let mut classifier = RegimeClassifier::new(&scene);
+    let mut classifier = RegimeClassifier::new(scene.bed(), scene.time);
     let mut pending: Vec<String> = Vec::new();
 
     let stop = Arc::new(AtomicBool::new(false));

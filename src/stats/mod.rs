@@ -20,7 +20,6 @@ pub mod porosity;
 pub mod pressure_drop;
 pub mod profile;
 pub mod regime;
-pub mod regime_run;
 mod regime_text;
 pub mod running;
 pub mod slug;

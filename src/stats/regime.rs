@@ -9,8 +9,6 @@
 //! packed, agglomerated, spouting, slugging, channeling, bubbling, homogeneous.
 use super::{Observer, Sample};
 use crate::cell::min_image;
-use crate::hydro::config::Gas;
-use crate::Scene;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -262,13 +260,21 @@ struct Acc {
     clusters: (f64, f64),
 }
 
+/// What the classifier needs to know of a bed (built from a scene by `Scene::bed`): the cell,
+/// the top of the fixed spheres (none without them: the cell has no floor), the spout's width
+/// when the gas is a spout, and whether a cohesive force acts.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bed {
+    pub cell: [f64; 3],
+    pub floor: Option<f64>,
+    pub spout_width: Option<f64>,
+    pub cohesive: bool,
+}
+
 /// Streams records into labelled windows (see the module doc).
 #[derive(Clone, Debug)]
 pub struct RegimeClassifier {
-    cell: [f64; 3],
-    floor: Option<f64>,
-    gas: Gas,
-    cohesive: bool,
+    bed: Bed,
     window: f64,
     t0: f64,
     current: Option<(usize, Acc)>,
@@ -277,25 +283,13 @@ pub struct RegimeClassifier {
 }
 
 impl RegimeClassifier {
-    /// For a run of `scene` from its start time, windows of [`WINDOW`].
-    pub fn new(scene: &Scene) -> Self {
-        Self::with_window(scene, WINDOW)
+    /// For a run of `bed` from time `t0`, windows of [`WINDOW`].
+    pub fn new(bed: Bed, t0: f64) -> Self {
+        Self::with_window(bed, t0, WINDOW)
     }
 
-    pub fn with_window(scene: &Scene, window: f64) -> Self {
-        let top = scene.fixed.iter().map(|p| p[1] + 1.0).fold(f64::NEG_INFINITY, f64::max);
-        RegimeClassifier {
-            cell: scene.cell,
-            floor: (!scene.fixed.is_empty()).then_some(top),
-            gas: scene.gas,
-            // Agglomeration needs a cohesive force: a block with F_max = 0 has none.
-            cohesive: scene.cohesion.as_ref().is_some_and(|c| c.f_max > 0.0),
-            window,
-            t0: scene.time,
-            current: None,
-            next_sample: f64::NEG_INFINITY,
-            windows: Vec::new(),
-        }
+    pub fn with_window(bed: Bed, t0: f64, window: f64) -> Self {
+        RegimeClassifier { bed, window, t0, current: None, next_sample: f64::NEG_INFINITY, windows: Vec::new() }
     }
 
     pub fn window(&self) -> f64 {
@@ -330,9 +324,9 @@ impl RegimeClassifier {
         if t + 1e-9 >= self.next_sample {
             self.next_sample = t + SAMPLE_INTERVAL;
             let sample = obs.last().sample;
-            let (cell, floor, gas, cohesive) = (self.cell, self.floor, self.gas, self.cohesive);
+            let bed = self.bed;
             let acc = &mut self.current.as_mut().expect("window").1;
-            sample_into(acc, &sample, obs, pos, vel, cell, floor, gas, cohesive);
+            sample_into(acc, &sample, obs, pos, vel, &bed);
         }
         closed
     }
@@ -357,28 +351,28 @@ impl RegimeClassifier {
             com_height: com,
             mean_uz: a.uz / s,
             packed_height,
-            expansion: self.floor.map(|f| (com - f) / (0.5 * packed_height)),
+            expansion: self.bed.floor.map(|f| (com - f) / (0.5 * packed_height)),
             surface: a.surface as f64 / s,
             voids: a.voids as f64 / s,
             void_diameter_max: a.d_max,
-            void_diameter_over_width: a.d_max / self.cell[0],
+            void_diameter_over_width: a.d_max / self.bed.cell[0],
             void_rise_velocity: mean(a.rise),
             spanning: a.spanning as f64 / s,
             wide_void: a.wide as f64 / s,
-            channel: column_contrast(&a.columns.0, self.cell[0]),
+            channel: column_contrast(&a.columns.0, self.bed.cell[0]),
             bed_fraction: (a.columns.1 > 0).then(|| median(&a.columns.0) / a.columns.1 as f64),
             period: period(&a.h, SAMPLE_INTERVAL),
             jet_uz: mean(a.jet[0]),
             annulus_uz: mean(a.jet[1]),
             jet_porosity: mean(a.por[0]),
             annulus_porosity: mean(a.por[1]),
-            cluster_size: self.cohesive.then(|| a.clusters.0 / s),
-            largest_cluster: self.cohesive.then(|| a.clusters.1 / s),
+            cluster_size: self.bed.cohesive.then(|| a.clusters.0 / s),
+            largest_cluster: self.bed.cohesive.then(|| a.clusters.1 / s),
         };
         let slug = a.slug as f64 / s;
         let label = if e.surface < TRANSPORT_SURFACE || e.mean_uz > TRANSPORT_VELOCITY {
             Regime::Transport
-        } else if self.floor.is_some() && e.mean_uz < -SETTLING_VELOCITY && self.still_settling() {
+        } else if self.bed.floor.is_some() && e.mean_uz < -SETTLING_VELOCITY && self.still_settling() {
             Regime::Settling
         } else if e.kinetic_energy < PACKED_KINETIC_ENERGY {
             Regime::Packed
@@ -406,7 +400,7 @@ impl RegimeClassifier {
     }
 
     fn packed_height(&self, n: f64) -> f64 {
-        n * std::f64::consts::PI / (self.cell[0] * PACKED_AREA_FRACTION)
+        n * std::f64::consts::PI / (self.bed.cell[0] * PACKED_AREA_FRACTION)
     }
 }
 
@@ -438,18 +432,8 @@ fn spouting(e: &Evidence) -> bool {
     }
 }
 
-#[allow(clippy::too_many_arguments)]
-fn sample_into(
-    acc: &mut Acc,
-    sample: &Sample,
-    obs: &Observer,
-    pos: &[[f64; 2]],
-    vel: &[[f64; 2]],
-    cell: [f64; 3],
-    floor: Option<f64>,
-    gas: Gas,
-    cohesive: bool,
-) {
+fn sample_into(acc: &mut Acc, sample: &Sample, obs: &Observer, pos: &[[f64; 2]], vel: &[[f64; 2]], bed: &Bed) {
+    let Bed { cell, floor, spout_width, cohesive } = *bed;
     acc.n += 1;
     acc.ke += sample.kinetic_energy;
     acc.uz += vel.iter().map(|v| v[1]).sum::<f64>() / vel.len().max(1) as f64;
@@ -482,7 +466,7 @@ fn sample_into(
             sums.iter_mut().zip(&profile).for_each(|(s, p)| *s += p);
             acc.columns.1 += 1;
         }
-        if let Gas::Spout { width, .. } = gas {
+        if let Some(width) = spout_width {
             let jet = |x: f64| (x - 0.5 * cell[0]).abs() < 0.5 * width;
             for (p, v) in pos.iter().zip(vel) {
                 if floor.is_none_or(|f| p[1] >= f) && p[1] <= (top + 1) as f64 * h[1] {

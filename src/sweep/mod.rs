@@ -4,6 +4,7 @@
 //! commands (GNU parallel), writes the Slurm script, or runs them as local processes; the page
 //! runs each point in a worker of its own through [`point::PointRun`].
 pub mod point;
+pub mod regime_run;
 use crate::parameters::{fmt, MAX_GRID_VALUES, MAX_SWEEP_RUNS};
 use crate::Scene;
 use serde::{Deserialize, Serialize};

@@ -7,8 +7,8 @@ use super::RunResult;
 use crate::error::Result;
 use crate::parameters::{Apply, Parameter};
 use crate::stats::regime::summarize;
-use crate::stats::regime_run::SampledRegime;
 use crate::stats::{PressureDrop, Welford};
+use crate::sweep::regime_run::SampledRegime;
 use crate::{Scene, Simulation};
 
 /// The gas drag (`Simulation::gas_drag`, one resistance matrix) is sampled this often in the

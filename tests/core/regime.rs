@@ -55,7 +55,7 @@ fn jiggle(n: usize, u: f64, seed: u64) -> Vec<[f64; 2]> {
 /// Records the same configuration at t = 0, 1, …, 20 into windows of 20; the one window.
 fn classify(scene: &Scene, pos: &[[f64; 2]], vel: &[[f64; 2]]) -> WindowLabel {
     let mut obs = Observer::new(ObserverConfig::default(), scene.cell, &scene.fixed);
-    let mut c = RegimeClassifier::with_window(scene, 21.0);
+    let mut c = RegimeClassifier::with_window(scene.bed(), scene.time, 21.0);
     for k in 0..=20 {
         obs.record(k as f64, pos, vel);
         assert!(c.record(&obs, pos, vel).is_none(), "one window only");
@@ -177,7 +177,7 @@ fn a_fall_is_settling_only_while_it_goes_on_from_the_start() {
     let holed = spaced_bed(28.0, 2.6, |x, z| (x - 8.75).powi(2) + (z - 14.0).powi(2) < 16.0);
     let falling = vec![[0.0, -0.5]; dense.len()];
     let mut obs = Observer::new(ObserverConfig::default(), s.cell, &s.fixed);
-    let mut c = RegimeClassifier::with_window(&s, 21.0);
+    let mut c = RegimeClassifier::with_window(s.bed(), s.time, 21.0);
     let mut t = 0.0;
     let mut feed = |pos: &[[f64; 2]], vel: &[[f64; 2]]| {
         for _ in 0..21 {

@@ -9,7 +9,7 @@ use crate::shared::protocol::{
 };
 use crate::shared::replay::Replay;
 use crate::worker::rate::RateMeter;
-use stokesbed::stats::regime_run::SampledRegime;
+use stokesbed::sweep::regime_run::SampledRegime;
 use stokesbed::{Sample, Scene, Simulation};
 
 /// A message for the page; frames carry positions and velocities beside the header.

@@ -1,9 +1,9 @@
-//! A run's regime as it goes: the classifier of [`super::regime`] (the CLI's labels) fed once per
+//! A run's regime as it goes: the classifier of [`crate::stats::regime`] (the CLI's labels) fed once per
 //! [`SAMPLE_INTERVAL`] time units, the only records it samples, so the Observer behind it (G(r),
 //! voids, porosity) runs once per interval, not every step. The page's live badge and its sweep
 //! points use it.
-use super::regime::{RegimeClassifier, WindowLabel, SAMPLE_INTERVAL};
-use super::{Observer, ObserverConfig};
+use crate::stats::regime::{RegimeClassifier, WindowLabel, SAMPLE_INTERVAL};
+use crate::stats::{Observer, ObserverConfig};
 use crate::Simulation;
 
 #[derive(Clone, Debug)]
@@ -19,7 +19,7 @@ impl SampledRegime {
         let scene = sim.state_scene();
         SampledRegime {
             observer: Observer::new(ObserverConfig::default(), scene.cell, &scene.fixed),
-            classifier: RegimeClassifier::new(&scene),
+            classifier: RegimeClassifier::new(scene.bed(), scene.time),
             next: f64::NEG_INFINITY,
         }
     }
