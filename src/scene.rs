@@ -407,7 +407,7 @@ impl Scene {
         if mobile + self.fixed.len() > MAX_SPHERES {
             return Err(Error::invalid("mobile", format!("at most {MAX_SPHERES} spheres in all")));
         }
-        check_gas(&self.gas, self.cell[0])?;
+        self.gas.check(self.cell[0])?;
         let f = &self.fidelity;
         par::LUBRICATION_CUTOFF.check(f.lubrication_cutoff)?;
         par::XI_MIN.check(f.xi_min)?;
@@ -564,22 +564,6 @@ impl Scene {
             }
         }
     }
-}
-
-/// Gas parameters in range ([`par::GAS_U`], [`par::GAS_WIDTH`] and a spout no wider than
-/// `width`, the cell's L1).
-pub(crate) fn check_gas(gas: &Gas, width: f64) -> Result<()> {
-    match *gas {
-        Gas::None => {}
-        Gas::Uniform { u } => {
-            par::GAS_U.check(u)?;
-        }
-        Gas::Spout { u, width: w } => {
-            par::GAS_U.check(u)?;
-            par::GAS_WIDTH.with_max(par::GAS_WIDTH.max.min(width)).check(w)?;
-        }
-    }
-    Ok(())
 }
 
 fn check_points(field: &str, points: &[[f64; 2]], cell: &Cell) -> Result<()> {

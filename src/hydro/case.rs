@@ -3,9 +3,9 @@
 //! Gravity (0, −1) acts on every mobile sphere. Errors name the offending field.
 use crate::cell::Cell;
 use crate::error::{Error, Result};
+use crate::hydro::config::{FarField, Gas, Hydrodynamics};
 use crate::hydro::resistance::{Hydro, HydroConfig};
 use crate::parameters as par;
-use crate::scene::{FarField, Gas, Hydrodynamics};
 use serde::{Deserialize, Serialize};
 
 /// Default absolute tolerance of the direct Ewald sum (`"table": false`).
@@ -111,7 +111,7 @@ impl Case {
         if let Some(t) = self.tolerance {
             par::TOLERANCE.check_as("tolerance", t)?;
         }
-        crate::scene::check_gas(&self.gas, self.cell[0])?;
+        self.gas.check(self.cell[0])?;
         match (self.table, self.spacing, self.tolerance) {
             (true, _, Some(_)) => return Err(Error::invalid("tolerance", "applies only with \"table\": false")),
             (false, Some(_), _) => return Err(Error::invalid("spacing", "applies only with \"table\": true")),

@@ -62,6 +62,22 @@ pub enum Gas {
 }
 
 impl Gas {
+    /// In range: u* within [`par::GAS_U`], a spout's width within [`par::GAS_WIDTH`] and no wider
+    /// than `cell_width`, the cell's L1.
+    pub fn check(&self, cell_width: f64) -> crate::error::Result<()> {
+        match *self {
+            Gas::None => {}
+            Gas::Uniform { u } => {
+                par::GAS_U.check(u)?;
+            }
+            Gas::Spout { u, width } => {
+                par::GAS_U.check(u)?;
+                par::GAS_WIDTH.with_max(par::GAS_WIDTH.max.min(cell_width)).check(width)?;
+            }
+        }
+        Ok(())
+    }
+
     /// Vertical gas velocity at horizontal position x.
     pub fn velocity(&self, x: f64, cell: &Cell) -> f64 {
         match *self {

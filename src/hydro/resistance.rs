@@ -278,7 +278,7 @@ impl Hydro {
         if mobile.len() + fixed.len() > MAX_SPHERES {
             return Err(Error::invalid("particles", format!("at most {MAX_SPHERES} spheres in all")));
         }
-        check_gas(gas)
+        gas.check(self.cell.width())
     }
 
     /// Interleaved gas velocities (0, u(x)) at `pts`; `None` when there is no gas there.
@@ -453,15 +453,6 @@ impl Hydro {
             return Err(self.not_pd(mobile, fixed));
         }
         Ok(b.chunks_exact(2).map(|c| [c[0], c[1]]).collect())
-    }
-}
-
-/// Gas parameters in range (`parameters::GAS_U`, `parameters::GAS_WIDTH`).
-pub(crate) fn check_gas(gas: &Gas) -> Result<()> {
-    match *gas {
-        Gas::None => Ok(()),
-        Gas::Uniform { u } => par::GAS_U.check(u).map(drop),
-        Gas::Spout { u, width } => par::GAS_U.check(u).and(par::GAS_WIDTH.check(width)).map(drop),
     }
 }
 
