@@ -40,8 +40,6 @@ use stokesbed::study::Cost;
 use stokesbed::Scene;
 pub use takehome::LINK_SLOT;
 
-/// The preset a page without a share link opens.
-pub const DEFAULT_PRESET: &str = "sedimentation";
 /// Steps per frame of a page without a share link.
 pub const DEFAULT_STEPS_PER_FRAME: u32 = 10;
 /// Charts redraw at most this often; the cell redraws every animation frame.
@@ -156,7 +154,7 @@ impl Page {
     /// The page for a URL fragment (a share link, or none) and the effects that start it. A bad
     /// link opens the defaults and says why.
     pub fn open(fragment: &str, clock: fn() -> f64) -> Result<(Page, Vec<Effect>), String> {
-        let defaults = || Scene::preset(DEFAULT_PRESET).map_err(|e| e.to_string());
+        let defaults = || Scene::preset(crate::shared::protocol::DEFAULT_PRESET).map_err(|e| e.to_string());
         let lesson_link = crate::page::lesson::parse_fragment(fragment);
         let share = match &lesson_link {
             Ok(None) => ShareState::from_fragment(fragment),

@@ -10,6 +10,8 @@ use stokesbed::{Sample, Scene};
 /// regime windows in frames, `Sweep`; 5: the solver in `Params` and its report in frames; 6:
 /// `Rewind`, the bench's scope; 7: the worker's memory in frames; 8: the far field run in frames).
 pub const PROTOCOL_VERSION: u32 = 8;
+/// The preset a page without a share link opens, and an `Init` naming no scene or preset.
+pub const DEFAULT_PRESET: &str = "sedimentation";
 
 /// Page → worker.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

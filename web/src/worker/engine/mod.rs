@@ -5,7 +5,8 @@
 pub mod jobs;
 
 use crate::shared::protocol::{
-    ErrorCode, FrameHeader, FromWorker, Params, RegimeWindow, ToWorker, MAX_STEPS_PER_FRAME, PROTOCOL_VERSION,
+    ErrorCode, FrameHeader, FromWorker, Params, RegimeWindow, ToWorker, DEFAULT_PRESET, MAX_STEPS_PER_FRAME,
+    PROTOCOL_VERSION,
 };
 use crate::shared::replay::Replay;
 use crate::worker::rate::RateMeter;
@@ -191,7 +192,7 @@ impl Engine {
                 let scene = match (scene, preset) {
                     (Some(s), _) => s.validate().map(|_| *s),
                     (None, Some(name)) => Scene::preset(&name),
-                    (None, None) => Scene::preset("sedimentation"),
+                    (None, None) => Scene::preset(DEFAULT_PRESET),
                 };
                 let result = scene.and_then(|mut s| {
                     if let Some(seed) = seed {
