@@ -2,6 +2,7 @@
 //! CLI's map.json), maps imported or made by a local sweep, where a scene sits on a map, the cell
 //! under a pointer, the grid of "Explore around here", and the fluidization curve read from a
 //! map (docs/MODEL.md §Fluidization curve).
+use std::sync::OnceLock;
 use stokesbed::parameters::{self, fmt, Parameter};
 use stokesbed::sweep::{json_value, Axis, MapPoint};
 use stokesbed::Scene;
@@ -14,50 +15,46 @@ pub struct Family {
     json: &'static str,
 }
 
+/// The shipped map NAME of `presets`: assets/maps/NAME/map.json, built in.
+macro_rules! family {
+    ($name:literal, $presets:expr) => {
+        Family {
+            name: $name,
+            presets: $presets,
+            json: include_str!(concat!("../../../assets/maps/", $name, "/map.json")),
+        }
+    };
+}
+
 /// Every shipped map (assets/maps/README.md gives their commands): each family's map made with
 /// backward Euler (the presets' stepper) first, the one made with the thesis stepper beside it;
 /// the spouted bed's backward-Euler map (dt 0.025, four times the others' cost) is not made yet.
 /// The bubbling map is the fallback of presets no family names: St and u* are in every scene.
 pub const FAMILIES: [Family; 7] = [
-    Family {
-        name: "bubbling",
-        presets: BUBBLING_PRESETS,
-        json: include_str!("../../../assets/maps/bubbling/map.json"),
-    },
-    Family {
-        name: "bubbling-thesis",
-        presets: BUBBLING_PRESETS,
-        json: include_str!("../../../assets/maps/bubbling-thesis/map.json"),
-    },
-    Family { name: "slugging", presets: &["slugging"], json: include_str!("../../../assets/maps/slugging/map.json") },
-    Family {
-        name: "slugging-thesis",
-        presets: &["slugging"],
-        json: include_str!("../../../assets/maps/slugging-thesis/map.json"),
-    },
-    Family {
-        name: "spout-thesis",
-        presets: &["spouted-bed"],
-        json: include_str!("../../../assets/maps/spout-thesis/map.json"),
-    },
-    Family {
-        name: "cohesion",
-        presets: COHESION_PRESETS,
-        json: include_str!("../../../assets/maps/cohesion/map.json"),
-    },
-    Family {
-        name: "cohesion-thesis",
-        presets: COHESION_PRESETS,
-        json: include_str!("../../../assets/maps/cohesion-thesis/map.json"),
-    },
+    family!("bubbling", BUBBLING_PRESETS),
+    family!("bubbling-thesis", BUBBLING_PRESETS),
+    family!("slugging", &["slugging"]),
+    family!("slugging-thesis", &["slugging"]),
+    family!("spout-thesis", &["spouted-bed"]),
+    family!("cohesion", COHESION_PRESETS),
+    family!("cohesion-thesis", COHESION_PRESETS),
 ];
 const BUBBLING_PRESETS: &[&str] = &["bubbling", "channeling", "sedimentation"];
 const COHESION_PRESETS: &[&str] = &["mixed-cohesive", "cohesive-sedimentation"];
 
 impl Family {
     /// The scene the map's points are set on: the preset its sweep ran with the shared `--set`s,
-    /// both read from map.json.
+    /// both read from map.json (once per family: `family_of` asks on every live change).
     pub fn base(&self) -> Result<Scene, String> {
+        static BASES: OnceLock<Vec<Result<Scene, String>>> = OnceLock::new();
+        let bases = BASES.get_or_init(|| FAMILIES.iter().map(Family::read_base).collect());
+        match FAMILIES.iter().position(|f| f.name == self.name) {
+            Some(i) => bases[i].clone(),
+            None => self.read_base(),
+        }
+    }
+
+    fn read_base(&self) -> Result<Scene, String> {
         let file: MapFile = serde_json::from_str(self.json).map_err(|e| format!("the {} map: {e}", self.name))?;
         let scene = file.scene.ok_or_else(|| format!("the {} map does not name its scene", self.name))?;
         let base = Scene::preset(&scene).map_err(|e| e.to_string())?;
