@@ -18,16 +18,6 @@ impl Error {
     pub fn invalid(field: impl Into<String>, message: impl Into<String>) -> Self {
         Error::Invalid { field: field.into(), message: message.into() }
     }
-
-    /// Short machine-readable code for the page and the CLI.
-    pub fn code(&self) -> &'static str {
-        match self {
-            Error::Invalid { .. } => "invalid",
-            Error::BlowUp { .. } => "blow-up",
-            Error::NotPositiveDefinite { .. } => "not-positive-definite",
-            Error::NotConverged { .. } => "not-converged",
-        }
-    }
 }
 
 impl fmt::Display for Error {

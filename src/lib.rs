@@ -7,6 +7,7 @@ pub mod collisions;
 pub mod error;
 pub mod hydro;
 pub mod integrate;
+pub mod names;
 pub mod neighbors;
 pub mod packing;
 pub mod parameters;

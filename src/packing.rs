@@ -11,13 +11,17 @@ use rand::Rng;
 use rand::SeedableRng;
 use rand_pcg::Pcg64;
 
-/// In-plane area fraction N π / (L1 h) of the band h the spheres start in, above which the cell
-/// grows: the presets' 0.36, well below random sequential adsorption's jamming at 0.547.
-pub const MAX_AREA_FRACTION: f64 = 0.36;
+/// The two area fractions of random placement, in-plane N π / (L1 h) over the band h the spheres
+/// start in. They are different facts: the densest start a scene may ask for
+/// ([`MAX_RANDOM_AREA_FRACTION`], what placement still does quickly), and the density a bed
+/// resized for more spheres keeps ([`RESIZE_AREA_FRACTION`], a little looser than the presets'
+/// 0.37–0.38, so that a grown bed starts no denser than they do).
+/// Random sequential adsorption of disks jams near 0.547.
+pub const RESIZE_AREA_FRACTION: f64 = 0.36;
 
 impl Scene {
     /// This scene with `n` mobile spheres placed at random in its band. Where they would pack
-    /// denser than [`MAX_AREA_FRACTION`], both cell sides and the band grow by the same factor
+    /// denser than [`RESIZE_AREA_FRACTION`], both cell sides and the band grow by the same factor
     /// (the aspect kept) and a distributor row is re-tiled at its pitch; beyond the dense limit
     /// the far field becomes [`LARGE_BED_FAR_FIELD`]. Validated.
     pub fn with_count(&self, n: usize) -> Result<Scene> {
@@ -29,7 +33,7 @@ impl Scene {
             _ => [0.0, l3],
         };
         let fraction = n as f64 * std::f64::consts::PI / (l1 * (hi - lo));
-        let grow = (fraction / MAX_AREA_FRACTION).sqrt().max(1.0);
+        let grow = (fraction / RESIZE_AREA_FRACTION).sqrt().max(1.0);
         let z_range = match &self.mobile {
             Mobile::Random { z_range: None, .. } if grow == 1.0 => None,
             _ => Some([lo, lo + (hi - lo) * grow]),
@@ -73,9 +77,9 @@ fn retile(fixed: &[[f64; 2]], from: f64, to: f64) -> Vec<[f64; 2]> {
     }
 }
 
-/// Densest in-plane area fraction accepted for random placement (random sequential adsorption
-/// of disks jams near 0.547; a margin keeps placement fast).
-pub(crate) const MAX_RANDOM_AREA_FRACTION: f64 = 0.45;
+/// Densest area fraction a scene's random placement may ask for (below jamming at 0.547, with a
+/// margin that keeps placement fast); see [`RESIZE_AREA_FRACTION`].
+pub const MAX_RANDOM_AREA_FRACTION: f64 = 0.45;
 
 /// Smallest centre distance left between spheres placed at random.
 const PLACEMENT_GAP: f64 = 2.05;

@@ -6,22 +6,13 @@
 use crate::error::{Error, Result};
 use serde::Serialize;
 
-/// How a change of the parameter reaches a running simulation.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Apply {
-    /// Applies mid-run (`Simulation::set`).
-    Live,
-    /// Changes the initial configuration: the run restarts from the new scene.
-    Restart,
-}
-
-impl Apply {
-    pub fn name(self) -> &'static str {
-        match self {
-            Apply::Live => "live",
-            Apply::Restart => "restart",
-        }
+crate::closed_names! {
+    /// How a change of the parameter reaches a running simulation.
+    pub enum Apply("apply") {
+        /// Applies mid-run (`Simulation::set`).
+        Live = "live",
+        /// Changes the initial configuration: the run restarts from the new scene.
+        Restart = "restart",
     }
 }
 

@@ -30,15 +30,15 @@ pub const DISTRIBUTOR_PITCH: f64 = 3.5;
 /// Gap between neighbours in the packed bed: just above ξ_min, so lubrication is at its stiffest.
 pub const PACKED_GAP: f64 = 2e-4;
 
-/// How the mobile spheres start.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Bed {
-    /// Random placement over the whole cell, as the bubbling preset starts.
-    Random,
-    /// A triangular lattice at gap [`PACKED_GAP`] resting on the distributor: every sphere at
-    /// contact, the hardest case for the iterative solve.
-    Packed,
+crate::closed_names! {
+    /// How the mobile spheres start.
+    pub enum Bed("--bed") {
+        /// Random placement over the whole cell, as the bubbling preset starts.
+        Random = "random",
+        /// A triangular lattice at gap [`PACKED_GAP`] resting on the distributor: every sphere at
+        /// contact, the hardest case for the iterative solve.
+        Packed = "packed",
+    }
 }
 
 /// One size, one solver: steps timed after a warm-up step, milliseconds.
@@ -112,7 +112,7 @@ fn settled_count(steps: usize) -> usize {
 
 /// The wide cell for `n` spheres at the bubbling preset's area fraction (0.36) and aspect 0.7.
 pub fn wide_cell(n: usize) -> [f64; 3] {
-    let area = n as f64 * std::f64::consts::PI / super::MAX_AREA_FRACTION;
+    let area = n as f64 * std::f64::consts::PI / super::RESIZE_AREA_FRACTION;
     let l3 = (area / WIDE_ASPECT).sqrt();
     let l1 = (l3 * WIDE_ASPECT / DISTRIBUTOR_PITCH).round().max(2.0) * DISTRIBUTOR_PITCH;
     [l1, 2.0, (area / l1).ceil()]

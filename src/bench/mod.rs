@@ -19,7 +19,7 @@ pub const SIZES: [usize; 5] = [25, 50, 100, 200, 400];
 /// The distributor of the sedimentation preset: 5 fixed spheres at z = 1.
 pub const FIXED: [[f64; 2]; 5] = [[1.75, 1.0], [5.25, 1.0], [8.75, 1.0], [12.25, 1.0], [15.75, 1.0]];
 /// Largest in-plane area fraction N π / (L1 L3) before the cell is made taller.
-pub use crate::packing::MAX_AREA_FRACTION;
+pub use crate::packing::RESIZE_AREA_FRACTION;
 /// Direct-sum tolerance timed against the table.
 pub const DIRECT_TOLERANCE: f64 = 1e-10;
 
@@ -146,10 +146,10 @@ pub fn placement(cell: &Cell, n: usize, fixed: &[[f64; 2]], seed: u64) -> Result
 }
 
 /// The benchmark cell for `n` mobile spheres: the thesis cell, made taller beyond
-/// [`MAX_AREA_FRACTION`].
+/// [`RESIZE_AREA_FRACTION`].
 pub fn cell_for(n: usize) -> Cell {
     let [l1, l2, l3] = THESIS_CELL;
-    let needed = n as f64 * std::f64::consts::PI / (MAX_AREA_FRACTION * l1);
+    let needed = n as f64 * std::f64::consts::PI / (RESIZE_AREA_FRACTION * l1);
     Cell { l: [l1, l2, l3.max((needed / 10.0).ceil() * 10.0)] }
 }
 

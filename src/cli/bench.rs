@@ -3,21 +3,53 @@
 use stokesbed::bench::large::{large_row, Bed, LargeRow, Method};
 use stokesbed::scene::{FarField, Hydrodynamics, Solver, Stepper};
 
-/// What `--large` was asked for.
-pub struct LargeOptions {
-    pub sizes: Vec<usize>,
-    pub solvers: Vec<String>,
-    pub bed: String,
-    pub tier: String,
-    pub far_field: String,
-    pub steps: usize,
-    /// Deflation vectors the iterative solve recycles (`fidelity.recycled_vectors`).
-    pub recycled_vectors: usize,
-    /// The stepper (`fidelity.stepper`), the default's when `None`.
-    pub stepper: Option<String>,
-    /// Rotating spheres (`fidelity.rotation`).
-    pub rotation: bool,
+/// `stokesbed bench`'s arguments: the stages table, or with `--large` whole steps of wide beds.
+#[derive(clap::Args)]
+pub struct BenchArgs {
+    /// Print the report as JSON.
+    #[arg(long)]
     pub json: bool,
+    /// Evaluations per size.
+    #[arg(long, default_value_t = 30)]
+    pub repeats: usize,
+    /// Seed of the random placements.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Whole steps of wide bubbling beds instead: these mobile counts
+    /// (comma-separated, e.g. 1000,4000,10000), each with its distributor. Peak memory is the
+    /// process's: run one size per process to read it per size.
+    #[arg(long, value_delimiter = ',')]
+    pub large: Vec<usize>,
+    /// With --large: solvers to time (auto, direct, iterative; comma-separated).
+    #[arg(long, value_delimiter = ',', default_value = "direct,iterative")]
+    pub solver: Vec<Solver>,
+    /// With --large: how the bed starts, random (the preset's start) or packed (at contact).
+    #[arg(long, default_value = "random")]
+    pub bed: Bed,
+    /// With --large: hydrodynamics tier (full, far-field, free-draining).
+    #[arg(long, default_value = "full")]
+    pub tier: Hydrodynamics,
+    /// With --large: far field, as the study labels it ("table 0.25", "direct 1e-8",
+    /// "spectral 1e-6").
+    #[arg(long, default_value = "table 0.25")]
+    pub far_field: FarField,
+    /// With --large: timed steps per size (after one warm-up step).
+    #[arg(long, default_value_t = 10)]
+    pub steps: usize,
+    /// With --large: deflation vectors the iterative solve recycles between steps
+    /// (`fidelity.recycled_vectors`; 0 turns the recycling off).
+    #[arg(long, default_value_t = stokesbed::parameters::RECYCLED_VECTORS.default as usize)]
+    pub recycled_vectors: usize,
+    /// With --large: the stepper (thesis-exponential, backward-euler; the default's when absent).
+    #[arg(long)]
+    pub stepper: Option<Stepper>,
+    /// With --large: torque-free rotating spheres (`fidelity.rotation`, the dense FT solve).
+    #[arg(long)]
+    pub rotation: bool,
+    /// Print the points of the cost-against-N curves (size, bed, solver, far field; one JSON
+    /// object per line) and exit: scripts/cost_plot.py times each with --large.
+    #[arg(long)]
+    pub curve_plan: bool,
 }
 
 /// Peak resident set size of this process in MB (Linux `VmHWM`; `None` elsewhere).
@@ -28,24 +60,50 @@ pub fn peak_rss_mb() -> Option<f64> {
     Some(kb / 1024.0)
 }
 
-pub fn large(o: LargeOptions) -> Result<(), String> {
-    let bed = match o.bed.as_str() {
-        "random" => Bed::Random,
-        "packed" => Bed::Packed,
-        other => return Err(format!("--bed must be random or packed; got {other:?}")),
+/// `stokesbed bench`: `--curve-plan`, `--large`, or the stages table.
+pub fn bench(args: BenchArgs) -> Result<(), String> {
+    if args.curve_plan {
+        curve_plan()
+    } else if !args.large.is_empty() {
+        large(&args)
+    } else {
+        stages(args.json, args.repeats, args.seed)
+    }
+}
+
+/// The stages of one evaluation per size, a row printed as each completes.
+fn stages(json: bool, repeats: usize, seed: u64) -> Result<(), String> {
+    let t0 = std::time::Instant::now();
+    let now_ms = move || t0.elapsed().as_secs_f64() * 1e3;
+    if !json {
+        outln!("{}", stokesbed::bench::Row::HEADER);
+    }
+    // Rows print as they complete; the same table as `Report::table`.
+    let mut print = |r: &stokesbed::bench::Row| {
+        if !json {
+            outln!("{}", r.line());
+        }
     };
-    let far_field = FarField::parse(&o.far_field).map_err(|e| e.to_string())?;
-    let tier = Hydrodynamics::parse(&o.tier).map_err(|e| e.to_string())?;
-    let solvers: Vec<Solver> =
-        o.solvers.iter().map(|s| Solver::parse(s)).collect::<Result<_, _>>().map_err(|e| e.to_string())?;
-    let stepper = o.stepper.as_deref().map(Stepper::parse).transpose().map_err(|e| e.to_string())?.unwrap_or_default();
+    let report = stokesbed::bench::run(repeats, seed, &now_ms, &mut print).map_err(|e| e.to_string())?;
+    if json {
+        outln!("{}", serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?);
+    } else {
+        outln!("{}", report.peak_line());
+    }
+    Ok(())
+}
+
+/// `--large`: each size with each solver.
+fn large(o: &BenchArgs) -> Result<(), String> {
+    let (bed, far_field, tier) = (o.bed, o.far_field, o.tier);
+    let stepper = o.stepper.unwrap_or_default();
     let t0 = std::time::Instant::now();
     let now_ms = move || t0.elapsed().as_secs_f64() * 1e3;
     if !o.json {
         println!("{}   peak_MB", LargeRow::HEADER);
     }
-    for &n in &o.sizes {
-        for &solver in &solvers {
+    for &n in &o.large {
+        for &solver in &o.solver {
             let method = Method {
                 recycled_vectors: o.recycled_vectors,
                 stepper,
@@ -69,7 +127,7 @@ pub fn large(o: LargeOptions) -> Result<(), String> {
 }
 
 /// `--curve-plan`: the curves' points, one JSON object per line.
-pub fn curve_plan() -> Result<(), String> {
+fn curve_plan() -> Result<(), String> {
     for p in stokesbed::bench::large::curve_plan() {
         println!("{}", serde_json::to_string(&p).map_err(|e| e.to_string())?);
     }

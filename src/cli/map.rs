@@ -4,19 +4,26 @@
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 use stokesbed::stats::regime::Regime;
-use stokesbed::sweep::{self, MapPoint, SweepFile};
+use stokesbed::sweep::{self, MapPoint, Point, SweepFile};
 
 static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
 
-/// The label's colour ([`Regime::rgb`], the same on every map); anything else light grey.
-fn colour(label: &str) -> RGBColor {
-    match Regime::parse(label) {
-        Some(r) => {
-            let [red, green, blue] = r.rgb();
-            RGBColor(red, green, blue)
-        }
-        None => RGBColor(170, 170, 170),
+/// The label's colour ([`Regime::rgb`], the same on every map).
+fn colour(label: Regime) -> RGBColor {
+    let [red, green, blue] = label.rgb();
+    RGBColor(red, green, blue)
+}
+
+/// The finished run of a point from DIR/points/ID (its summary.json and series.csv); `None`
+/// while it has not finished.
+fn finished_run(dir: &Path, until: f64, p: &Point) -> Result<Option<sweep::RunResult>, String> {
+    let pdir = dir.join("points").join(&p.id);
+    if !super::sweep::is_finished(&pdir, until) {
+        return Ok(None);
     }
+    let summary = std::fs::read_to_string(pdir.join("summary.json")).map_err(|e| e.to_string())?;
+    let series = std::fs::read_to_string(pdir.join("series.csv")).ok();
+    sweep::run_result(&summary, series.as_deref()).map(Some)
 }
 
 /// The colour faded towards white by the agreement (`regime::faded`).
@@ -29,7 +36,7 @@ pub fn map(dir: &Path) -> Result<PathBuf, String> {
     let path = dir.join("sweep.json");
     let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
     let file: SweepFile = serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
-    let points = sweep::map_points(dir, &file)?;
+    let points = sweep::map_points(&file, |p| finished_run(dir, file.until, p))?;
     // What the points were run with, so a reader (the page) sets a point on the same scene.
     let json = serde_json::json!({
         "scene": file.scene, "sets": file.sets, "seeds": file.seeds, "until": file.until,
@@ -55,8 +62,8 @@ fn png(path: &Path, file: &SweepFile, points: &[MapPoint]) -> Result<(), String>
     let x = &file.axes[0];
     let y = file.axes.get(1);
     let (nx, ny) = (x.values.len(), y.map_or(1, |a| a.values.len()));
-    let mut labels: Vec<String> = points.iter().filter_map(|p| p.label.clone()).collect();
-    labels.sort_by_key(|l| Regime::parse(l).map_or(usize::MAX, |r| r as usize));
+    let mut labels: Vec<Regime> = points.iter().filter_map(|p| p.label).collect();
+    labels.sort();
     labels.dedup();
     let root = BitMapBackend::new(path, (1000, if y.is_some() { 700 } else { 320 })).into_drawing_area();
     root.fill(&WHITE).map_err(e)?;
@@ -98,7 +105,7 @@ fn png(path: &Path, file: &SweepFile, points: &[MapPoint]) -> Result<(), String>
             },
             None => 0,
         };
-        let fill = match &p.label {
+        let fill = match p.label {
             Some(l) => faded(colour(l), p.agreement),
             None => WHITE,
         };
@@ -110,10 +117,10 @@ fn png(path: &Path, file: &SweepFile, points: &[MapPoint]) -> Result<(), String>
             .draw_series(std::iter::once(Rectangle::new([(x0, y0), (x0 + 1.0, y0 + 1.0)], BLACK.mix(0.3))))
             .map_err(e)?;
     }
-    for (k, l) in labels.iter().enumerate() {
+    for (k, &l) in labels.iter().enumerate() {
         let top = 40 + 30 * k as i32;
         legend.draw(&Rectangle::new([(10, top), (34, top + 20)], colour(l).filled())).map_err(e)?;
-        legend.draw(&Text::new(l.clone(), (42, top + 3), ("sans-serif", 16))).map_err(e)?;
+        legend.draw(&Text::new(l.name(), (42, top + 3), ("sans-serif", 16))).map_err(e)?;
     }
     let note = 40 + 30 * labels.len() as i32 + 10;
     legend.draw(&Text::new("faded: low agreement", (10, note), ("sans-serif", 13))).map_err(e)?;

@@ -14,12 +14,24 @@ use stokesbed::stats::{Observer, ObserverConfig, PressureDrop, Row};
 use stokesbed::sweep::point::LateDrag;
 use stokesbed::{Scene, Simulation};
 
-/// Options of one run.
-pub struct RunOptions {
+/// `stokesbed run`'s arguments.
+#[derive(clap::Args)]
+pub struct RunArgs {
+    /// Preset name (see `scenes`), a scene JSON file, or - for stdin.
     pub scene: String,
-    pub sets: Vec<String>,
+    /// Change one scene field, a dotted path: --set st=1 --set gas.u=0.3 --set cell[2]=100
+    /// --set fidelity.stepper=exponential. All are applied, then the scene is validated once.
+    /// `stokesbed params` lists the keys with their ranges, defaults and units.
+    #[arg(long = "set", value_name = "KEY=VALUE", value_parser = stokesbed::sweep::parse_set)]
+    pub sets: Vec<(String, String)>,
+    /// Simulated time to run to (in a/u_t); a resumed state (final.json) starts at its time.
+    #[arg(long, default_value_t = 100.0)]
     pub until: f64,
+    /// Seed of the initial placement (overrides the scene's).
+    #[arg(long)]
     pub seed: Option<u64>,
+    /// Output directory [default: runs/<scene name>].
+    #[arg(long)]
     pub out: Option<PathBuf>,
 }
 
@@ -40,11 +52,10 @@ pub fn load_scene(arg: &str) -> Result<Scene, String> {
 
 /// The scene with every `--set key=value` (in order) and `--seed` applied, then validated once,
 /// so the order of the `--set`s does not matter.
-pub fn configured_scene(opts: &RunOptions) -> Result<Scene, String> {
+pub fn configured_scene(opts: &RunArgs) -> Result<Scene, String> {
     let mut scene = load_scene(&opts.scene)?;
-    for set in &opts.sets {
-        let (key, value) = set.split_once('=').ok_or_else(|| format!("--set {set:?}: expected key=value"))?;
-        scene = scene.apply_set(key.trim(), value.trim()).map_err(|e| format!("--set {set:?}: {e}"))?;
+    for (key, value) in &opts.sets {
+        scene = scene.apply_set(key, value).map_err(|e| format!("--set {:?}: {e}", format!("{key}={value}")))?;
     }
     if let Some(seed) = opts.seed {
         scene.seed = seed;
@@ -62,7 +73,7 @@ fn write(dir: &Path, name: &str, text: &str) -> Result<(), String> {
 }
 
 /// Runs to `until`, writing as it goes; returns the output directory.
-pub fn run(opts: RunOptions) -> Result<PathBuf, String> {
+pub fn run(opts: RunArgs) -> Result<PathBuf, String> {
     let scene = configured_scene(&opts)?;
     if !(opts.until.is_finite() && opts.until >= scene.time) {
         return Err(format!(

@@ -4,12 +4,25 @@ use super::plots::{self, Point};
 use std::path::{Path, PathBuf};
 use stokesbed::study::{self, Report, StudyConfig};
 
-/// Options of `stokesbed study`.
-pub struct StudyOptions {
+/// `stokesbed study`'s arguments.
+#[derive(clap::Args)]
+pub struct StudyArgs {
+    /// A fast pass: fewer configurations, seeds and shorter runs.
+    #[arg(long)]
     pub quick: bool,
-    pub out: PathBuf,
-    /// Presets of the long-run statistics; empty: the config's default.
+    /// Only the cost of every setting: STEPS timed steps of the bubbling preset each, as the
+    /// page's "Measure cost here" does in wasm; prints a table, writes nothing.
+    #[arg(long)]
+    pub cost: bool,
+    /// Presets of the long-run statistics (comma-separated; default sedimentation,bubbling).
+    #[arg(long, value_delimiter = ',')]
     pub scenes: Vec<String>,
+    /// Timed steps per setting with --cost.
+    #[arg(long, default_value_t = stokesbed::study::COST_STEPS)]
+    pub steps: usize,
+    /// Output directory.
+    #[arg(long, default_value = "runs/study")]
+    pub out: PathBuf,
 }
 
 /// CPU model and core count (Linux), for the record.
@@ -30,8 +43,16 @@ fn write(dir: &Path, name: &str, text: &str) -> Result<(), String> {
     std::fs::write(dir.join(name), text).map_err(|e| format!("{}: {e}", dir.join(name).display()))
 }
 
+/// `stokesbed study`: `--cost` the cost table, else the whole study.
+pub fn study(args: StudyArgs) -> Result<(), String> {
+    if args.cost {
+        return cost(args.steps);
+    }
+    run_study(args).map(|dir| eprintln!("wrote {}", dir.display()))
+}
+
 /// Runs the study and writes study.md, study.json, study.csv and pareto.png to `out`.
-pub fn study(opts: StudyOptions) -> Result<PathBuf, String> {
+fn run_study(opts: StudyArgs) -> Result<PathBuf, String> {
     let mut config = if opts.quick { StudyConfig::quick() } else { StudyConfig::full() };
     if !opts.scenes.is_empty() {
         for name in &opts.scenes {

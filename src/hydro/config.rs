@@ -6,14 +6,15 @@ use crate::cell::Cell;
 use crate::parameters as par;
 use serde::{Deserialize, Serialize};
 
-/// Hydrodynamics tier (docs/MODEL.md §Near field): R = I, R = M∞⁻¹, or M∞⁻¹ + R2B − R2B∞.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Hydrodynamics {
-    FreeDraining,
-    FarField,
-    #[default]
-    Full,
+crate::closed_names! {
+    /// Hydrodynamics tier (docs/MODEL.md §Near field): R = I, R = M∞⁻¹, or M∞⁻¹ + R2B − R2B∞.
+    #[derive(Default)]
+    pub enum Hydrodynamics("fidelity.hydrodynamics") {
+        FreeDraining = "free-draining",
+        FarField = "far-field",
+        #[default]
+        Full = "full",
+    }
 }
 
 /// How the far-field mobility M∞ is evaluated.
@@ -29,24 +30,73 @@ pub enum FarField {
     Spectral { tolerance: f64 },
 }
 
+impl FarField {
+    /// The methods as the labels spell them.
+    pub const METHODS: [&'static str; 3] = ["table", "direct", "spectral"];
+
+    /// Short name, as the study and the page spell it: `table 0.25`, `direct 1e-12`.
+    pub fn label(&self) -> String {
+        match self {
+            FarField::Table { spacing } => format!("table {spacing}"),
+            FarField::Direct { tolerance } => format!("direct {tolerance:e}"),
+            FarField::Spectral { tolerance } => format!("spectral {tolerance:e}"),
+        }
+    }
+
+    /// Reads a [`FarField::label`] back, its number range-checked (`fidelity.far_field.spacing`,
+    /// `fidelity.far_field.tolerance`).
+    pub fn parse(label: &str) -> crate::error::Result<FarField> {
+        let bad = || {
+            crate::Error::invalid(
+                "fidelity.far_field",
+                format!(
+                    "expected \"table <spacing>\", \"direct <tolerance>\" or \"spectral <tolerance>\"; got {label:?}"
+                ),
+            )
+        };
+        let (method, v) = label.trim().split_once(' ').ok_or_else(bad)?;
+        let v: f64 = v.trim().parse().map_err(|_| bad())?;
+        match method {
+            "table" => Ok(FarField::Table { spacing: par::SPACING.check(v)? }),
+            "direct" => Ok(FarField::Direct { tolerance: par::TOLERANCE.check(v)? }),
+            "spectral" => Ok(FarField::Spectral { tolerance: par::SPECTRAL_TOLERANCE.check(v)? }),
+            _ => Err(bad()),
+        }
+    }
+}
+
+impl std::fmt::Display for FarField {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.label())
+    }
+}
+
+impl std::str::FromStr for FarField {
+    type Err = crate::Error;
+    fn from_str(s: &str) -> crate::error::Result<Self> {
+        FarField::parse(s)
+    }
+}
+
 impl Default for FarField {
     fn default() -> Self {
         FarField::Table { spacing: par::SPACING.default }
     }
 }
 
-/// How the resistance problem (thesis eq 52) is solved (docs/MODEL.md §Iterative solve).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Solver {
-    /// Iterative with the spectral far field from [`par::ITERATIVE_FROM`] spheres (the measured
-    /// crossover), direct otherwise.
-    #[default]
-    Auto,
-    /// Dense factorisations of M∞ and the congruent resistance (`resistance/fixed.rs`).
-    Direct,
-    /// GMRES on the mobility form with the near-field preconditioner (`hydro/iterative/`).
-    Iterative,
+crate::closed_names! {
+    /// How the resistance problem (thesis eq 52) is solved (docs/MODEL.md §Iterative solve).
+    #[derive(Default)]
+    pub enum Solver("fidelity.solver") {
+        /// Iterative with the spectral far field from [`par::ITERATIVE_FROM`] spheres (the measured
+        /// crossover), direct otherwise.
+        #[default]
+        Auto = "auto",
+        /// Dense factorisations of M∞ and the congruent resistance (`resistance/fixed.rs`).
+        Direct = "direct",
+        /// GMRES on the mobility form with the near-field preconditioner (`hydro/iterative/`).
+        Iterative = "iterative",
+    }
 }
 
 /// Gas velocity field u∞ (docs/MODEL.md §Fixed particles; thesis eq 52).

@@ -1,15 +1,15 @@
-//! Parameter sweeps and regime maps: grid expansion, point ids, the
-//! self-contained `stokesbed run` command of a point, the Slurm array script, "finished"
-//! detection and the aggregation of finished points into a map. No scheduler: the CLI prints the
-//! commands (GNU parallel), writes the Slurm script, or runs them as local processes; the page
-//! runs each point in a worker of its own through [`point::PointRun`].
+//! Parameter sweeps and regime maps: grid expansion, point ids, sweep.json, "finished" read from a
+//! summary, and the aggregation of finished points into a map. No files and no scheduler here:
+//! the CLI (`stokesbed sweep`, `stokesbed map`) reads and writes the directories and prints the
+//! run commands for GNU parallel or a Slurm array; the page runs each point in a worker of its own
+//! through [`point::PointRun`].
 pub mod point;
 pub mod regime_run;
 use crate::parameters::{fmt, MAX_GRID_VALUES, MAX_SWEEP_RUNS};
+use crate::stats::regime::Regime;
 use crate::Scene;
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeMap, BTreeSet};
-use std::path::Path;
 
 /// One swept key and its values, as `--set` takes them (strings, applied by `Scene::apply_set`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -140,14 +140,15 @@ pub fn expand(axes: &[Axis], seeds: u64) -> Result<Vec<Point>, String> {
     Ok(points)
 }
 
+/// One `--set key=value` as a pair (the CLI's value parser).
+pub fn parse_set(set: &str) -> Result<(String, String), String> {
+    let (k, v) = set.split_once('=').ok_or_else(|| format!("--set {set:?}: expected key=value"))?;
+    Ok((k.trim().to_string(), v.trim().to_string()))
+}
+
 /// `--set key=value` strings as pairs.
 pub fn parse_sets(sets: &[String]) -> Result<Vec<(String, String)>, String> {
-    sets.iter()
-        .map(|s| {
-            let (k, v) = s.split_once('=').ok_or_else(|| format!("--set {s:?}: expected key=value"))?;
-            Ok((k.trim().to_string(), v.trim().to_string()))
-        })
-        .collect()
+    sets.iter().map(|s| parse_set(s)).collect()
 }
 
 /// Every point's scene (the base `--set`s, then the point's, its seed), validated as
@@ -163,60 +164,10 @@ pub fn validate(scene: &Scene, sets: &[(String, String)], points: &[Point]) -> R
     Ok(())
 }
 
-/// A shell word: left as is when it holds only safe characters, else single-quoted.
-pub fn shell_quote(word: &str) -> String {
-    let safe = |c: char| c.is_ascii_alphanumeric() || "_./=,:+-@%".contains(c);
-    if !word.is_empty() && word.chars().all(safe) {
-        word.to_string()
-    } else {
-        format!("'{}'", word.replace('\'', r"'\''"))
-    }
-}
-
-/// The arguments after the binary of a point's run: `run SCENE --set … --seed S --until T
-/// --out DIR/points/ID`.
-pub fn run_args(scene: &str, sets: &[(String, String)], p: &Point, until: f64, dir: &Path) -> Vec<String> {
-    let mut args = vec!["run".to_string(), scene.to_string()];
-    for (k, v) in sets.iter().chain(&p.params) {
-        args.push("--set".into());
-        args.push(format!("{k}={v}"));
-    }
-    args.extend(["--seed".into(), p.seed.to_string(), "--until".into(), format!("{until}")]);
-    args.extend(["--out".into(), dir.join("points").join(&p.id).display().to_string()]);
-    args
-}
-
-/// One line of jobs.txt: the binary and [`run_args`], shell-quoted.
-pub fn command_line(bin: &str, args: &[String]) -> String {
-    std::iter::once(bin).chain(args.iter().map(String::as_str)).map(shell_quote).collect::<Vec<_>>().join(" ")
-}
-
-/// DIR/sweep.slurm: a job array of `n` tasks; task i runs line i + 1 of DIR/jobs.txt.
-pub fn slurm_script(dir: &Path, n: usize) -> String {
-    let d = dir.display().to_string();
-    format!(
-        "#!/bin/bash\n\
-         # stokesbed sweep: one array task per line of jobs.txt (submit with: sbatch {slurm}).\n\
-         #SBATCH --job-name=stokesbed-sweep\n\
-         #SBATCH --array=0-{last}\n\
-         #SBATCH --ntasks=1\n\
-         #SBATCH --cpus-per-task=1\n\
-         #SBATCH --output={logs}/%A_%a.out\n\
-         set -euo pipefail\n\
-         line=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" {jobs})\n\
-         eval \"$line\"\n",
-        slurm = shell_quote(&format!("{d}/sweep.slurm")),
-        last = n.saturating_sub(1),
-        logs = shell_quote(&format!("{d}/slurm")),
-        jobs = shell_quote(&format!("{d}/jobs.txt")),
-    )
-}
-
-/// Whether a point's run is done: its summary.json (written after the series and the final
-/// state) parses and its time reached `until` (an interrupted run writes one with an earlier t).
-pub fn is_finished(point_dir: &Path, until: f64) -> bool {
-    let Ok(text) = std::fs::read_to_string(point_dir.join("summary.json")) else { return false };
-    let Ok(v) = serde_json::from_str::<serde_json::Value>(&text) else { return false };
+/// Whether a run's summary.json (written after the series and the final state) is complete and
+/// its time reached `until` (an interrupted run writes one with an earlier t): the point is done.
+pub fn reached(summary: &str, until: f64) -> bool {
+    let Ok(v) = serde_json::from_str::<serde_json::Value>(summary) else { return false };
     let t = v.get("t").and_then(serde_json::Value::as_f64).unwrap_or(f64::NEG_INFINITY);
     t >= until - 1e-6 * until.abs().max(1.0)
 }
@@ -237,8 +188,8 @@ pub struct SweepFile {
 /// What one finished run contributes to the map.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RunResult {
-    /// `summary.json`'s `regime.label`, `unclassified` when it has none.
-    pub label: String,
+    /// `summary.json`'s `regime.label`; `None` when the run closed no window (unclassified).
+    pub label: Option<Regime>,
     pub agreement: Option<f64>,
     pub kinetic_energy: f64,
     pub com_height: f64,
@@ -261,7 +212,10 @@ pub struct RunResult {
 pub fn run_result(summary: &str, series: Option<&str>) -> Result<RunResult, String> {
     let v: serde_json::Value = serde_json::from_str(summary).map_err(|e| format!("summary.json: {e}"))?;
     let regime = v.get("regime");
-    let label = regime.and_then(|r| r.get("label")).and_then(|l| l.as_str()).unwrap_or("unclassified");
+    let label = match regime.and_then(|r| r.get("label")).and_then(|l| l.as_str()) {
+        Some(name) => Some(Regime::parse(name).map_err(|e| format!("summary.json: {e}"))?),
+        None => None,
+    };
     let agreement = regime.and_then(|r| r.get("agreement")).and_then(serde_json::Value::as_f64);
     let field = |k: &str, m: &str| v.get(k).and_then(|x| x.get(m)).and_then(serde_json::Value::as_f64);
     let (mut ke, mut com) =
@@ -271,15 +225,7 @@ pub fn run_result(summary: &str, series: Option<&str>) -> Result<RunResult, Stri
     }
     let gas_drag = field("gas_drag", "late_mean");
     let (pressure_drop, contact) = (field("pressure_drop", "late_mean"), field("pressure_drop", "contact"));
-    Ok(RunResult {
-        label: label.to_string(),
-        agreement,
-        kinetic_energy: ke,
-        com_height: com,
-        gas_drag,
-        pressure_drop,
-        contact,
-    })
+    Ok(RunResult { label, agreement, kinetic_energy: ke, com_height: com, gas_drag, pressure_drop, contact })
 }
 
 /// Means of `kinetic_energy` and `com_height` over the rows of series.csv in the second half
@@ -308,8 +254,8 @@ pub struct MapPoint {
     /// KEY: value (a number when the value is one).
     pub params: BTreeMap<String, serde_json::Value>,
     /// The majority label over the seeds (ties: the larger summed agreement, then by name);
-    /// `None` when no seed has finished.
-    pub label: Option<String>,
+    /// `None` when no seed has finished or the majority closed no window (unclassified).
+    pub label: Option<Regime>,
     /// Mean over the seeds of each seed's agreement when its label is the majority's, 0
     /// otherwise; `None` when no seed carries an agreement.
     pub agreement: Option<f64>,
@@ -343,25 +289,27 @@ pub fn json_value(v: &str) -> serde_json::Value {
 
 /// Aggregates the finished seeds of one grid point.
 pub fn aggregate(params: &[(String, String)], runs: &[RunResult]) -> MapPoint {
-    let mut tally: BTreeMap<&str, (usize, f64)> = BTreeMap::new();
+    // By name, so that ties between labels break alphabetically ("unclassified" for none).
+    let mut tally: BTreeMap<&str, (Option<Regime>, usize, f64)> = BTreeMap::new();
     for r in runs {
-        let e = tally.entry(r.label.as_str()).or_default();
-        e.0 += 1;
-        e.1 += r.agreement.unwrap_or(0.0);
+        let e = tally.entry(r.label.map_or("unclassified", Regime::name)).or_insert((r.label, 0, 0.0));
+        e.1 += 1;
+        e.2 += r.agreement.unwrap_or(0.0);
     }
-    let label = tally
+    let majority = tally
         .iter()
-        .max_by(|a, b| a.1 .0.cmp(&b.1 .0).then(a.1 .1.total_cmp(&b.1 .1)).then(b.0.cmp(a.0)))
-        .map(|(l, _)| l.to_string());
+        .max_by(|a, b| a.1 .1.cmp(&b.1 .1).then(a.1 .2.total_cmp(&b.1 .2)).then(b.0.cmp(a.0)))
+        .map(|(_, e)| e.0);
+    let label = majority.flatten();
     let n = runs.len() as f64;
     let mean = |f: fn(&RunResult) -> f64| {
         let v: Vec<f64> = runs.iter().map(f).filter(|x| x.is_finite()).collect();
         (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
     };
     let agreement = (runs.iter().any(|r| r.agreement.is_some())).then(|| {
-        runs.iter().filter(|r| Some(&r.label) == label.as_ref()).map(|r| r.agreement.unwrap_or(0.0)).sum::<f64>() / n
+        runs.iter().filter(|r| Some(r.label) == majority).map(|r| r.agreement.unwrap_or(0.0)).sum::<f64>() / n
     });
-    let same = runs.iter().filter(|r| Some(&r.label) == label.as_ref()).count() as f64;
+    let same = runs.iter().filter(|r| Some(r.label) == majority).count() as f64;
     MapPoint {
         params: params.iter().map(|(k, v)| (k.clone(), json_value(v))).collect(),
         label,
@@ -376,9 +324,13 @@ pub fn aggregate(params: &[(String, String)], runs: &[RunResult]) -> MapPoint {
     }
 }
 
-/// Reads every finished point of a sweep and aggregates per grid point (in grid order);
-/// refuses a point whose id is not [`point_id`] of its params and seed.
-pub fn map_points(dir: &Path, sweep: &SweepFile) -> Result<Vec<MapPoint>, String> {
+/// Aggregates the finished runs of a sweep per grid point (in grid order): `finished` gives a
+/// point's [`RunResult`], `None` while it has not finished (the CLI reads DIR/points/ID).
+/// Refuses a point whose id is not [`point_id`] of its params and seed, before asking for it.
+pub fn map_points(
+    sweep: &SweepFile,
+    mut finished: impl FnMut(&Point) -> Result<Option<RunResult>, String>,
+) -> Result<Vec<MapPoint>, String> {
     // (grid point key, its params, its finished runs), in grid order.
     type Group = (String, Vec<(String, String)>, Vec<RunResult>);
     let mut order: Vec<Group> = Vec::new();
@@ -395,13 +347,9 @@ pub fn map_points(dir: &Path, sweep: &SweepFile) -> Result<Vec<MapPoint>, String
                 order.len() - 1
             }
         };
-        let pdir = dir.join("points").join(&p.id);
-        if !is_finished(&pdir, sweep.until) {
-            continue;
+        if let Some(run) = finished(p).map_err(|e| format!("{}: {e}", p.id))? {
+            order[i].2.push(run);
         }
-        let summary = std::fs::read_to_string(pdir.join("summary.json")).map_err(|e| format!("{}: {e}", p.id))?;
-        let series = std::fs::read_to_string(pdir.join("series.csv")).ok();
-        order[i].2.push(run_result(&summary, series.as_deref()).map_err(|e| format!("{}: {e}", p.id))?);
     }
     Ok(order.iter().map(|(_, params, runs)| aggregate(params, runs)).collect())
 }
@@ -416,7 +364,7 @@ pub fn map_csv(axes: &[Axis], points: &[MapPoint]) -> String {
     for p in points {
         let mut row: Vec<String> =
             axes.iter().map(|a| p.params.get(&a.key).map(csv_cell).unwrap_or_default()).collect();
-        row.push(p.label.clone().unwrap_or_default());
+        row.push(p.label.map(Regime::name).unwrap_or_default().to_string());
         row.extend([opt(p.agreement), p.seeds.to_string(), opt(p.seed_agreement)]);
         row.extend([opt(p.kinetic_energy), opt(p.com_height)]);
         text += &(row.join(",") + "\n");

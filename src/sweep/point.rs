@@ -145,15 +145,15 @@ impl PointRun {
         Ok(())
     }
 
-    /// What the run contributes to a map: its summary label (`unclassified` when no window
-    /// closed) and the late-time means.
+    /// What the run contributes to a map: its summary label (`None` when no window closed) and
+    /// the late-time means.
     pub fn result(&self) -> RunResult {
         let mut regime = self.regime.clone();
         regime.finish();
         let c = regime.classifier();
         let summary = summarize(c.windows(), c.window());
         RunResult {
-            label: summary.as_ref().map_or("unclassified".into(), |s| s.label.name().to_string()),
+            label: summary.as_ref().map(|s| s.label),
             agreement: summary.map(|s| s.agreement),
             kinetic_energy: late(&self.kinetic_energy),
             com_height: late(&self.com_height),

@@ -306,7 +306,6 @@ fn auto_picks_the_solver_by_sphere_count_and_failures_name_the_reason() {
     let e = h.solve(&[[5.0, 5.0], [5.0, 5.0]], &[], &[[0.0, -1.0]; 2], &Gas::None).unwrap_err();
     assert!(matches!(e, Error::NotPositiveDefinite { .. }), "{e}");
     let e = Error::NotConverged { iterations: 1000, residual: 3e-3, tolerance: 1e-5 };
-    assert_eq!(e.code(), "not-converged");
     assert!(e.to_string().contains("1000 iterations") && e.to_string().contains("3.000e-3"), "{e}");
 }
 

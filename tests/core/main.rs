@@ -14,6 +14,7 @@ mod fluidization;
 mod implicit;
 mod iterative;
 mod lubrication;
+mod names;
 mod neighbors;
 mod parameters;
 mod point_run;

@@ -137,7 +137,7 @@ fn names_are_the_serde_spellings_and_parse_back() {
         assert_eq!(serde_json::to_value(h).unwrap(), serde_json::json!(h.name()));
         assert_eq!(Hydrodynamics::parse(h.name()), Ok(h));
     }
-    let (field, message) = invalid(Stepper::parse("leapfrog"));
+    let (field, message) = invalid(Stepper::parse("leapfrog").map_err(stokesbed::Error::from));
     assert_eq!(field, "fidelity.stepper");
     assert_eq!(message, "must be one of thesis-exponential, backward-euler, exponential, rk4; got \"leapfrog\"");
     for f in [

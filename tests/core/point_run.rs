@@ -19,7 +19,7 @@ fn a_point_run_in_process_labels_the_run_and_measures_the_late_means() {
         }
         assert!((run.time() - 150.0).abs() < 1e-9 && run.progress() == 1.0);
         let r = run.result();
-        assert!(r.label != "unclassified" && r.agreement.is_some_and(|a| a > 0.0 && a <= 1.0), "{r:?}");
+        assert!(r.label.is_some() && r.agreement.is_some_and(|a| a > 0.0 && a <= 1.0), "{r:?}");
         let drag = r.gas_drag.expect("sampled in the second half");
         assert!((drag - u.parse::<f64>().unwrap()).abs() < 1e-12, "u* {u}: drag {drag}");
         assert!(r.kinetic_energy.is_finite() && r.com_height > 1.0, "{r:?}");

@@ -119,7 +119,7 @@ fn the_auto_solver_takes_the_fast_far_field_from_the_crossover() {
 #[test]
 fn a_larger_count_grows_the_cell_below_jamming_and_turns_spectral_past_the_dense_limit() {
     use stokesbed::hydro::config::LARGE_BED_FAR_FIELD;
-    use stokesbed::packing::MAX_AREA_FRACTION;
+    use stokesbed::packing::RESIZE_AREA_FRACTION;
     use stokesbed::scene::Mobile;
     let bubbling = Scene::preset("bubbling").unwrap(); // 17.5 × 50, band [3, 50], 5 fixed
     let same = bubbling.with_count(50).unwrap();
@@ -127,7 +127,7 @@ fn a_larger_count_grows_the_cell_below_jamming_and_turns_spectral_past_the_dense
     let big = bubbling.with_count(3000).unwrap();
     let Mobile::Random { count: 3000, z_range: Some([lo, hi]) } = big.mobile else { panic!("{:?}", big.mobile) };
     let fraction = 3000.0 * std::f64::consts::PI / (big.cell[0] * (hi - lo));
-    assert!(fraction <= MAX_AREA_FRACTION * 1.0001, "{fraction}");
+    assert!(fraction <= RESIZE_AREA_FRACTION * 1.0001, "{fraction}");
     assert!((big.cell[0] / big.cell[2] - 17.5 / 50.0).abs() < 0.02, "aspect kept: {:?}", big.cell);
     let pitch = |s: &Scene| s.cell[0] / s.fixed.len() as f64;
     assert!((pitch(&big) - 3.5).abs() < 0.2 && big.fixed.iter().all(|p| p[1] == 1.0), "distributor re-tiled");

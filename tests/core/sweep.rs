@@ -1,18 +1,12 @@
-//! Sweeps (stokesbed::sweep; natively: files): grid expansion, ids, validation naming the
-//! point, the jobs lines, the Slurm script, finished points and the map's aggregation.
-use std::path::{Path, PathBuf};
+//! Sweeps (stokesbed::sweep): grid expansion, ids, validation naming the point, finished
+//! summaries and the map's aggregation. The jobs lines, the Slurm script and the files are the
+//! CLI's (its unit tests in src/cli/sweep.rs; scripts/sweep_check.sh runs a sweep end to end).
+use stokesbed::stats::regime::Regime;
 use stokesbed::sweep::{self, Axis, Point, RunResult, SweepFile};
 use stokesbed::Scene;
 
 fn grid(args: &[&str]) -> Vec<Axis> {
     args.iter().map(|a| Axis::parse_grid(a).unwrap()).collect()
-}
-
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("stokesbed-sweep-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
 }
 
 #[test]
@@ -82,35 +76,6 @@ fn validation_refuses_the_sweep_naming_the_failing_point() {
     assert!(err.contains("st"), "{err}");
 }
 
-#[test]
-fn jobs_lines_are_self_contained_quoted_run_commands() {
-    let p = &sweep::expand(&grid(&["st=10", "gas.u=0.3"]), 2).unwrap()[1];
-    let sets = sweep::parse_sets(&["mobile.random.count=20".to_string()]).unwrap();
-    let args = sweep::run_args("sedimentation", &sets, p, 2.0, Path::new("/abs/sw"));
-    let line = sweep::command_line("/opt/bin/stokesbed", &args);
-    assert_eq!(
-        line,
-        "/opt/bin/stokesbed run sedimentation --set mobile.random.count=20 --set st=10 --set gas.u=0.3 \
-         --seed 2 --until 2 --out /abs/sw/points/st=10,gas.u=0.3,seed=2"
-    );
-    assert_eq!(sweep::shell_quote(r#"{"kind": "none"}"#), r#"'{"kind": "none"}'"#);
-    assert_eq!(sweep::shell_quote("it's"), r"'it'\''s'");
-    assert_eq!(sweep::shell_quote(""), "''");
-}
-
-#[test]
-fn slurm_script_is_an_array_over_the_lines_of_jobs_txt() {
-    let s = sweep::slurm_script(Path::new("/abs/sw"), 4);
-    assert!(s.starts_with("#!/bin/bash\n"), "{s}");
-    assert!(s.contains("\n#SBATCH --array=0-3\n"), "{s}");
-    assert!(s.contains("#SBATCH --output=/abs/sw/slurm/%A_%a.out"), "{s}");
-    assert!(s.contains(r#"line=$(sed -n "$((SLURM_ARRAY_TASK_ID + 1))p" /abs/sw/jobs.txt)"#), "{s}");
-    assert!(s.trim_end().ends_with(r#"eval "$line""#), "{s}");
-    // #SBATCH lines come before the first command, or Slurm ignores them.
-    let first_command = s.lines().position(|l| !l.starts_with('#')).unwrap();
-    assert!(s.lines().skip(first_command).all(|l| !l.starts_with("#SBATCH")));
-}
-
 fn summary(t: f64, regime: Option<(&str, f64)>) -> String {
     let mut v = serde_json::json!({"t": t, "kinetic_energy": {"mean": 2.0}, "com_height": {"mean": 7.0}});
     if let Some((label, agreement)) = regime {
@@ -121,16 +86,11 @@ fn summary(t: f64, regime: Option<(&str, f64)>) -> String {
 
 #[test]
 fn a_point_is_finished_only_with_a_complete_summary_at_until() {
-    let dir = temp_dir("finished");
-    assert!(!sweep::is_finished(&dir, 2.0), "no summary");
-    std::fs::write(dir.join("summary.json"), "{\"t\": 2.0, \"kinet").unwrap();
-    assert!(!sweep::is_finished(&dir, 2.0), "a partial summary");
-    std::fs::write(dir.join("summary.json"), summary(1.2, None)).unwrap();
-    assert!(!sweep::is_finished(&dir, 2.0), "an interrupted run");
-    std::fs::write(dir.join("summary.json"), summary(2.0000000001, None)).unwrap();
-    assert!(sweep::is_finished(&dir, 2.0));
-    assert!(!sweep::is_finished(&dir, 4.0), "a longer sweep runs it again");
-    std::fs::remove_dir_all(&dir).unwrap();
+    assert!(!sweep::reached("{\"t\": 2.0, \"kinet", 2.0), "a partial summary");
+    assert!(!sweep::reached(&summary(1.2, None), 2.0), "an interrupted run");
+    assert!(sweep::reached(&summary(2.0000000001, None), 2.0));
+    assert!(!sweep::reached(&summary(2.0, None), 4.0), "a longer sweep runs it again");
+    assert!(!sweep::reached("{}", 2.0), "a summary without t");
 }
 
 #[test]
@@ -142,7 +102,7 @@ fn late_means_average_the_second_half_of_the_series() {
     assert_eq!(
         r,
         RunResult {
-            label: "packed".into(),
+            label: Some(Regime::Packed),
             agreement: Some(0.75),
             kinetic_energy: 2.0,
             com_height: 6.0,
@@ -154,12 +114,14 @@ fn late_means_average_the_second_half_of_the_series() {
     let with_drag = summary(3.0, None).replacen('{', "{\"gas_drag\": {\"late_mean\": 0.75, \"samples\": 2}, ", 1);
     assert_eq!(sweep::run_result(&with_drag, None).unwrap().gas_drag, Some(0.75));
     let r = sweep::run_result(&summary(3.0, None), None).unwrap();
-    assert_eq!((r.label.as_str(), r.agreement, r.kinetic_energy), ("unclassified", None, 2.0));
+    assert_eq!((r.label, r.agreement, r.kinetic_energy), (None, None, 2.0));
+    let unknown = summary(3.0, Some(("fizzing", 0.5)));
+    assert!(sweep::run_result(&unknown, None).unwrap_err().contains("\"fizzing\""), "an unknown label is refused");
 }
 
-fn result(label: &str, agreement: Option<f64>, ke: f64) -> RunResult {
+fn result(label: Option<Regime>, agreement: Option<f64>, ke: f64) -> RunResult {
     RunResult {
-        label: label.into(),
+        label,
         agreement,
         kinetic_energy: ke,
         com_height: 1.0,
@@ -172,51 +134,62 @@ fn result(label: &str, agreement: Option<f64>, ke: f64) -> RunResult {
 #[test]
 fn aggregation_takes_the_majority_label_and_the_mean_agreement() {
     let params = [("st".to_string(), "10".to_string()), ("fidelity.stepper".to_string(), "exponential".to_string())];
-    let runs =
-        [result("bubbling", Some(0.8), 1.0), result("bubbling", Some(1.0), 2.0), result("slugging", Some(0.9), 3.0)];
+    let runs = [
+        result(Some(Regime::Bubbling), Some(0.8), 1.0),
+        result(Some(Regime::Bubbling), Some(1.0), 2.0),
+        result(Some(Regime::Slugging), Some(0.9), 3.0),
+    ];
     let m = sweep::aggregate(&params, &runs);
-    assert_eq!(m.label.as_deref(), Some("bubbling"));
+    assert_eq!(m.label, Some(Regime::Bubbling));
     assert!((m.agreement.unwrap() - 0.6).abs() < 1e-12, "(0.8 + 1.0 + 0) / 3");
     assert!((m.seed_agreement.unwrap() - 2.0 / 3.0).abs() < 1e-12);
     assert_eq!((m.seeds, m.kinetic_energy), (3, Some(2.0)));
     assert_eq!(m.params["st"], serde_json::json!(10.0));
     assert_eq!(m.params["fidelity.stepper"], serde_json::json!("exponential"));
     // A tie goes to the larger summed agreement.
-    let tie = sweep::aggregate(&params, &[result("packed", Some(0.7), 0.0), result("settling", Some(0.9), 0.0)]);
-    assert_eq!(tie.label.as_deref(), Some("settling"));
-    // Without regimes: unclassified, no agreement; without runs: no label.
-    let none = sweep::aggregate(&params, &[result("unclassified", None, 0.0)]);
-    assert_eq!((none.label.as_deref(), none.agreement), (Some("unclassified"), None));
+    let tie = sweep::aggregate(
+        &params,
+        &[result(Some(Regime::Packed), Some(0.7), 0.0), result(Some(Regime::Settling), Some(0.9), 0.0)],
+    );
+    assert_eq!(tie.label, Some(Regime::Settling));
+    // An equal tie breaks by name: "packed" before "settling", "bubbling" before "unclassified".
+    let even = [result(Some(Regime::Settling), Some(0.5), 0.0), result(Some(Regime::Packed), Some(0.5), 0.0)];
+    assert_eq!(sweep::aggregate(&params, &even).label, Some(Regime::Packed));
+    let even = [result(None, None, 0.0), result(Some(Regime::Bubbling), None, 0.0)];
+    assert_eq!(sweep::aggregate(&params, &even).label, Some(Regime::Bubbling));
+    // Without regimes: unclassified (no label from a finished seed), no agreement; without runs:
+    // no label and no seeds.
+    let none = sweep::aggregate(&params, &[result(None, None, 0.0)]);
+    assert_eq!((none.label, none.agreement, none.seeds), (None, None, 1));
     let empty = sweep::aggregate(&params, &[]);
     assert_eq!((empty.label, empty.seeds, empty.kinetic_energy), (None, 0, None));
 }
 
 #[test]
-fn map_reads_finished_points_only_and_writes_one_csv_row_per_grid_point() {
-    let dir = temp_dir("map");
+fn map_aggregates_finished_points_only_and_writes_one_csv_row_per_grid_point() {
     let axes = grid(&["st=1,10"]);
     let points: Vec<Point> = sweep::expand(&axes, 2).unwrap();
     let file =
         SweepFile { scene: "sedimentation".into(), sets: vec![], axes: axes.clone(), seeds: 2, until: 2.0, points };
-    for (i, p) in file.points.iter().enumerate() {
-        let d = dir.join("points").join(&p.id);
-        std::fs::create_dir_all(&d).unwrap();
-        // st=10, seed 2 was interrupted.
-        let t = if i == 3 { 1.0 } else { 2.0 };
-        std::fs::write(d.join("summary.json"), summary(t, Some(("packed", 1.0)))).unwrap();
-    }
-    let map = sweep::map_points(&dir, &file).unwrap();
+    // st=10, seed 2 has not finished.
+    let finished = |p: &Point| -> Result<Option<RunResult>, String> {
+        let done = !(p.params[0].1 == "10" && p.seed == 2);
+        Ok(done.then(|| sweep::run_result(&summary(2.0, Some(("packed", 1.0))), None).unwrap()))
+    };
+    let map = sweep::map_points(&file, finished).unwrap();
     assert_eq!(map.iter().map(|m| m.seeds).collect::<Vec<_>>(), [2, 1]);
-    assert!(map.iter().all(|m| m.label.as_deref() == Some("packed")));
+    assert!(map.iter().all(|m| m.label == Some(Regime::Packed)));
     let csv = sweep::map_csv(&axes, &map);
     assert_eq!(
         csv,
         "st,label,agreement,seeds,seed_agreement,kinetic_energy,com_height\n1,packed,1,2,1,2,7\n10,packed,1,1,1,2,7\n"
     );
-    // An edited sweep.json whose id leaves DIR/points is refused, naming the id.
+    // An edited sweep.json whose id leaves DIR/points is refused, naming the id, before it is read.
     let mut edited = file.clone();
     edited.points[0].id = "../../outside".into();
-    let err = sweep::map_points(&dir, &edited).unwrap_err();
+    let err = sweep::map_points(&edited, |p| panic!("read {}", p.id)).unwrap_err();
     assert!(err.contains("\"../../outside\""), "{err}");
-    std::fs::remove_dir_all(&dir).unwrap();
+    // A point that cannot be read is named.
+    let err = sweep::map_points(&file, |_| Err("summary.json: bad".to_string())).unwrap_err();
+    assert!(err.starts_with("st=1,seed=1: "), "{err}");
 }

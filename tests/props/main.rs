@@ -7,10 +7,11 @@
 
 #[path = "../support/bounded.rs"]
 mod bounded;
+#[path = "../support/mutate.rs"]
+mod mutate;
 
 mod budget;
 mod case;
-mod mutate;
 mod scene;
 mod set;
 mod sweep;

@@ -222,10 +222,10 @@ fn error_codes_keep_their_wire_strings() {
     for (code, text) in wire {
         assert_eq!(serde_json::to_string(&code).unwrap(), format!("\"{text}\""));
         assert_eq!(serde_json::from_str::<ErrorCode>(&format!("\"{text}\"")).unwrap(), code);
-        assert_eq!((code.as_str(), code.to_string()), (text, text.to_string()));
-        assert_eq!(ErrorCode::parse(text), Some(code));
+        assert_eq!((code.name(), code.to_string()), (text, text.to_string()));
+        assert_eq!(ErrorCode::parse(text).ok(), Some(code));
     }
-    assert_eq!(ErrorCode::parse("no-such-code"), None);
+    assert!(ErrorCode::parse("no-such-code").is_err());
     assert!(serde_json::from_str::<ErrorCode>("\"no-such-code\"").is_err());
     let msg = FromWorker::error(ErrorCode::RestartNeeded, "seed changes the configuration");
     assert!(msg.to_json().contains(r#""code":"restart-needed""#), "{}", msg.to_json());
@@ -236,15 +236,13 @@ fn error_codes_keep_their_wire_strings() {
 fn every_core_error_code_maps_onto_the_enum() {
     // One of each variant of stokesbed::Error (ErrorCode::from matches them exhaustively).
     let core = [
-        stokesbed::Error::invalid("st", "out of range"),
-        stokesbed::Error::BlowUp { step: 7, message: "non-finite velocity".into() },
-        stokesbed::Error::NotPositiveDefinite { closest: (0, 1), distance: 2.0 },
+        (stokesbed::Error::invalid("st", "out of range"), ErrorCode::Invalid),
+        (stokesbed::Error::BlowUp { step: 7, message: "non-finite velocity".into() }, ErrorCode::BlowUp),
+        (stokesbed::Error::NotPositiveDefinite { closest: (0, 1), distance: 2.0 }, ErrorCode::NotPositiveDefinite),
+        (stokesbed::Error::NotConverged { iterations: 9, residual: 1e-3, tolerance: 1e-8 }, ErrorCode::NotConverged),
     ];
-    for e in &core {
-        let code = ErrorCode::from(e);
-        assert_eq!(code.as_str(), e.code(), "{e}");
-        assert_eq!(ErrorCode::parse(e.code()), Some(code));
-        assert_eq!(serde_json::to_string(&code).unwrap(), format!("\"{}\"", e.code()));
+    for (e, code) in &core {
+        assert_eq!(ErrorCode::from(e), *code, "{e}");
     }
 }
 

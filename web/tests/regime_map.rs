@@ -372,7 +372,7 @@ fn the_worker_runs_a_sweep_point_and_reports_progress_or_the_error() {
     let Some(FromWorker::SweepPoint { id: 7, result: Some(r), error: None, .. }) = msgs.last() else {
         panic!("{msgs:?}")
     };
-    assert!(r.label != "unclassified" && r.com_height.is_finite());
+    assert!(r.label.is_some() && r.com_height.is_finite());
     let out = engine.collect(ToWorker::Sweep { id: 8, scene: Box::new(scene), until: 1.0 }, &now);
     let Some(Outgoing::Message(FromWorker::SweepPoint { id: 8, result: None, error: Some(e), .. })) = out.last() else {
         panic!("{out:?}")

@@ -28,6 +28,21 @@ use crate::cell::min_image;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 use two_phase::Candidate;
+
+/// One void of one configuration, before it is matched to a tracked bubble.
+#[derive(Clone, Copy, Debug)]
+struct Void {
+    /// Eligible grid points of its opening.
+    cells: usize,
+    /// Two-phase area (`two_phase`).
+    area: f64,
+    /// Centroid.
+    x: f64,
+    z: f64,
+    /// Its opening covers every column: a slug.
+    spans_width: bool,
+}
+
 pub use two_phase::{MARGIN, SHELL};
 
 /// Target spacing of the void grid in radii (adjusted to tile the cell). An area on the grid is
@@ -300,9 +315,8 @@ impl BubbleTracker {
         }
     }
 
-    /// Voids of one configuration: (points, two-phase area, centroid x, centroid z, spans width),
-    /// unmatched.
-    fn detect(&mut self, pos: &[[f64; 2]]) -> Vec<(usize, f64, f64, f64, bool)> {
+    /// Voids of one configuration, unmatched.
+    fn detect(&mut self, pos: &[[f64; 2]]) -> Vec<Void> {
         self.rasterise(pos);
         let [cx, cz] = self.n;
         let ([_, _], [_, hcz]) = self.grid();
@@ -403,7 +417,7 @@ impl BubbleTracker {
             .into_iter()
             .zip(areas)
             .filter(|(_, a)| *a >= min_area)
-            .map(|(c, a)| (c.count, a, c.x, c.z, c.spans_width))
+            .map(|(c, area)| Void { cells: c.count, area, x: c.x, z: c.z, spans_width: c.spans_width })
             .collect()
     }
 
@@ -427,7 +441,7 @@ impl BubbleTracker {
         if dt.is_some() {
             for (i, f) in found.iter().enumerate() {
                 for (j, b) in self.bubbles.iter().enumerate() {
-                    let d = min_image(f.2 - b.x, l1).hypot(min_image(f.3 - b.z, l3));
+                    let d = min_image(f.x - b.x, l1).hypot(min_image(f.z - b.z, l3));
                     if d <= self.config.match_radius {
                         pairs.push((d, i, j));
                     }
@@ -450,7 +464,7 @@ impl BubbleTracker {
         }
         let mut bubbles = Vec::with_capacity(found.len());
         let mut tracks = Vec::with_capacity(found.len());
-        for (i, &(cells, area, x, z, spans_width)) in found.iter().enumerate() {
+        for (i, &Void { cells, area, x, z, spans_width }) in found.iter().enumerate() {
             let mut b = Bubble {
                 id: self.next_id,
                 area,

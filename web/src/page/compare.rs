@@ -13,26 +13,25 @@ use crate::shared::protocol::{FromWorker, ToWorker, PROTOCOL_VERSION};
 use serde::{Deserialize, Serialize};
 use stokesbed::Scene;
 
-/// What differs between the two runs.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum CompareKey {
-    St,
-    U,
-    Width,
-    Fmax,
-    Tier,
-    Stepper,
+stokesbed::closed_names! {
+    /// What differs between the two runs (the compare select's values).
+    pub enum CompareKey("compare") {
+        St = "st",
+        U = "u",
+        Width = "width",
+        Fmax = "fmax",
+        Tier = "tier",
+        Stepper = "stepper",
+    }
 }
 
 impl CompareKey {
-    pub const ALL: [CompareKey; 6] =
-        [CompareKey::St, CompareKey::U, CompareKey::Width, CompareKey::Fmax, CompareKey::Tier, CompareKey::Stepper];
-
-    /// From the compare select's value (its serde name).
-    pub fn parse(value: &str) -> Result<CompareKey, String> {
-        serde_json::from_value(serde_json::Value::String(value.to_string()))
-            .map_err(|_| format!("cannot compare {value:?}: choose St, u*, spout width, F_max, tier or stepper"))
+    /// From the compare select's value; the error lists what can be compared, as labelled.
+    pub fn from_select(value: &str) -> Result<CompareKey, String> {
+        CompareKey::parse(value).map_err(|_| {
+            let labels: Vec<&str> = CompareKey::ALL.map(CompareKey::label).to_vec();
+            format!("cannot compare {value:?}: choose {}", labels.join(", "))
+        })
     }
 
     pub fn label(self) -> &'static str {
@@ -117,7 +116,7 @@ pub struct CompareRun {
 impl Page {
     /// "Compare": restarts A from its configuration and starts B beside it.
     pub(super) fn on_compare(&mut self, key: &str, value: &str, out: &mut Vec<Effect>) {
-        let spec = match CompareKey::parse(key) {
+        let spec = match CompareKey::from_select(key) {
             Ok(key) => CompareSpec { key, value: value.trim().to_string() },
             Err(e) => return self.notify(e, out),
         };

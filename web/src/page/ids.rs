@@ -1,8 +1,6 @@
 //! Every element of index.html the page reads or writes, named once; and the page's enumerated
 //! boundaries (charts, exports, selects) as serde enums whose spelling is the one used in ids.
 
-use serde::{Deserialize, Serialize};
-
 pub const CELL: &str = "cell";
 pub const STATUS: &str = "status";
 pub const REGIME: &str = "regime";
@@ -115,33 +113,22 @@ pub fn number(control: &str) -> String {
     format!("in-{control}")
 }
 
-/// A live plot: its checkbox `show-…`, its figure `fig-chart-…` and canvas `chart-…`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Chart {
-    Com,
-    Ke,
-    Spread,
-    Profile,
-    Hist,
-    Probe,
+stokesbed::closed_names! {
+    /// A live plot: its checkbox `show-…`, its figure `fig-chart-…` and canvas `chart-…`.
+    pub enum Chart("chart") {
+        Com = "com",
+        Ke = "ke",
+        Spread = "spread",
+        Profile = "profile",
+        Hist = "hist",
+        Probe = "probe",
+    }
 }
 
 impl Chart {
-    pub const ALL: [Chart; 6] = [Chart::Com, Chart::Ke, Chart::Spread, Chart::Profile, Chart::Hist, Chart::Probe];
     /// Shown when the page opens (index.html ticks these).
     pub const SHOWN_AT_START: [Chart; 4] = [Chart::Com, Chart::Ke, Chart::Spread, Chart::Profile];
 
-    pub fn name(self) -> &'static str {
-        match self {
-            Chart::Com => "com",
-            Chart::Ke => "ke",
-            Chart::Spread => "spread",
-            Chart::Profile => "profile",
-            Chart::Hist => "hist",
-            Chart::Probe => "probe",
-        }
-    }
     pub fn canvas(self) -> String {
         format!("chart-{}", self.name())
     }
@@ -153,84 +140,42 @@ impl Chart {
     }
 }
 
-/// What an export button saves: `export-…`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Export {
-    Scene,
-    Csv,
-    Cell,
-    Plots,
-    /// The map shown in the map panel, as map.json.
-    Map,
-    /// A video clip of the cell (start, then stop and save).
-    Clip,
-    /// The printable one-page summary of the run.
-    Summary,
+stokesbed::closed_names! {
+    /// What an export button saves: `export-…`.
+    pub enum Export("export") {
+        Scene = "scene",
+        Csv = "csv",
+        Cell = "cell",
+        Plots = "plots",
+        /// The map shown in the map panel, as map.json.
+        Map = "map",
+        /// A video clip of the cell (start, then stop and save).
+        Clip = "clip",
+        /// The printable one-page summary of the run.
+        Summary = "summary",
+    }
 }
 
 impl Export {
-    pub const ALL: [Export; 7] =
-        [Export::Scene, Export::Csv, Export::Cell, Export::Plots, Export::Map, Export::Clip, Export::Summary];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Export::Scene => "scene",
-            Export::Csv => "csv",
-            Export::Cell => "cell",
-            Export::Plots => "plots",
-            Export::Map => "map",
-            Export::Clip => "clip",
-            Export::Summary => "summary",
-        }
-    }
     pub fn button(self) -> String {
         format!("export-{}", self.name())
     }
 }
 
-/// The fidelity panel's selects; the id is the name.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Choice {
-    Tier,
-    FarField,
-    Cutoff,
-    Stepper,
-    Solver,
-}
-
-impl Choice {
-    pub const ALL: [Choice; 5] = [Choice::Tier, Choice::FarField, Choice::Cutoff, Choice::Stepper, Choice::Solver];
-
-    pub fn id(self) -> &'static str {
-        match self {
-            Choice::Tier => "tier",
-            Choice::FarField => "far-field",
-            Choice::Cutoff => "cutoff",
-            Choice::Stepper => "stepper",
-            Choice::Solver => "solver",
-        }
+stokesbed::closed_names! {
+    /// The fidelity panel's selects; the id is the name.
+    pub enum Choice("choice") {
+        Tier = "tier",
+        FarField = "far-field",
+        Cutoff = "cutoff",
+        Stepper = "stepper",
+        Solver = "solver",
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// The serde spelling is the id's: one name per boundary.
-    #[test]
-    fn serde_names_are_the_ids() {
-        for c in Chart::ALL {
-            assert_eq!(serde_json::to_value(c).unwrap(), c.name());
-        }
-        for e in Export::ALL {
-            assert_eq!(serde_json::to_value(e).unwrap(), e.name());
-        }
-        for c in Choice::ALL {
-            assert_eq!(serde_json::to_value(c).unwrap(), c.id());
-        }
-    }
 
     /// Every id named here is in index.html (the page cannot drift from its markup): each
     /// `pub const …: &str` of this file, read from its source so that none is left out, and the
@@ -247,7 +192,7 @@ mod tests {
         ids.extend(UNIT_INPUTS.iter().chain(&UNIT_OUTPUTS).map(|s| s.to_string()));
         ids.extend(Chart::ALL.iter().flat_map(|c| [c.canvas(), c.checkbox(), c.figure()]));
         ids.extend(Export::ALL.iter().map(|e| e.button()));
-        ids.extend(Choice::ALL.iter().map(|c| c.id().to_string()));
+        ids.extend(Choice::ALL.iter().map(|c| c.name().to_string()));
         ids.extend(["probe", "auto", "import"].map(message));
         for id in ids {
             assert!(html.contains(&format!("id=\"{id}\"")), "index.html has no element with id {id}");

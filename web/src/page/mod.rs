@@ -315,7 +315,7 @@ impl Page {
                 let repeats = repeats.trim().parse::<u32>().unwrap_or(5).clamp(1, MAX_BENCH_REPEATS);
                 self.bench = None;
                 self.bench_running = true;
-                self.bench_scope = BenchScope::parse(&scope);
+                self.bench_scope = BenchScope::parse(&scope).unwrap_or_default();
                 out.push(Effect::View(ViewEffect::ShowBench));
                 out.push(Effect::Shell(ShellEffect::Post(ToWorker::Bench { repeats, scope: self.bench_scope })));
             }
@@ -423,7 +423,7 @@ impl Page {
             FromWorker::SweepProgress { .. } | FromWorker::SweepPoint { .. } => {}
             FromWorker::Error { code, message } => {
                 self.resync |= matches!(code, ErrorCode::Invalid | ErrorCode::RestartNeeded);
-                self.error = Some(format!("{message} [{}]", code.as_str()));
+                self.error = Some(format!("{message} [{}]", code.name()));
                 out.push(Effect::View(ViewEffect::ShowStatus));
             }
         }

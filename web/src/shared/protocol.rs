@@ -8,8 +8,9 @@ use stokesbed::{Sample, Scene};
 
 /// Bumped whenever a message changes shape (3: far field and cutoff in `Params`, `Cost`; 4: the
 /// regime windows in frames, `Sweep`; 5: the solver in `Params` and its report in frames; 6:
-/// `Rewind`, the bench's scope; 7: the worker's memory in frames; 8: the far field run in frames).
-pub const PROTOCOL_VERSION: u32 = 8;
+/// `Rewind`, the bench's scope; 7: the worker's memory in frames; 8: the far field run in frames;
+/// 9: a sweep point's label a regime or null, no longer the string "unclassified").
+pub const PROTOCOL_VERSION: u32 = 9;
 /// The preset a page without a share link opens, and an `Init` naming no scene or preset.
 pub const DEFAULT_PRESET: &str = "sedimentation";
 
@@ -81,24 +82,17 @@ pub enum ToWorker {
     },
 }
 
-/// What the benchmark box times.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum BenchScope {
-    /// The hydrodynamic stages of one evaluation, N = 25 … 400 (`stokesbed::bench`).
-    Stages,
-    /// The stages, then whole steps of the large beds (`stokesbed::bench::large::page_table`).
-    #[default]
-    Large,
-    /// Only the cost-against-N curves (`stokesbed::bench::large::curve_table`): about a minute.
-    Curves,
-}
-
-impl BenchScope {
-    /// From the benchmark box's select (its option values are the serde names); the default
-    /// for anything else.
-    pub fn parse(value: &str) -> BenchScope {
-        serde_json::from_value(serde_json::Value::String(value.to_string())).unwrap_or_default()
+stokesbed::closed_names! {
+    /// What the benchmark box times (its select's option values are the names).
+    #[derive(Default)]
+    pub enum BenchScope("bench scope") {
+        /// The hydrodynamic stages of one evaluation, N = 25 … 400 (`stokesbed::bench`).
+        Stages = "stages",
+        /// The stages, then whole steps of the large beds (`stokesbed::bench::large::page_table`).
+        #[default]
+        Large = "large",
+        /// Only the cost-against-N curves (`stokesbed::bench::large::curve_table`): about a minute.
+        Curves = "curves",
     }
 }
 
@@ -145,67 +139,30 @@ pub enum FromWorker {
     },
 }
 
-/// What went wrong, as the page matches it; serialised as kebab-case strings (since protocol 3)
-/// (`"bad-message"`, `"restart-needed"`, …). The core's [`stokesbed::Error`] codes map onto it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum ErrorCode {
-    /// The message was not JSON of a `ToWorker` (or not a string).
-    BadMessage,
-    /// A value out of range or malformed (the core's `Error::Invalid`, or the steps-per-frame budget).
-    Invalid,
-    /// A state became non-finite or exploded (the core's `Error::BlowUp`); paused at the last good state.
-    BlowUp,
-    /// A resistance matrix is not positive definite (the core's `Error::NotPositiveDefinite`).
-    NotPositiveDefinite,
-    /// The iterative solve did not converge (the core's `Error::NotConverged`).
-    NotConverged,
-    /// The key changes the configuration: the page asks and restarts.
-    RestartNeeded,
-    /// A message that needs a run before `Init`.
-    NotInitialised,
-    /// The page and the worker speak different protocol versions.
-    Version,
-    /// The worker panicked (posted by its panic hook).
-    Panic,
-    /// The worker rebuilt itself after a panic, paused at the last good state.
-    Recovered,
-}
-
-impl ErrorCode {
-    /// Every code, for tests and tables.
-    pub const ALL: [ErrorCode; 10] = [
-        ErrorCode::BadMessage,
-        ErrorCode::Invalid,
-        ErrorCode::BlowUp,
-        ErrorCode::NotPositiveDefinite,
-        ErrorCode::NotConverged,
-        ErrorCode::RestartNeeded,
-        ErrorCode::NotInitialised,
-        ErrorCode::Version,
-        ErrorCode::Panic,
-        ErrorCode::Recovered,
-    ];
-
-    /// The wire string (the same as its JSON, without quotes).
-    pub fn as_str(self) -> &'static str {
-        match self {
-            ErrorCode::BadMessage => "bad-message",
-            ErrorCode::Invalid => "invalid",
-            ErrorCode::BlowUp => "blow-up",
-            ErrorCode::NotPositiveDefinite => "not-positive-definite",
-            ErrorCode::NotConverged => "not-converged",
-            ErrorCode::RestartNeeded => "restart-needed",
-            ErrorCode::NotInitialised => "not-initialised",
-            ErrorCode::Version => "version",
-            ErrorCode::Panic => "panic",
-            ErrorCode::Recovered => "recovered",
-        }
-    }
-
-    /// The code of a wire string, if it is one.
-    pub fn parse(code: &str) -> Option<ErrorCode> {
-        ErrorCode::ALL.into_iter().find(|c| c.as_str() == code)
+stokesbed::closed_names! {
+    /// What went wrong, as the page matches it; serialised as kebab-case strings (since protocol 3)
+    /// (`"bad-message"`, `"restart-needed"`, …). The core's [`stokesbed::Error`] variants map onto it.
+    pub enum ErrorCode("error code") {
+        /// The message was not JSON of a `ToWorker` (or not a string).
+        BadMessage = "bad-message",
+        /// A value out of range or malformed (the core's `Error::Invalid`, or the steps-per-frame budget).
+        Invalid = "invalid",
+        /// A state became non-finite or exploded (the core's `Error::BlowUp`); paused at the last good state.
+        BlowUp = "blow-up",
+        /// A resistance matrix is not positive definite (the core's `Error::NotPositiveDefinite`).
+        NotPositiveDefinite = "not-positive-definite",
+        /// The iterative solve did not converge (the core's `Error::NotConverged`).
+        NotConverged = "not-converged",
+        /// The key changes the configuration: the page asks and restarts.
+        RestartNeeded = "restart-needed",
+        /// A message that needs a run before `Init`.
+        NotInitialised = "not-initialised",
+        /// The page and the worker speak different protocol versions.
+        Version = "version",
+        /// The worker panicked (posted by its panic hook).
+        Panic = "panic",
+        /// The worker rebuilt itself after a panic, paused at the last good state.
+        Recovered = "recovered",
     }
 }
 
@@ -217,12 +174,6 @@ impl From<&stokesbed::Error> for ErrorCode {
             stokesbed::Error::NotPositiveDefinite { .. } => ErrorCode::NotPositiveDefinite,
             stokesbed::Error::NotConverged { .. } => ErrorCode::NotConverged,
         }
-    }
-}
-
-impl std::fmt::Display for ErrorCode {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.as_str())
     }
 }
 

@@ -50,9 +50,10 @@ fn draw_map(page: &Page) {
     for p in &map.points {
         let Some((i, j)) = map.cell_of(p) else { continue };
         let (x, y) = rect(i, j);
-        let fill = match p.label.as_deref().map(Regime::parse) {
-            Some(Some(r)) => rgb(faded(r.rgb(), p.agreement)),
-            Some(None) => "#aaa".to_string(),
+        let fill = match p.label {
+            Some(r) => rgb(faded(r.rgb(), p.agreement)),
+            // Finished, but no window closed: unclassified.
+            None if p.seeds > 0 => "#aaa".to_string(),
             None => "#f2f2f2".to_string(),
         };
         ctx.set_fill_style_str(&fill);
@@ -136,9 +137,8 @@ fn axes(ctx: &CanvasRenderingContext2d, map: &RegimeMap, [x0, y0, pw, ph]: [f64;
 }
 
 fn legend(ctx: &CanvasRenderingContext2d, map: &RegimeMap, w: f64, y0: f64) {
-    let mut labels: Vec<Regime> =
-        map.points.iter().filter_map(|p| p.label.as_deref().and_then(Regime::parse)).collect();
-    labels.sort_by_key(|r| *r as usize);
+    let mut labels: Vec<Regime> = map.points.iter().filter_map(|p| p.label).collect();
+    labels.sort();
     labels.dedup();
     let x = w - MAP_LAYOUT.right + 10.0;
     ctx.set_font("11px sans-serif");

@@ -23,7 +23,7 @@ pub fn build(presets: &[&str], lessons: &[(&str, &str)]) {
     }
     fill_select(ids::PRESET, presets);
     for choice in Choice::ALL {
-        fill_select(choice.id(), controls::options(choice));
+        fill_select(choice.name(), controls::options(choice));
     }
 }
 

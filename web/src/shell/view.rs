@@ -144,11 +144,11 @@ fn show_replay(page: &Page) {
 fn show_scene(page: &Page) {
     let s = &page.scene;
     ui::show_values(&page.values, None);
-    ui::set_select(Choice::Tier.id(), s.fidelity.hydrodynamics.name());
-    ui::set_select(Choice::Stepper.id(), s.fidelity.stepper.name());
-    ui::set_select(Choice::Solver.id(), s.fidelity.solver.name());
-    ui::set_select(Choice::FarField.id(), &s.fidelity.far_field.label());
-    ui::set_select(Choice::Cutoff.id(), &fmt(s.fidelity.lubrication_cutoff));
+    ui::set_select(Choice::Tier.name(), s.fidelity.hydrodynamics.name());
+    ui::set_select(Choice::Stepper.name(), s.fidelity.stepper.name());
+    ui::set_select(Choice::Solver.name(), s.fidelity.solver.name());
+    ui::set_select(Choice::FarField.name(), &s.fidelity.far_field.label());
+    ui::set_select(Choice::Cutoff.name(), &fmt(s.fidelity.lubrication_cutoff));
     ui::set_select(ids::PRESET, &s.name);
     for slider in SLIDERS {
         ui::show_message(slider.id.name(), "");

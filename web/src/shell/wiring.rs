@@ -64,7 +64,7 @@ pub fn wire(dispatch: fn(Event)) {
         listen_id(id, "click", move |_| dispatch(Event::Lesson(event.clone())));
     }
     for choice in Choice::ALL {
-        listen_id(choice.id(), "change", move |_| dispatch(Event::Choose { choice, value: value(choice.id()) }));
+        listen_id(choice.name(), "change", move |_| dispatch(Event::Choose { choice, value: value(choice.name()) }));
     }
     listen_id(ids::AUTO_CHOOSE, "click", move |_| {
         dispatch(Event::Auto { measure: value(ids::AUTO_MEASURE), target: value(ids::AUTO_TARGET) })

@@ -2,7 +2,8 @@
 //! a scene file through the page (`Event::Import`, `Scene::from_json` underneath): the shipped
 //! files, then mutated.
 use super::bounded::bounded;
-use super::mutate::{edit, edited, field_edit, json_edit, json_edited, Edit, JsonEdit};
+use super::json_edit::{field_edit, json_edit, json_edited, JsonEdit};
+use super::mutate::{self, Op};
 use super::{config, now};
 use proptest::prelude::*;
 use std::sync::OnceLock;
@@ -65,7 +66,7 @@ fn scenes() -> &'static [String] {
 struct File {
     seed: usize,
     json: Vec<JsonEdit>,
-    text: Vec<Edit>,
+    text: Vec<Op>,
 }
 
 /// The fields of scenes, maps and lessons that carry their sizes and ranges.
@@ -102,15 +103,12 @@ const FILE_FIELDS: &[&str] = &[
 
 fn file(n: usize) -> impl Strategy<Value = File> {
     let json = prop_oneof![json_edit(), field_edit(FILE_FIELDS)];
-    (0..n, prop::collection::vec(json, 0..3), prop::collection::vec(edit(), 0..2)).prop_map(|(seed, json, text)| File {
-        seed,
-        json,
-        text,
-    })
+    (0..n, prop::collection::vec(json, 0..3), prop::collection::vec(mutate::op(), 0..2))
+        .prop_map(|(seed, json, text)| File { seed, json, text })
 }
 
 fn text_of(seed: &str, f: &File) -> String {
-    edited(&json_edited(seed, &f.json), &f.text)
+    mutate::apply(&json_edited(seed, &f.json), &f.text)
 }
 
 proptest! {

@@ -8,7 +8,11 @@
 
 #[path = "../../../tests/support/bounded.rs"]
 mod bounded;
+#[path = "../common/mod.rs"]
+mod common;
 mod files;
+mod json_edit;
+#[path = "../../../tests/support/mutate.rs"]
 mod mutate;
 mod share;
 mod worker;
@@ -18,14 +22,9 @@ static A: bounded::Counting = bounded::Counting;
 
 use bounded::config;
 
-thread_local! {
-    static CLOCK: std::cell::Cell<f64> = const { std::cell::Cell::new(0.0) };
-}
-
-/// A fake clock for the page and the engine: every reading 1 ms after the last.
+/// The page-model tests' clock (common/mod.rs), moved on 1 ms before every reading here: the
+/// page and the engine see time pass.
 fn now() -> f64 {
-    CLOCK.with(|t| {
-        t.set(t.get() + 1.0);
-        t.get()
-    })
+    common::advance_clock(1.0);
+    common::now()
 }

@@ -2,7 +2,8 @@
 //! `Page::open` as a whole: valid links of every preset and of a running page's snapshot, then
 //! mutated, re-packed, over-long, of other versions, and deflate bombs.
 use super::bounded::bounded;
-use super::mutate::{edit, edited, field_edit, json_edit, json_edited, Edit, JsonEdit};
+use super::json_edit::{field_edit, json_edit, json_edited, JsonEdit};
+use super::mutate::{self, Op};
 use super::{config, now};
 use proptest::prelude::*;
 use std::sync::OnceLock;
@@ -88,7 +89,7 @@ fn check_link(fragment: String) -> Result<(), TestCaseError> {
 /// JSON edited and re-packed (so the damage gets past the base64 and the deflate).
 #[derive(Clone, Debug)]
 enum Link {
-    Text { seed: usize, plain: bool, edits: Vec<Edit> },
+    Text { seed: usize, plain: bool, edits: Vec<Op> },
     Json { seed: usize, plain: bool, edits: Vec<JsonEdit> },
     Version { seed: usize, version: i64 },
     Bytes(Vec<u8>),
@@ -121,7 +122,7 @@ const LINK_FIELDS: &[&str] = &[
 fn link() -> impl Strategy<Value = Link> {
     let n = seeds().len();
     prop_oneof![
-        1 => (0..n, any::<bool>(), prop::collection::vec(edit(), 0..3)).prop_map(|(seed, plain, edits)| Link::Text {
+        1 => (0..n, any::<bool>(), prop::collection::vec(mutate::op(), 0..3)).prop_map(|(seed, plain, edits)| Link::Text {
             seed,
             plain,
             edits
@@ -140,7 +141,7 @@ fn link() -> impl Strategy<Value = Link> {
 
 fn fragment_of(l: &Link) -> String {
     match l {
-        Link::Text { seed, plain, edits } => edited(&pack(&seeds()[*seed], *plain), edits),
+        Link::Text { seed, plain, edits } => mutate::apply(&pack(&seeds()[*seed], *plain), edits),
         Link::Json { seed, plain, edits } => pack(&json_edited(&seeds()[*seed], edits), *plain),
         Link::Version { seed, version } => {
             let mut v: serde_json::Value = serde_json::from_str(&seeds()[*seed]).unwrap();

@@ -1,7 +1,8 @@
 //! The worker's input (`ToWorker::parse`, `Engine::handle_text`) and the page's side of the
 //! protocol (`FromWorker::parse`, then `Page::update`): every message serialised, then mutated.
 use super::bounded::bounded;
-use super::mutate::{edit, edited, field_edit, json_edit, json_edited, Edit, JsonEdit};
+use super::json_edit::{field_edit, json_edit, json_edited, JsonEdit};
+use super::mutate::{self, Op};
 use super::{config, now};
 use proptest::prelude::*;
 use std::sync::OnceLock;
@@ -86,7 +87,7 @@ const MESSAGE_FIELDS: &[&str] = &[
 /// A message: a seed edited as text, its JSON edited, or random bytes.
 #[derive(Clone, Debug)]
 enum Message {
-    Text(usize, Vec<Edit>),
+    Text(usize, Vec<Op>),
     Json(usize, Vec<JsonEdit>),
     Bytes(Vec<u8>),
 }
@@ -94,13 +95,13 @@ enum Message {
 fn message(seeds: fn() -> &'static [String]) -> impl Strategy<Value = String> {
     let n = seeds().len();
     prop_oneof![
-        (0..n, prop::collection::vec(edit(), 1..3)).prop_map(|(k, e)| Message::Text(k, e)),
+        (0..n, mutate::ops(2)).prop_map(|(k, e)| Message::Text(k, e)),
         (0..n, prop::collection::vec(json_edit(), 1..3)).prop_map(|(k, e)| Message::Json(k, e)),
         (0..n, prop::collection::vec(field_edit(MESSAGE_FIELDS), 1..3)).prop_map(|(k, e)| Message::Json(k, e)),
         prop::collection::vec(any::<u8>(), 0..256).prop_map(Message::Bytes),
     ]
     .prop_map(move |m| match m {
-        Message::Text(k, e) => edited(&seeds()[k], &e),
+        Message::Text(k, e) => mutate::apply(&seeds()[k], &e),
         Message::Json(k, e) => json_edited(&seeds()[k], &e),
         Message::Bytes(b) => String::from_utf8_lossy(&b).into_owned(),
     })
@@ -217,7 +218,7 @@ fn from_worker_seeds() -> &'static [String] {
             panic!("no snapshot")
         };
         let result = stokesbed::sweep::RunResult {
-            label: "bubbling".into(),
+            label: Some(stokesbed::stats::regime::Regime::Bubbling),
             agreement: Some(0.8),
             kinetic_energy: 0.1,
             com_height: 20.0,

@@ -4,7 +4,6 @@
 use crate::page::fidelity;
 use crate::page::ids::Choice;
 use crate::shared::protocol::MAX_STEPS_PER_FRAME;
-use serde::{Deserialize, Serialize};
 use serde_json::json;
 use std::collections::BTreeMap;
 use stokesbed::parameters::{self, Parameter};
@@ -22,45 +21,23 @@ pub enum Apply {
     Budget,
 }
 
-/// A slider's identity; its serde spelling is the id stem of its elements (`range-st`, `in-st`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Control {
-    St,
-    U,
-    Width,
-    M,
-    N,
-    Sf0,
-    Fmax,
-    Fraction,
-    Dt,
-    Count,
-    L1,
-    L3,
-    Seed,
-    Speed,
-}
-
-impl Control {
-    /// The id stem of the control's elements (its serde name).
-    pub fn name(self) -> &'static str {
-        match self {
-            Control::St => "st",
-            Control::U => "u",
-            Control::Width => "width",
-            Control::M => "m",
-            Control::N => "n",
-            Control::Sf0 => "sf0",
-            Control::Fmax => "fmax",
-            Control::Fraction => "fraction",
-            Control::Dt => "dt",
-            Control::Count => "count",
-            Control::L1 => "l1",
-            Control::L3 => "l3",
-            Control::Seed => "seed",
-            Control::Speed => "speed",
-        }
+stokesbed::closed_names! {
+    /// A slider's identity; its name is the id stem of its elements (`range-st`, `in-st`).
+    pub enum Control("control") {
+        St = "st",
+        U = "u",
+        Width = "width",
+        M = "m",
+        N = "n",
+        Sf0 = "sf0",
+        Fmax = "fmax",
+        Fraction = "fraction",
+        Dt = "dt",
+        Count = "count",
+        L1 = "l1",
+        L3 = "l3",
+        Seed = "seed",
+        Speed = "speed",
     }
 }
 
@@ -395,7 +372,7 @@ pub fn apply_choice(choice: Choice, value: &str, scene: &Scene) -> Result<Change
     };
     let options = options(choice);
     if !options.contains(&value) {
-        return Err(format!("{} must be one of {}; got {value:?}", choice.id(), options.join(", ")));
+        return Err(format!("{} must be one of {}; got {value:?}", choice.name(), options.join(", ")));
     }
     let json = match choice {
         Choice::FarField => serde_json::to_string(&fidelity::parse_far_field(value)?).map_err(|e| e.to_string())?,

@@ -6,26 +6,19 @@
 //! (state.rs); this file has no DOM.
 use crate::page::controls::{self, Change, Control, Values};
 use crate::page::ids::Chart;
-use serde::{Deserialize, Serialize};
+use serde::Deserialize;
 use stokesbed::Scene;
 
 include!(concat!(env!("OUT_DIR"), "/lessons.rs"));
 
-/// How much of the page shows: Basics (the cell, play/step/reset, St, u*, the preset and two
-/// plots) or Full (every control and panel).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum ViewMode {
-    Basics,
-    #[default]
-    Full,
-}
-
-impl ViewMode {
-    /// From the view select's value (its serde name).
-    pub fn parse(value: &str) -> Result<ViewMode, String> {
-        serde_json::from_value(serde_json::Value::String(value.to_string()))
-            .map_err(|_| format!("the view must be basics or full, got {value:?}"))
+stokesbed::closed_names! {
+    /// How much of the page shows: Basics (the cell, play/step/reset, St, u*, the preset and two
+    /// plots) or Full (every control and panel).
+    #[derive(Default)]
+    pub enum ViewMode("the view") {
+        Basics = "basics",
+        #[default]
+        Full = "full",
     }
 }
 

@@ -181,7 +181,7 @@ impl Page {
     pub(in crate::page) fn on_mode(&mut self, value: &str, out: &mut Vec<Effect>) {
         let mode = match ViewMode::parse(value) {
             Ok(m) => m,
-            Err(e) => return self.notify(e, out),
+            Err(e) => return self.notify(e.to_string(), out),
         };
         if mode != self.mode {
             self.set_mode(mode, out);

@@ -1,7 +1,9 @@
-//! Mutations of real inputs as text: byte flips, truncation, deleted and duplicated spans,
-//! numbers replaced by extremes, snippets inserted (unknown fields, wrong types, huge counts,
-//! long arrays, deep nesting). Each operation takes its position as a `proptest::sample::Index`,
-//! so a failure shrinks to few, early edits.
+//! The property tests' one byte mutator, shared by tests/props/ (the core) and web/tests/props/
+//! (the page) through `#[path]`: edits of a real input's text (bytes set, truncation, deleted,
+//! duplicated and repeated spans, numbers replaced by extremes, snippets or random bytes
+//! inserted, the whole replaced by random bytes). Each edit takes its position as a
+//! `proptest::sample::Index`, so a failure shrinks to few, early edits. (web/tests/props/
+//! json_edit.rs edits the JSON nodes inside instead.)
 use proptest::prelude::*;
 use proptest::sample::Index;
 
@@ -80,22 +82,35 @@ fn snippets() -> Vec<String> {
 /// One edit of the text.
 #[derive(Clone, Debug)]
 pub enum Op {
+    /// Set one byte.
     Flip(Index, u8),
+    /// Cut at a position (every length is reachable).
     Truncate(Index),
     Delete(Index, usize),
     Duplicate(Index, usize),
+    /// A span repeated many times at its end (over-long input).
+    Repeat(Index, usize, u16),
+    /// A number token replaced by one of [`EXTREMES`].
     Number(Index, Index),
+    /// One of the snippets inserted.
     Insert(Index, Index),
+    /// Random bytes inserted.
+    Bytes(Index, Vec<u8>),
+    /// The whole input replaced by random bytes.
+    Random(Vec<u8>),
 }
 
 pub fn op() -> impl Strategy<Value = Op> {
     prop_oneof![
-        1 => (any::<Index>(), any::<u8>()).prop_map(|(i, b)| Op::Flip(i, b)),
-        1 => any::<Index>().prop_map(Op::Truncate),
-        1 => (any::<Index>(), 1..200usize).prop_map(|(i, n)| Op::Delete(i, n)),
-        1 => (any::<Index>(), 1..200usize).prop_map(|(i, n)| Op::Duplicate(i, n)),
-        3 => (any::<Index>(), any::<Index>()).prop_map(|(i, e)| Op::Number(i, e)),
-        3 => (any::<Index>(), any::<Index>()).prop_map(|(i, s)| Op::Insert(i, s)),
+        2 => (any::<Index>(), any::<u8>()).prop_map(|(i, b)| Op::Flip(i, b)),
+        2 => any::<Index>().prop_map(Op::Truncate),
+        2 => (any::<Index>(), 1..200usize).prop_map(|(i, n)| Op::Delete(i, n)),
+        2 => (any::<Index>(), 1..200usize).prop_map(|(i, n)| Op::Duplicate(i, n)),
+        1 => (any::<Index>(), 1..200usize, 1..2000u16).prop_map(|(i, n, k)| Op::Repeat(i, n, k)),
+        6 => (any::<Index>(), any::<Index>()).prop_map(|(i, e)| Op::Number(i, e)),
+        6 => (any::<Index>(), any::<Index>()).prop_map(|(i, s)| Op::Insert(i, s)),
+        1 => (any::<Index>(), prop::collection::vec(any::<u8>(), 1..16)).prop_map(|(i, b)| Op::Bytes(i, b)),
+        1 => prop::collection::vec(any::<u8>(), 0..256).prop_map(Op::Random),
     ]
 }
 
@@ -149,6 +164,17 @@ pub fn apply(text: &str, ops: &[Op]) -> String {
                 let span = b[k..(k + n).min(b.len())].to_vec();
                 b.splice(k..k, span);
             }
+            Op::Repeat(i, n, times) => {
+                let k = at(i, b.len());
+                let end = (k + n).min(b.len());
+                let span = b[k..end].to_vec();
+                b.splice(end..end, span.iter().copied().cycle().take(span.len() * *times as usize));
+            }
+            Op::Bytes(i, bytes) => {
+                let k = at(i, b.len());
+                b.splice(k..k, bytes.iter().copied());
+            }
+            Op::Random(bytes) => b.clone_from(bytes),
             Op::Number(i, e) => {
                 let nums = numbers(&b);
                 if !nums.is_empty() {

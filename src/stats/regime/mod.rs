@@ -7,10 +7,14 @@
 //! reused, nothing is rasterised twice) and the mobile spheres' state; it samples every
 //! [`SAMPLE_INTERVAL`] time units. Decision order (first match wins): transport, settling,
 //! packed, agglomerated, spouting, slugging, channeling, bubbling, homogeneous.
-use super::{Observer, Sample};
-use crate::cell::min_image;
+mod measures;
+mod window;
+
+use super::Observer;
+pub use measures::{clusters, period};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
+use window::{column_contrast, median, sample_into, spouting, Acc};
 
 /// Window length in time units a/u_t: 500 steps at the presets' dt = 0.1, long enough for
 /// two or more slug periods and several bubble rises through a 50-radius cell.
@@ -66,54 +70,22 @@ pub const BUBBLE_VOIDS: f64 = 0.3;
 /// Autocorrelation peak that counts as a period of h(t).
 pub const PERIOD_CORRELATION: f64 = 0.3;
 
-/// The regimes the classifier tells apart, kebab-case on the wire.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Regime {
-    Packed,
-    Settling,
-    Homogeneous,
-    Bubbling,
-    Slugging,
-    Channeling,
-    Spouting,
-    Transport,
-    Agglomerated,
+crate::closed_names! {
+    /// The regimes the classifier tells apart, kebab-case on the wire.
+    pub enum Regime("regime") {
+        Packed = "packed",
+        Settling = "settling",
+        Homogeneous = "homogeneous",
+        Bubbling = "bubbling",
+        Slugging = "slugging",
+        Channeling = "channeling",
+        Spouting = "spouting",
+        Transport = "transport",
+        Agglomerated = "agglomerated",
+    }
 }
 
 impl Regime {
-    pub const ALL: [Regime; 9] = [
-        Regime::Packed,
-        Regime::Settling,
-        Regime::Homogeneous,
-        Regime::Bubbling,
-        Regime::Slugging,
-        Regime::Channeling,
-        Regime::Spouting,
-        Regime::Transport,
-        Regime::Agglomerated,
-    ];
-
-    /// The kebab-case name (as in JSON and series.csv).
-    pub fn name(self) -> &'static str {
-        match self {
-            Regime::Packed => "packed",
-            Regime::Settling => "settling",
-            Regime::Homogeneous => "homogeneous",
-            Regime::Bubbling => "bubbling",
-            Regime::Slugging => "slugging",
-            Regime::Channeling => "channeling",
-            Regime::Spouting => "spouting",
-            Regime::Transport => "transport",
-            Regime::Agglomerated => "agglomerated",
-        }
-    }
-
-    /// The label with this name.
-    pub fn parse(name: &str) -> Option<Regime> {
-        Regime::ALL.into_iter().find(|r| r.name() == name)
-    }
-
     /// The label's colour on every map and strip (sRGB): one per label, the same in every plot.
     pub const fn rgb(self) -> [u8; 3] {
         match self {
@@ -233,31 +205,6 @@ pub fn summarize(windows: &[WindowLabel], window: f64) -> Option<RegimeSummary> 
         agreement: best as f64 / half.len() as f64,
         evidence: RunEvidence { window, windows: half.len(), t_from: half[0].t_start, counts, last: evidence },
     })
-}
-
-/// Running sums of one window.
-#[derive(Clone, Debug, Default)]
-struct Acc {
-    t_start: f64,
-    t_end: f64,
-    n: usize,
-    ke: f64,
-    uz: f64,
-    h: Vec<f64>,
-    surface: usize,
-    voids: usize,
-    d_max: f64,
-    rise: (f64, usize),
-    spanning: usize,
-    wide: usize,
-    slug: usize,
-    /// Sums of the column profile (fine columns) and the samples in them.
-    columns: (Vec<f64>, usize),
-    jet: [(f64, usize); 2],
-    por: [(f64, usize); 2],
-    mobile: usize,
-    /// Sums of Σs²/Σs and of the largest cluster's fraction.
-    clusters: (f64, f64),
 }
 
 /// What the classifier needs to know of a bed (built from a scene by `Scene::bed`): the cell,
@@ -402,178 +349,4 @@ impl RegimeClassifier {
     fn packed_height(&self, n: f64) -> f64 {
         n * std::f64::consts::PI / (self.bed.cell[0] * PACKED_AREA_FRACTION)
     }
-}
-
-fn median(v: &[f64]) -> f64 {
-    let mut v = v.to_vec();
-    v.sort_by(f64::total_cmp);
-    v.get(v.len() / 2).copied().unwrap_or(0.0)
-}
-
-/// 1 − (least dense `CHANNEL_BAND`-wide band)/(mean) of a column profile (periodic in x).
-fn column_contrast(sums: &[f64], width: f64) -> f64 {
-    let n = sums.len();
-    let mean = sums.iter().sum::<f64>() / n.max(1) as f64;
-    if n == 0 || mean <= 0.0 {
-        return 0.0;
-    }
-    let k = ((CHANNEL_BAND / width * n as f64).round() as usize).clamp(1, n);
-    let least = (0..n).map(|i| (0..k).map(|j| sums[(i + j) % n]).sum::<f64>() / k as f64).fold(f64::INFINITY, f64::min);
-    1.0 - least / mean
-}
-
-/// The spouted bed's circulation (spheres up the jet, down the annulus, by at least
-/// `SPOUT_VELOCITY_CONTRAST`); with no sphere in the jet, an open jet: its void-fraction contrast.
-fn spouting(e: &Evidence) -> bool {
-    match (e.jet_uz, e.annulus_uz, e.jet_porosity, e.annulus_porosity) {
-        (Some(j), Some(a), _, _) => j > 0.0 && a <= 0.0 && j - a >= SPOUT_VELOCITY_CONTRAST,
-        (None, _, Some(jp), Some(ap)) => jp - ap >= SPOUT_POROSITY_CONTRAST,
-        _ => false,
-    }
-}
-
-fn sample_into(acc: &mut Acc, sample: &Sample, obs: &Observer, pos: &[[f64; 2]], vel: &[[f64; 2]], bed: &Bed) {
-    let Bed { cell, floor, spout_width, cohesive } = *bed;
-    acc.n += 1;
-    acc.ke += sample.kinetic_energy;
-    acc.uz += vel.iter().map(|v| v[1]).sum::<f64>() / vel.len().max(1) as f64;
-    acc.h.push(if floor.is_some() { sample.com_height } else { obs.last().slug_height });
-    acc.mobile = pos.len();
-    let voids = obs.bubbles().bubbles();
-    acc.voids += voids.len();
-    let wide = voids.iter().any(|b| b.diameter >= SLUG_DIAMETER_FRACTION * cell[0]);
-    acc.wide += usize::from(wide);
-    for b in voids {
-        acc.d_max = acc.d_max.max(b.diameter);
-        if b.rise_velocity.is_finite() {
-            acc.rise.0 += b.rise_velocity;
-            acc.rise.1 += 1;
-        }
-    }
-    let (n, h) = obs.bubbles().grid();
-    let grid = Grid { frac: obs.bubbles().area_fraction(), nx: n[0], nz: n[1] };
-    let r0 = floor.map_or(0, |f| ((f / h[1]).ceil() as usize).min(grid.nz));
-    let surface = grid.surface(r0);
-    if let Some(top) = surface {
-        acc.surface += 1;
-        let spanning = grid.spanning(r0, top, floor.is_none());
-        acc.spanning += usize::from(spanning);
-        acc.slug += usize::from(spanning || wide);
-        if let Some(f) = floor {
-            let profile = obs.bubbles().column_fractions(f, (top + 1) as f64 * h[1]);
-            let sums = &mut acc.columns.0;
-            sums.resize(profile.len(), 0.0);
-            sums.iter_mut().zip(&profile).for_each(|(s, p)| *s += p);
-            acc.columns.1 += 1;
-        }
-        if let Some(width) = spout_width {
-            let jet = |x: f64| (x - 0.5 * cell[0]).abs() < 0.5 * width;
-            for (p, v) in pos.iter().zip(vel) {
-                if floor.is_none_or(|f| p[1] >= f) && p[1] <= (top + 1) as f64 * h[1] {
-                    let k = usize::from(!jet(p[0]));
-                    acc.jet[k].0 += v[1];
-                    acc.jet[k].1 += 1;
-                }
-            }
-            for k in 0..2 {
-                let cols: Vec<usize> = (0..grid.nx).filter(|&i| jet((i as f64 + 0.5) * h[0]) == (k == 0)).collect();
-                if !cols.is_empty() && top >= r0 {
-                    let cells = cols.len() * (top + 1 - r0);
-                    let filled: f64 =
-                        (r0..=top).flat_map(|r| cols.iter().map(move |&i| (r, i))).map(|(r, i)| grid.at(r, i)).sum();
-                    acc.por[k].0 += 1.0 - filled / cells as f64;
-                    acc.por[k].1 += 1;
-                }
-            }
-        }
-    }
-    if cohesive {
-        let (mean, largest) = clusters(pos, cell, floor.is_none());
-        acc.clusters.0 += mean;
-        acc.clusters.1 += largest;
-    }
-}
-
-/// The void detector's coarse grid of area fractions, rows from the bottom.
-struct Grid<'a> {
-    frac: &'a [f64],
-    nx: usize,
-    nz: usize,
-}
-
-impl Grid<'_> {
-    fn at(&self, r: usize, i: usize) -> f64 {
-        self.frac[r * self.nx + i]
-    }
-
-    fn row_mean(&self, r: usize) -> f64 {
-        (0..self.nx).map(|i| self.at(r, i)).sum::<f64>() / self.nx as f64
-    }
-
-    /// Highest row from `r0` up whose mean area fraction reaches `DENSE_FRACTION`.
-    fn surface(&self, r0: usize) -> Option<usize> {
-        (r0..self.nz).rev().find(|&r| self.row_mean(r) >= DENSE_FRACTION)
-    }
-
-    /// A row of void cells across the whole width below the surface (any row when z wraps:
-    /// then it lies between dense parts of the periodic column).
-    fn spanning(&self, r0: usize, top: usize, wraps: bool) -> bool {
-        let rows = if wraps { 0..self.nz } else { r0..top };
-        rows.into_iter().any(|r| (0..self.nx).all(|i| self.at(r, i) < VOID_FRACTION))
-    }
-}
-
-/// Contact clusters (gap < `CLUSTER_GAP`, periodic in x, and in z when `wrap_z`) by union–find
-/// over all pairs: the number-weighted mean size Σs²/Σs and the largest cluster over N.
-pub fn clusters(pos: &[[f64; 2]], cell: [f64; 3], wrap_z: bool) -> (f64, f64) {
-    let n = pos.len();
-    if n == 0 {
-        return (0.0, 0.0);
-    }
-    let mut parent: Vec<usize> = (0..n).collect();
-    fn root(p: &mut [usize], mut i: usize) -> usize {
-        while p[i] != i {
-            p[i] = p[p[i]];
-            i = p[i];
-        }
-        i
-    }
-    let reach = (2.0 + CLUSTER_GAP) * (2.0 + CLUSTER_GAP);
-    for i in 0..n {
-        for j in i + 1..n {
-            let dx = min_image(pos[i][0] - pos[j][0], cell[0]);
-            let dz = pos[i][1] - pos[j][1];
-            let dz = if wrap_z { min_image(dz, cell[2]) } else { dz };
-            if dx * dx + dz * dz < reach {
-                let (a, b) = (root(&mut parent, i), root(&mut parent, j));
-                parent[a] = b;
-            }
-        }
-    }
-    let mut size = vec![0usize; n];
-    for i in 0..n {
-        let r = root(&mut parent, i);
-        size[r] += 1;
-    }
-    let largest = size.iter().copied().max().unwrap_or(0);
-    (size.iter().map(|&s| (s * s) as f64).sum::<f64>() / n as f64, largest as f64 / n as f64)
-}
-
-/// First autocorrelation maximum after the first zero crossing, if above `PERIOD_CORRELATION`:
-/// its lag × `dt`. Needs at least two periods in the series.
-pub fn period(h: &[f64], dt: f64) -> Option<f64> {
-    let n = h.len();
-    if n < 8 {
-        return None;
-    }
-    let m = h.iter().sum::<f64>() / n as f64;
-    let d: Vec<f64> = h.iter().map(|v| v - m).collect();
-    let c0: f64 = d.iter().map(|v| v * v).sum();
-    if c0 <= 1e-12 * n as f64 {
-        return None;
-    }
-    let ac: Vec<f64> = (0..=n / 2).map(|k| (0..n - k).map(|i| d[i] * d[i + k]).sum::<f64>() / c0).collect();
-    let zero = ac.iter().position(|&c| c < 0.0)?;
-    let (lag, &best) = ac.iter().enumerate().skip(zero).max_by(|a, b| a.1.total_cmp(b.1))?;
-    (best >= PERIOD_CORRELATION && lag < ac.len() - 1).then_some(lag as f64 * dt)
 }

@@ -1,74 +1,9 @@
-//! Mutations of valid inputs: edits of the raw text (truncation, flipped and inserted bytes,
-//! repeats, random bytes) and of the JSON inside (a node replaced by an extreme, a wrong type,
-//! a huge count, deep nesting, an unknown field).
+//! Edits of the JSON inside a valid input: a node replaced by an extreme, a wrong type, a huge
+//! count, deep nesting, an unknown field. (The byte edits of the raw text are the shared
+//! tests/support/mutate.rs.)
 use proptest::prelude::*;
 use proptest::sample::Index;
 use serde_json::Value;
-
-/// One edit of a text's bytes.
-#[derive(Clone, Debug)]
-pub enum Edit {
-    /// Cut at a position (every length is reachable).
-    Truncate(Index),
-    /// XOR one byte.
-    Flip(Index, u8),
-    /// Insert bytes at a position.
-    Insert(Index, Vec<u8>),
-    /// Remove a range.
-    Delete(Index, Index),
-    /// Repeat a range many times at its end (over-long input).
-    Repeat(Index, Index, u16),
-    /// Replace the whole input with random bytes.
-    Random(Vec<u8>),
-}
-
-pub fn edit() -> impl Strategy<Value = Edit> {
-    prop_oneof![
-        any::<Index>().prop_map(Edit::Truncate),
-        (any::<Index>(), 1..=255u8).prop_map(|(i, x)| Edit::Flip(i, x)),
-        (any::<Index>(), prop::collection::vec(any::<u8>(), 1..16)).prop_map(|(i, b)| Edit::Insert(i, b)),
-        (any::<Index>(), any::<Index>()).prop_map(|(a, b)| Edit::Delete(a, b)),
-        (any::<Index>(), any::<Index>(), 1..2000u16).prop_map(|(a, b, n)| Edit::Repeat(a, b, n)),
-        prop::collection::vec(any::<u8>(), 0..256).prop_map(Edit::Random),
-    ]
-}
-
-/// `bytes` with `e` applied.
-pub fn apply(bytes: &[u8], e: &Edit) -> Vec<u8> {
-    let at = |i: &Index| if bytes.is_empty() { 0 } else { i.index(bytes.len() + 1) };
-    let mut out = bytes.to_vec();
-    match e {
-        Edit::Truncate(i) => out.truncate(at(i)),
-        Edit::Flip(i, x) => {
-            if !out.is_empty() {
-                let k = i.index(out.len());
-                out[k] ^= x;
-            }
-        }
-        Edit::Insert(i, b) => {
-            let k = at(i);
-            out.splice(k..k, b.iter().copied());
-        }
-        Edit::Delete(a, b) => {
-            let (a, b) = (at(a), at(b));
-            out.drain(a.min(b)..a.max(b));
-        }
-        Edit::Repeat(a, b, n) => {
-            let (a, b) = (at(a), at(b));
-            let piece = bytes[a.min(b)..a.max(b)].to_vec();
-            let k = a.max(b);
-            out.splice(k..k, piece.iter().copied().cycle().take(piece.len() * *n as usize));
-        }
-        Edit::Random(b) => out.clone_from(b),
-    }
-    out
-}
-
-/// Several edits of a text, as text again (invalid UTF-8 replaced, as a browser would hand it).
-pub fn edited(text: &str, edits: &[Edit]) -> String {
-    let bytes = edits.iter().fold(text.as_bytes().to_vec(), |b, e| apply(&b, e));
-    String::from_utf8_lossy(&bytes).into_owned()
-}
 
 /// The JSON that replaces a node: raw text, so that it may be what JSON cannot say (NaN).
 pub fn poison() -> impl Strategy<Value = String> {
