@@ -184,6 +184,7 @@ fn the_cell_is_filled_one_path_per_colour_however_many_spheres() {
         by_speed: false,
         ghosts: false,
         arrows: false,
+        projector: false,
         trails: &[],
     };
     let disks = || (0..n + 10).map(|i| (i, positions[2 * i] as f64, positions[2 * i + 1] as f64));

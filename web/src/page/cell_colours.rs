@@ -22,6 +22,8 @@ pub struct View<'a> {
     pub by_speed: bool,
     pub ghosts: bool,
     pub arrows: bool,
+    /// The projector profile: dark outlines, a stronger gas tint, heavier axes.
+    pub projector: bool,
     /// Earlier positions of the mobile spheres, oldest first (empty: no trails).
     pub trails: &'a [Vec<f32>],
 }

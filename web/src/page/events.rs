@@ -16,6 +16,10 @@ pub enum DisplayChange {
     Trails(bool),
     Chart(Chart, bool),
     ToggleLarge,
+    /// The projector profile on or off (the `projector` toggle).
+    ToggleProjector,
+    /// The window was resized (or entered or left full screen).
+    Resized,
 }
 
 /// Something that happened: from the worker or from the user.
@@ -225,6 +229,9 @@ pub enum ViewEffect {
     ShowCompare,
     ShowChart(Chart, bool),
     ResizeCharts(bool),
+    /// The projector profile on or off: `<html data-profile="projector">`, the toggle's state,
+    /// and the plot canvases at their large size while it is on.
+    Profile(bool),
     /// Show the share link (the fragment; the view adds the page's address).
     ShowShareLink(String),
 }

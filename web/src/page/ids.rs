@@ -48,6 +48,9 @@ pub const BENCH_REPEATS: &str = "bench-repeats";
 pub const BENCH_SCOPE: &str = "bench-scope";
 pub const BENCH_OUT: &str = "bench-out";
 pub const LARGE: &str = "large";
+/// The projector profile's toggle, and the full-screen button.
+pub const PROJECTOR: &str = "projector";
+pub const FULLSCREEN: &str = "fullscreen";
 pub const COLOUR: &str = "colour";
 pub const GHOSTS: &str = "ghosts";
 pub const ARROWS: &str = "arrows";

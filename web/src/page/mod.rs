@@ -4,6 +4,7 @@
 //! [`Effect`]s the page must carry out. No DOM here: `view` reads a `&Page` and writes the DOM,
 //! `wiring` turns DOM events into events, `link` posts to the worker. Tested natively.
 pub mod cell_colours;
+pub mod cell_fit;
 pub mod compare;
 pub mod controls;
 mod events;
@@ -14,6 +15,7 @@ pub mod ids;
 pub mod lesson;
 pub mod mailbox;
 mod playback;
+pub mod profile;
 mod recovery;
 pub mod regime;
 pub mod regime_map;
@@ -66,6 +68,9 @@ pub struct Display {
     pub trails: bool,
     /// Large mode (projectors): bigger text and plot canvases.
     pub large: bool,
+    /// The projector profile (`profile.rs`): white ground, dark outlines, strong colours, thick
+    /// plot lines; in the address as `projector=1`.
+    pub projector: bool,
     pub charts: BTreeSet<Chart>,
 }
 
@@ -77,6 +82,7 @@ impl Default for Display {
             arrows: false,
             trails: false,
             large: false,
+            projector: false,
             charts: Chart::SHOWN_AT_START.into_iter().collect(),
         }
     }
@@ -155,6 +161,8 @@ impl Page {
     /// link opens the defaults and says why.
     pub fn open(fragment: &str, clock: fn() -> f64) -> Result<(Page, Vec<Effect>), String> {
         let defaults = || Scene::preset(crate::shared::protocol::DEFAULT_PRESET).map_err(|e| e.to_string());
+        let (fragment, projector) = profile::split(fragment);
+        let fragment = fragment.as_str();
         let lesson_link = crate::page::lesson::parse_fragment(fragment);
         let share = match &lesson_link {
             Ok(None) => ShareState::from_fragment(fragment),
@@ -193,7 +201,7 @@ impl Page {
             history: History::default(),
             regimes: RegimeLog::default(),
             panel: MapPanel { map: None, hover: None, sweep: None, family: None },
-            display: Display::default(),
+            display: Display { projector, ..Display::default() },
             error: None,
             notice,
             pending: None,
@@ -229,6 +237,9 @@ impl Page {
             out.push(Effect::Shell(ShellEffect::Post(ToWorker::Run)));
         }
         out.extend([Effect::View(ViewEffect::ShowScene), Effect::View(ViewEffect::ShowStatus)]);
+        if projector {
+            out.push(Effect::View(ViewEffect::Profile(true)));
+        }
         page.follow_family(&mut out);
         if let Some(spec) = compare {
             page.start_compare(spec, &mut out);
@@ -490,6 +501,14 @@ impl Page {
                 out.push(Effect::View(ViewEffect::ResizeCharts(d.large)));
                 self.charts_dirty = true;
             }
+            DisplayChange::ToggleProjector => {
+                d.projector = !d.projector;
+                out.push(Effect::View(ViewEffect::Profile(d.projector)));
+                out.push(Effect::Shell(ShellEffect::SetUrl(self.address())));
+                self.charts_dirty = true;
+            }
+            // The window changed size: the cell canvas is refitted when it is drawn.
+            DisplayChange::Resized => {}
         }
         self.request_draw(out);
     }

@@ -33,16 +33,24 @@ fn range(lines: &[Line], y: bool) -> (f64, f64) {
 /// A coloured span [t0, t1] along the bottom of a chart (the regime strip under h(t)).
 pub type Band = (f64, f64, [u8; 3]);
 
-/// Line chart on the canvas with the given id; `font` scales the text (large mode).
+/// How a plot is drawn: `font` scales the text (large mode, the projector profile); the
+/// projector profile draws heavier lines and black axes.
+#[derive(Clone, Copy, Debug)]
+pub struct PlotStyle {
+    pub font: f64,
+    pub projector: bool,
+}
+
+/// Line chart on the canvas with the given id, in `style`.
 pub fn draw_lines(
     canvas_id: &str,
     title: &str,
     x_desc: &str,
     y_desc: &str,
     lines: &[Line],
-    font: f64,
+    style: PlotStyle,
 ) -> Result<(), String> {
-    draw_lines_over(canvas_id, title, x_desc, y_desc, lines, &[], font)
+    draw_lines_over(canvas_id, title, x_desc, y_desc, lines, &[], style)
 }
 
 /// [`draw_lines`] with `bands` as a strip over the bottom tenth of the plot, clipped to its x range.
@@ -53,14 +61,15 @@ pub fn draw_lines_over(
     y_desc: &str,
     lines: &[Line],
     bands: &[Band],
-    font: f64,
+    style: PlotStyle,
 ) -> Result<(), String> {
     let backend = CanvasBackend::new(canvas_id).ok_or_else(|| format!("no canvas #{canvas_id}"))?;
     let root = backend.into_drawing_area();
     root.fill(&WHITE).map_err(|e| e.to_string())?;
     let (x0, x1) = range(lines, false);
     let (y0, y1) = range(lines, true);
-    let size = |px: f64| (px * font).round() as u32;
+    let size = |px: f64| (px * style.font).round() as u32;
+    let (stroke, axis) = if style.projector { (4, 3) } else { (2, 1) };
     let mut chart = ChartBuilder::on(&root)
         .caption(title, ("sans-serif", size(15.0)))
         .margin(size(6.0))
@@ -75,7 +84,8 @@ pub fn draw_lines_over(
         .y_desc(y_desc)
         .x_labels(6)
         .y_labels(5)
-        .label_style(("sans-serif", size(12.0)))
+        .label_style(("sans-serif", size(12.0)).into_font().color(&BLACK))
+        .axis_style(BLACK.stroke_width(axis))
         .draw()
         .map_err(|e| e.to_string())?;
     let strip = (y0, y0 + 0.1 * (y1 - y0));
@@ -90,13 +100,13 @@ pub fn draw_lines_over(
         let series = chart
             .draw_series(LineSeries::new(
                 line.points.iter().copied().filter(|p| p.1.is_finite()),
-                colour.stroke_width(2),
+                colour.stroke_width(stroke),
             ))
             .map_err(|e| e.to_string())?;
         if lines.len() > 1 {
             series
                 .label(line.name)
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], colour.stroke_width(2)));
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], colour.stroke_width(stroke)));
         }
     }
     if lines.len() > 1 {
@@ -114,7 +124,14 @@ pub fn draw_lines_over(
 
 /// Line chart of one series against time (kept for the skeleton's callers and tests).
 pub fn draw_series(canvas_id: &str, title: &str, y_label: &str, points: &[(f64, f64)]) -> Result<(), String> {
-    draw_lines(canvas_id, title, "t (a/u_t)", y_label, &[Line { name: title, points }], 1.0)
+    draw_lines(
+        canvas_id,
+        title,
+        "t (a/u_t)",
+        y_label,
+        &[Line { name: title, points }],
+        PlotStyle { font: 1.0, projector: false },
+    )
 }
 
 /// At most `max` points, evenly picked (the last one kept), so a long series stays cheap to draw.

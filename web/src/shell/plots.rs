@@ -1,10 +1,11 @@
 //! Draws the page's cell and live plots from a `&Page` (wasm only): the cell with `render`, the
 //! plots with `chart`.
+use crate::page::cell_fit;
 use crate::page::controls::fmt;
 use crate::page::history::History;
 use crate::page::ids::{self, Chart};
 use crate::page::Page;
-use crate::shell::chart::{self, Line};
+use crate::shell::chart::{self, Line, PlotStyle};
 use crate::shell::dom::by_id;
 use crate::shell::render::{self, View};
 use stokesbed::Sample;
@@ -44,9 +45,43 @@ fn draw_cell_on(id: &str, page: &Page, f: &crate::page::Frame, history: &History
         by_speed: d.by_speed,
         ghosts: d.ghosts,
         arrows: d.arrows,
+        projector: d.projector,
         trails: &trails,
     };
-    render::draw_cell(&ctx, canvas.width() as f64, canvas.height() as f64, &view);
+    let [w, h] = fit(&canvas, f.header.cell, d.ghosts, page.compare.is_some());
+    render::draw_cell(&ctx, w, h, &view);
+}
+
+/// Sizes the cell canvas to the window (`cell_fit`): its CSS size, its pixels at the screen's
+/// devicePixelRatio, and the context scaled to draw in CSS px. Returns the CSS size.
+fn fit(canvas: &HtmlCanvasElement, cell: [f64; 3], ghosts: bool, comparing: bool) -> [f64; 2] {
+    let Some(window) = web_sys::window() else { return [canvas.width() as f64, canvas.height() as f64] };
+    let read = |v: Result<wasm_bindgen::JsValue, wasm_bindgen::JsValue>, or: f64| {
+        v.ok().and_then(|v| v.as_f64()).unwrap_or(or)
+    };
+    let top = canvas.get_bounding_client_rect().top() + window.scroll_y().unwrap_or(0.0);
+    let space = cell_fit::Window {
+        width: read(window.inner_width(), 1280.0),
+        height: read(window.inner_height(), 800.0),
+        top,
+        comparing,
+    };
+    let margin = cell_fit::ghost_margin(cell[0], ghosts);
+    let css = cell_fit::canvas_size(cell[0], cell[2], margin, cell_fit::available(space));
+    let [pw, ph] = cell_fit::pixels(css, window.device_pixel_ratio());
+    if canvas.width() != pw || canvas.height() != ph {
+        canvas.set_width(pw);
+        canvas.set_height(ph);
+    }
+    let style = canvas.style();
+    let _ = style.set_property("width", &format!("{}px", css[0]));
+    let _ = style.set_property("height", &format!("{}px", css[1]));
+    if let Ok(Some(ctx)) = canvas.get_context("2d") {
+        if let Ok(ctx) = ctx.dyn_into::<CanvasRenderingContext2d>() {
+            let _ = ctx.set_transform(pw as f64 / css[0], 0.0, 0.0, ph as f64 / css[1], 0.0, 0.0);
+        }
+    }
+    css
 }
 
 fn series(history: &History, f: impl Fn(&Sample) -> f64) -> Vec<(f64, f64)> {
@@ -64,15 +99,21 @@ fn series_ab(page: &Page, f: impl Fn(&Sample) -> f64 + Copy) -> (Points, Option<
 
 /// Draws every shown plot; a plot that fails is reported on the console.
 pub fn draw_charts(page: &Page) {
-    let font = if page.display.large { 1.5 } else { 1.0 };
+    let d = &page.display;
+    let font = match (d.large, d.projector) {
+        (true, _) => 1.5,
+        (false, true) => 1.3,
+        (false, false) => 1.0,
+    };
+    let style = PlotStyle { font, projector: d.projector };
     for &chart in &page.display.charts {
-        if let Err(e) = draw_chart(page, chart, font) {
+        if let Err(e) = draw_chart(page, chart, style) {
             web_sys::console::warn_1(&e.into());
         }
     }
 }
 
-fn draw_chart(page: &Page, chart: Chart, font: f64) -> Result<(), String> {
+fn draw_chart(page: &Page, chart: Chart, font: PlotStyle) -> Result<(), String> {
     let t = "t (a/u_t)";
     let id = &chart.canvas();
     match chart {

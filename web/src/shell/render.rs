@@ -7,11 +7,13 @@ use web_sys::CanvasRenderingContext2d;
 use crate::page::cell_colours::colour_batches;
 pub use crate::page::cell_colours::{speed_colour, View, COHESIVE, FIXED, MOBILE, SPEED_LEVELS, SPEED_SCALE};
 
-/// Room around the cell in canvas pixels: the z ticks on the left, the x ticks below, the gas
-/// caption above.
-const PAD: [f64; 4] = [26.0, 8.0, 18.0, 18.0]; // left, right, top, bottom
+use crate::page::cell_fit::{self, PAD};
 
-/// Draws `view` scaled into the canvas, z up, with its axes in radii and the gas caption.
+/// The projector profile's outline of the spheres.
+const OUTLINE: &str = "#111111";
+
+/// Draws `view` scaled into `width × height` (CSS px; the caller scales the context to the
+/// canvas's device pixels), z up, with its axes in radii and the gas caption.
 /// Spheres (radius 1) wrap across the periodic edges: a sphere crossing an edge is drawn on both
 /// sides, in full colour, inside the cell; with ghosts, the neighbouring cells' copies around it
 /// are drawn as dashed outlines, so no copy looks like the gas's tint.
@@ -19,8 +21,8 @@ pub fn draw_cell(ctx: &CanvasRenderingContext2d, width: f64, height: f64, view: 
     let (l1, l3) = (view.cell[0], view.cell[2]);
     let [left, right, top, bottom] = PAD;
     // With ghosts, show this many radii of the neighbouring cells around the cell.
-    let margin = if view.ghosts { (0.25 * l1).min(6.0) } else { 0.0 };
-    let scale = ((width - left - right) / (l1 + 2.0 * margin)).min((height - top - bottom) / (l3 + 2.0 * margin));
+    let margin = cell_fit::ghost_margin(l1, view.ghosts);
+    let scale = cell_fit::scale(l1, l3, margin, [width, height]);
     let ox = left + 0.5 * (width - left - right - scale * l1);
     let oy = top + 0.5 * (height - top - bottom - scale * l3);
     let px = |x: f64| ox + scale * x;
@@ -70,6 +72,10 @@ pub fn draw_cell(ctx: &CanvasRenderingContext2d, width: f64, height: f64, view: 
     if !view.trails.is_empty() {
         draw_trails(ctx, view, &px, &py);
     }
+    // The projector profile outlines every disk in near-black, so that touching spheres stay
+    // apart and no colour relies on its contrast with the white ground.
+    ctx.set_stroke_style_str(OUTLINE);
+    ctx.set_line_width((0.12 * scale).clamp(0.8, 2.5));
     for (colour, centres) in colour_batches(view, copies(0.0)) {
         ctx.set_fill_style_str(&colour);
         ctx.begin_path();
@@ -78,13 +84,16 @@ pub fn draw_cell(ctx: &CanvasRenderingContext2d, width: f64, height: f64, view: 
             let _ = ctx.arc(px(cx), py(cz), scale, 0.0, std::f64::consts::TAU);
         }
         ctx.fill();
+        if view.projector {
+            ctx.stroke();
+        }
     }
     if view.arrows {
         draw_arrows(ctx, view, scale, &px, &py);
     }
     ctx.restore();
     ctx.set_stroke_style_str("#222222");
-    ctx.set_line_width(1.5);
+    ctx.set_line_width(if view.projector { 3.0 } else { 1.5 });
     ctx.stroke_rect(px(0.0), py(l3), scale * l1, scale * l3);
     draw_axes(ctx, view, &px, &py, [width, height]);
 }
@@ -99,8 +108,8 @@ fn draw_axes(
 ) {
     let (l1, l3) = (view.cell[0], view.cell[2]);
     let fmt = stokesbed::parameters::fmt;
-    ctx.set_fill_style_str("#222222");
-    ctx.set_font("10px sans-serif");
+    ctx.set_fill_style_str(if view.projector { "#000000" } else { "#222222" });
+    ctx.set_font(if view.projector { "bold 11px sans-serif" } else { "10px sans-serif" });
     ctx.set_text_align("right");
     let mut z = 0.0;
     while z <= l3 + 1e-9 {
@@ -118,7 +127,7 @@ fn draw_axes(
         Gas::Spout { u, width } if u > 0.0 => format!("spout ↑ u* {}, {} wide", fmt(u), fmt(width)),
         _ => "no gas".to_string(),
     };
-    ctx.set_font("11px sans-serif");
+    ctx.set_font(if view.projector { "bold 12px sans-serif" } else { "11px sans-serif" });
     let _ = ctx.fill_text(&gas, 0.5 * width, 12.0);
     ctx.set_text_align("left");
 }
@@ -134,10 +143,15 @@ fn draw_gas(ctx: &CanvasRenderingContext2d, view: &View, scale: f64, px: &dyn Fn
     if u <= 0.0 {
         return;
     }
-    ctx.set_fill_style_str("rgba(86, 180, 233, 0.18)");
+    // No pale colour on white in the projector profile: a stronger tint and solid chevrons.
+    let (tint, chevron) = match view.projector {
+        true => ("rgba(86, 180, 233, 0.32)", "rgb(0, 90, 150)"),
+        false => ("rgba(86, 180, 233, 0.18)", "rgba(0, 114, 178, 0.55)"),
+    };
+    ctx.set_fill_style_str(tint);
     ctx.fill_rect(px(lo), py(l3), scale * (hi - lo), scale * l3);
-    ctx.set_stroke_style_str("rgba(0, 114, 178, 0.55)");
-    ctx.set_line_width(1.5);
+    ctx.set_stroke_style_str(chevron);
+    ctx.set_line_width(if view.projector { 2.5 } else { 1.5 });
     let x = 0.5 * (lo + hi);
     let mut z = 4.0;
     while z < l3 {

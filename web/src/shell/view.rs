@@ -46,7 +46,11 @@ pub fn show(page: &Page, effect: &ViewEffect) {
         }
         ViewEffect::ShowLayout => show_layout(page),
         ViewEffect::ShowChart(chart, shown) => dom::set_hidden(&chart.figure(), !shown),
-        ViewEffect::ResizeCharts(large) => resize_charts(*large),
+        ViewEffect::ResizeCharts(large) => resize_charts(*large, page.display.projector),
+        ViewEffect::Profile(on) => {
+            show_profile(*on);
+            resize_charts(page.display.large, *on);
+        }
         ViewEffect::ShowShareLink(fragment) => {
             let base = web_sys::window().and_then(|w| w.location().href().ok()).unwrap_or_default();
             let base = base.split('#').next().unwrap_or_default().to_string();
@@ -170,15 +174,28 @@ fn show_fidelity(page: &Page) {
     dom::set_hidden(ids::FIDELITY_WARNING, warning.is_none());
 }
 
-/// Re-sizes the plot canvases themselves: CSS scaling would blur them on a projector.
-fn resize_charts(large: bool) {
+/// The projector profile: `<html data-profile="projector">` (web/style.css reads it) and the
+/// toggle's pressed state.
+fn show_profile(on: bool) {
+    if let Some(root) = dom::document().and_then(|d| d.document_element()) {
+        let _ =
+            if on { root.set_attribute("data-profile", "projector") } else { root.remove_attribute("data-profile") };
+    }
+    if let Some(b) = by_id(ids::PROJECTOR) {
+        let _ = b.set_attribute("aria-pressed", if on { "true" } else { "false" });
+    }
+}
+
+/// Large mode's class and button, and the plot canvases' own size (large in Large mode and in
+/// the projector profile): CSS scaling would blur them on a projector.
+fn resize_charts(large: bool, projector: bool) {
     if let Some(body) = dom::document().and_then(|d| d.body()) {
         let _ = body.class_list().toggle_with_force("large", large);
     }
     if let Some(b) = by_id(ids::LARGE) {
         let _ = b.set_attribute("aria-pressed", if large { "true" } else { "false" });
     }
-    let (w, h) = if large { (600, 380) } else { (290, 210) };
+    let (w, h) = if large || projector { (600, 380) } else { (290, 210) };
     for chart in ids::Chart::ALL {
         if let Some(c) = by_id(&chart.canvas()).and_then(|e| e.dyn_into::<HtmlCanvasElement>().ok()) {
             c.set_width(w);

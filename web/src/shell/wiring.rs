@@ -134,6 +134,19 @@ fn wire_display(dispatch: fn(Event)) {
         listen_id(&id, "change", move |_| dispatch(Event::Display(DisplayChange::Chart(chart, dom::checked(&box_id)))));
     }
     listen_id(ids::LARGE, "click", move |_| dispatch(Event::Display(DisplayChange::ToggleLarge)));
+    listen_id(ids::PROJECTOR, "click", move |_| dispatch(Event::Display(DisplayChange::ToggleProjector)));
+    // Full screen is the browser's (the Fullscreen API); the page only refits the cell after it.
+    listen_id(ids::FULLSCREEN, "click", |_| {
+        let Some(doc) = dom::document() else { return };
+        if doc.fullscreen_element().is_some() {
+            doc.exit_fullscreen();
+        } else if let Some(root) = doc.document_element() {
+            let _ = root.request_fullscreen();
+        }
+    });
+    if let Some(w) = web_sys::window() {
+        listen(&w, "resize", move |_| dispatch(Event::Display(DisplayChange::Resized)));
+    }
 }
 
 /// Reads the chosen scene file and dispatches its text (or why it could not be read).

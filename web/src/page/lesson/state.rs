@@ -235,10 +235,11 @@ impl Page {
     /// The address bar's fragment: the lesson link while following one (a reload reopens the
     /// step), the run's share link otherwise.
     pub fn address(&self) -> String {
-        match &self.lesson {
+        let base = match &self.lesson {
             Some(l) => lesson::fragment(&l.lesson.name, l.step),
             None => self.fragment(),
-        }
+        };
+        crate::page::profile::join(&base, self.display.projector)
     }
 
     /// The lesson panel's texts: title, "step k of n: title", the step's text, the question and,

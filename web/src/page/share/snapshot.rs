@@ -58,7 +58,7 @@ impl Page {
             return; // asked for before a restart: the state of a run that is gone
         }
         self.resume = Some(scene);
-        let fragment = self.fragment();
+        let fragment = crate::page::profile::join(&self.fragment(), self.display.projector);
         out.push(Effect::Shell(ShellEffect::SetUrl(self.address())));
         if purpose == SnapshotFor::Share {
             out.push(Effect::View(ViewEffect::ShowShareLink(fragment)));

@@ -1,0 +1,78 @@
+//! How large the cell is drawn: the canvas takes the largest box the window gives it, with one
+//! uniform scale (the cell's aspect kept) and its pixels at the screen's devicePixelRatio, so the
+//! spheres stay round and crisp on a projector and a phone alike (PhET's layout bounds scaled
+//! uniformly to the window). Plain numbers, tested natively; the shell measures and applies.
+
+/// Room around the cell in CSS pixels: the z ticks on the left, the x ticks below, the gas
+/// caption above (left, right, top, bottom). The renderer draws with the same.
+pub const PAD: [f64; 4] = [26.0, 8.0, 18.0, 18.0];
+
+/// Window widths (CSS px) at and below which the page is two columns, and one (a phone): the
+/// same breakpoints as web/style.css's media queries.
+pub const TWO_COLUMNS: f64 = 1100.0;
+pub const ONE_COLUMN: f64 = 700.0;
+
+/// The share of the window's width the cell column may take beside the side panels.
+pub const WIDE_SHARE: f64 = 0.5;
+/// Space kept below the cell (CSS px) so that its bottom edge is on the screen.
+pub const BOTTOM_GAP: f64 = 12.0;
+/// The smallest box the cell is fitted into (CSS px), however small the window.
+pub const MIN_BOX: [f64; 2] = [160.0, 240.0];
+/// Page padding at one column (CSS px; `main`'s padding there).
+pub const PHONE_PADDING: f64 = 8.0;
+
+/// The ghost images' margin around the cell (radii), shown when they are on.
+pub fn ghost_margin(l1: f64, ghosts: bool) -> f64 {
+    if ghosts {
+        (0.25 * l1).min(6.0)
+    } else {
+        0.0
+    }
+}
+
+/// Pixels per radius when a cell of `l1 × l3` radii with `margin` radii around it is drawn into
+/// `[width, height]` CSS px.
+pub fn scale(l1: f64, l3: f64, margin: f64, [width, height]: [f64; 2]) -> f64 {
+    let [left, right, top, bottom] = PAD;
+    ((width - left - right) / (l1 + 2.0 * margin)).min((height - top - bottom) / (l3 + 2.0 * margin)).max(0.0)
+}
+
+/// What the page gives the cell view, in CSS px.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Window {
+    pub width: f64,
+    pub height: f64,
+    /// Where the cell canvas starts on the page (its top, document coordinates).
+    pub top: f64,
+    /// Two cells side by side (a comparison).
+    pub comparing: bool,
+}
+
+/// The box the cell canvas may fill: at one column the page's width (the cell fills it; taller
+/// cells scroll), else its share of the width beside the panels and the height from its top to
+/// the window's bottom edge; a comparison halves the width.
+pub fn available(w: Window) -> [f64; 2] {
+    let share = if w.width <= ONE_COLUMN { 1.0 } else { WIDE_SHARE };
+    let pad = if w.width <= ONE_COLUMN { 2.0 * PHONE_PADDING } else { 0.0 };
+    let mut width = share * w.width - pad;
+    if w.comparing {
+        width = 0.5 * (width - 6.0);
+    }
+    let height = if w.width <= ONE_COLUMN { f64::INFINITY } else { w.height - w.top - BOTTOM_GAP };
+    [width.max(MIN_BOX[0]), height.max(MIN_BOX[1])]
+}
+
+/// The canvas's CSS size for a cell of `l1 × l3` radii (with `margin` radii of ghosts) in the
+/// box `avail`: the box's width or height, whichever binds, the other from the aspect. An
+/// unbounded height (one column) is set by the width.
+pub fn canvas_size(l1: f64, l3: f64, margin: f64, avail: [f64; 2]) -> [f64; 2] {
+    let [left, right, top, bottom] = PAD;
+    let s = scale(l1, l3, margin, avail);
+    [(s * (l1 + 2.0 * margin) + left + right).floor(), (s * (l3 + 2.0 * margin) + top + bottom).floor()]
+}
+
+/// The canvas's pixel size for a CSS size at `dpr` device pixels per CSS pixel (at least 1 × 1).
+pub fn pixels([w, h]: [f64; 2], dpr: f64) -> [u32; 2] {
+    let dpr = if dpr.is_finite() && dpr > 0.0 { dpr.min(4.0) } else { 1.0 };
+    [((w * dpr).round() as u32).max(1), ((h * dpr).round() as u32).max(1)]
+}
