@@ -218,24 +218,27 @@ impl Simulation {
         &self.u0
     }
 
-    /// Puts the run back to an earlier state of itself (time, step count, positions and
-    /// velocities; a replay's "resume from here"), keeping the current settings. The clock
+    /// Puts the run back to an earlier state of itself (time, step count, positions,
+    /// velocities and angular velocities `omega`, as [`Simulation::omega`] gave them; a replay's
+    /// "resume from here"), keeping the current settings. The clock
     /// continues from `t` as the original run's did ([`clock_origin`]). The
     /// iterative solver starts cold, so with it the continuation agrees to its tolerance; the
     /// direct one continues as the original run did from that state.
-    pub fn rewind(&mut self, t: f64, step: u64, pos: &[[f64; 2]], vel: &[[f64; 2]]) -> Result<()> {
-        if pos.len() != self.pos.len() || vel.len() != self.vel.len() {
+    pub fn rewind(&mut self, t: f64, step: u64, pos: &[[f64; 2]], vel: &[[f64; 2]], omega: &[f64]) -> Result<()> {
+        if pos.len() != self.pos.len() || vel.len() != self.vel.len() || omega.len() != self.omega.len() {
             return Err(Error::invalid(
                 "positions",
                 format!("{} spheres to rewind to, the run has {}", pos.len(), self.pos.len()),
             ));
         }
-        if !t.is_finite() || pos.iter().chain(vel).any(|p| !(p[0].is_finite() && p[1].is_finite())) {
+        let finite = pos.iter().chain(vel).all(|p| p[0].is_finite() && p[1].is_finite());
+        if !t.is_finite() || !finite || !omega.iter().all(|w| w.is_finite()) {
             return Err(Error::invalid("positions", "the state to rewind to is not finite"));
         }
         (self.t, self.step, self.origin) = (t, step, clock_origin(t, step, self.scene.dt));
         self.pos = pos.to_vec();
         self.vel = vel.to_vec();
+        self.omega = omega.to_vec();
         self.solver = SolverState::default();
         Ok(())
     }

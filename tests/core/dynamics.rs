@@ -213,30 +213,41 @@ fn only_the_listed_spheres_cohere() {
 /// continuation repeats the original run bit for bit, and the clock continues from there.
 #[test]
 fn a_run_rewound_to_an_earlier_state_repeats_itself_and_its_clock() {
-    let mut scene = Scene::preset("bubbling").unwrap();
-    scene.mobile = Mobile::Random { count: 30, z_range: Some([3.0, 30.0]) };
-    let mut sim = Simulation::new(&scene).unwrap();
-    for _ in 0..5 {
-        sim.step().unwrap();
+    // With rotating spheres too: their angular velocities are part of the state.
+    for rotation in [false, true] {
+        let mut scene = Scene::preset("bubbling").unwrap();
+        scene.mobile = Mobile::Random { count: 30, z_range: Some([3.0, 30.0]) };
+        scene.fidelity.rotation = rotation;
+        let mut sim = Simulation::new(&scene).unwrap();
+        for _ in 0..5 {
+            sim.step().unwrap();
+        }
+        let (t, step) = (sim.time(), sim.steps());
+        let (pos, vel, omega) = (sim.positions().to_vec(), sim.velocities().to_vec(), sim.omega().to_vec());
+        assert_eq!(omega.iter().any(|w| *w != 0.0), rotation, "spinning only with rotation");
+        for _ in 0..5 {
+            sim.step().unwrap();
+        }
+        let (t10, pos10, omega10) = (sim.time(), sim.positions().to_vec(), sim.omega().to_vec());
+        for _ in 0..7 {
+            sim.step().unwrap();
+        }
+        sim.rewind(t, step, &pos, &vel, &omega).unwrap();
+        assert_eq!((sim.time(), sim.steps(), sim.omega()), (t, step, omega.as_slice()));
+        for _ in 0..5 {
+            sim.step().unwrap();
+        }
+        assert_eq!(sim.positions(), pos10.as_slice(), "the same five steps again (rotation {rotation})");
+        assert_eq!(sim.omega(), omega10.as_slice(), "and the same spins");
+        assert_eq!((sim.time(), sim.steps()), (t10, step + 5));
+        assert!(sim.rewind(t, step, &pos[1..], &vel, &omega).is_err(), "another sphere count");
+        assert!(sim.rewind(t, step, &pos, &vel, &omega[1..]).is_err(), "another spin count");
+        let mut nan = pos.clone();
+        nan[0][0] = f64::NAN;
+        assert!(sim.rewind(t, step, &nan, &vel, &omega).is_err());
+        let mut spin = omega.clone();
+        spin[0] = f64::INFINITY;
+        assert!(sim.rewind(t, step, &pos, &vel, &spin).is_err());
+        assert_eq!(sim.positions(), pos10.as_slice(), "a refused rewind changes nothing");
     }
-    let (t, step, pos, vel) = (sim.time(), sim.steps(), sim.positions().to_vec(), sim.velocities().to_vec());
-    for _ in 0..5 {
-        sim.step().unwrap();
-    }
-    let (t10, pos10) = (sim.time(), sim.positions().to_vec());
-    for _ in 0..7 {
-        sim.step().unwrap();
-    }
-    sim.rewind(t, step, &pos, &vel).unwrap();
-    assert_eq!((sim.time(), sim.steps()), (t, step));
-    for _ in 0..5 {
-        sim.step().unwrap();
-    }
-    assert_eq!(sim.positions(), pos10.as_slice(), "the same five steps again");
-    assert_eq!((sim.time(), sim.steps()), (t10, step + 5));
-    assert!(sim.rewind(t, step, &pos[1..], &vel).is_err(), "another sphere count");
-    let mut nan = pos.clone();
-    nan[0][0] = f64::NAN;
-    assert!(sim.rewind(t, step, &nan, &vel).is_err());
-    assert_eq!(sim.positions(), pos10.as_slice(), "a refused rewind changes nothing");
 }

@@ -91,3 +91,28 @@ fn resume_from_here_forks_the_run_from_the_frame_shown() {
     );
     assert!(refused, "{out:?}");
 }
+
+#[test]
+fn a_rewind_restores_the_spins_of_rotating_spheres() {
+    let mut scene = stokesbed::Scene::preset("bubbling").unwrap();
+    scene.mobile = stokesbed::scene::Mobile::Random { count: 20, z_range: Some([3.0, 30.0]) };
+    scene.fidelity.rotation = true;
+    let mut l = Loop::open(&stokesbed_web::page::share::ShareState::new(scene.clone(), false, 1).to_fragment());
+    l.deliver(3);
+    let step = l.page.frame.as_ref().expect("a frame").header.step;
+    for _ in 0..4 {
+        l.deliver(3);
+    }
+    assert!(l.engine.simulation().unwrap().steps() > step + 2);
+    // The same run, natively, to that step: its spins are the ones the rewind must bring back.
+    let mut reference = stokesbed::Simulation::new(&scene).unwrap();
+    for _ in 0..step {
+        reference.step().unwrap();
+    }
+    assert!(reference.omega().iter().any(|w| *w != 0.0), "the spheres spin");
+    l.inbox.extend(l.engine.collect(ToWorker::Rewind { step }, &now));
+    let sim = l.engine.simulation().unwrap();
+    assert_eq!(sim.steps(), step);
+    assert_eq!(sim.omega(), reference.omega(), "the spins of the frame rewound to");
+    assert_eq!(sim.positions(), reference.positions());
+}

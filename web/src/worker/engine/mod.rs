@@ -45,12 +45,13 @@ pub struct Engine {
     kept: Replay<Kept>,
 }
 
-/// A frame's exact state: time, positions, velocities.
+/// A frame's exact state: time, positions, velocities, angular velocities.
 #[derive(Clone, Debug)]
 struct Kept {
     t: f64,
     pos: Vec<[f64; 2]>,
     vel: Vec<[f64; 2]>,
+    omega: Vec<f64>,
 }
 
 impl Default for Engine {
@@ -296,7 +297,7 @@ impl Engine {
         let kept = self.kept.find(step).ok_or_else(|| {
             format!("the state at step {step} is no longer kept (the last {} frames are)", self.kept.len())
         })?;
-        sim.rewind(kept.t, step, &kept.pos, &kept.vel).map_err(|e| e.to_string())?;
+        sim.rewind(kept.t, step, &kept.pos, &kept.vel, &kept.omega).map_err(|e| e.to_string())?;
         self.kept.truncate_after(step);
         self.samples.clear();
         self.regime = Some(SampledRegime::new(sim));
@@ -376,8 +377,13 @@ impl Engine {
             memory: crate::shared::memory::wasm_bytes(),
         };
         self.cohesion_changed = false;
-        let kept = Kept { t: sim.time(), pos: sim.positions().to_vec(), vel: sim.velocities().to_vec() };
-        self.kept.push(sim.steps(), kept, 32 * sim.positions().len() + 64);
+        let kept = Kept {
+            t: sim.time(),
+            pos: sim.positions().to_vec(),
+            vel: sim.velocities().to_vec(),
+            omega: sim.omega().to_vec(),
+        };
+        self.kept.push(sim.steps(), kept, 40 * sim.positions().len() + 64);
         Some(Outgoing::Frame(Box::new(header), positions, velocities))
     }
 }
