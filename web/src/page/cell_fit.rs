@@ -5,7 +5,7 @@
 
 /// Room around the cell in CSS pixels: the z ticks on the left, the x ticks below, the gas
 /// caption above (left, right, top, bottom). The renderer draws with the same.
-pub const PAD: [f64; 4] = [26.0, 8.0, 18.0, 18.0];
+pub const PAD: [f64; 4] = [26.0, 14.0, 18.0, 18.0];
 
 /// Window widths (CSS px) at and below which the page is two columns, and one (a phone): the
 /// same breakpoints as web/style.css's media queries.
