@@ -51,7 +51,8 @@ fn every_shipped_map_parses_and_every_preset_has_one() {
     assert_eq!(family_of(&bubbling).name, "bubbling", "the preset's own stepper");
     assert_eq!(family_of(&stepped("bubbling", "thesis-exponential")).name, "bubbling-thesis");
     assert_eq!(family_of(&stepped("bubbling", "rk4")).name, "bubbling", "no map of that stepper: the first");
-    assert_eq!(family_of(&Scene::preset("spouted-bed").unwrap()).name, "spout-thesis", "its only map");
+    assert_eq!(family_of(&Scene::preset("spouted-bed").unwrap()).name, "spout", "the preset's own stepper");
+    assert_eq!(family_of(&stepped("spouted-bed", "thesis-exponential")).name, "spout-thesis");
     assert_eq!(family_of(&Scene::preset("fcc-riser").unwrap()).name, "bubbling", "the fallback");
 }
 
@@ -422,7 +423,7 @@ fn the_panel_follows_the_preset_family_and_a_sweep_stays_within_it() {
     page.update(Event::Preset("spouted-bed".into()));
     page.update(Event::Confirm(true));
     let map = page.panel.map.as_ref().unwrap();
-    assert_eq!(map.source, Source::Shipped("spout-thesis"));
+    assert_eq!(map.source, Source::Shipped("spout"));
     assert_eq!(map.axes[1].key, "gas.width");
     // Its u* axis has no 0: the fluidization sweep adds it (the expansion's reference).
     page.update(Event::Explore(request(SweepKind::Fluidization, 1)));

@@ -27,14 +27,14 @@ macro_rules! family {
 }
 
 /// Every shipped map (assets/maps/README.md gives their commands): each family's map made with
-/// backward Euler (the presets' stepper) first, the one made with the thesis stepper beside it;
-/// the spouted bed's backward-Euler map (dt 0.025, four times the others' cost) is not made yet.
+/// backward Euler (the presets' stepper) first, the one made with the thesis stepper beside it.
 /// The bubbling map is the fallback of presets no family names: St and u* are in every scene.
-pub const FAMILIES: [Family; 7] = [
+pub const FAMILIES: [Family; 8] = [
     family!("bubbling", BUBBLING_PRESETS),
     family!("bubbling-thesis", BUBBLING_PRESETS),
     family!("slugging", &["slugging"]),
     family!("slugging-thesis", &["slugging"]),
+    family!("spout", &["spouted-bed"]),
     family!("spout-thesis", &["spouted-bed"]),
     family!("cohesion", COHESION_PRESETS),
     family!("cohesion-thesis", COHESION_PRESETS),
