@@ -38,6 +38,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--bin", default="target/release/stokesbed")
     ap.add_argument("--seeds", type=int, default=5)
+    ap.add_argument("--from-seed", type=int, default=1, help="first seed (run seeds FROM … SEEDS)")
     ap.add_argument("--until", type=float, default=1000)
     ap.add_argument("--wide-until", type=float, default=400)
     ap.add_argument("--jobs", type=int, default=2)
@@ -46,7 +47,7 @@ def main():
     ap.add_argument("--set", action="append", default=[], help="extra --set for every run")
     a = ap.parse_args()
     presets = a.only or list(NAMED)
-    plan = {p: ([1], a.wide_until) if p in WIDE else (list(range(1, a.seeds + 1)), a.until) for p in presets}
+    plan = {p: ([1], a.wide_until) if p in WIDE else (list(range(a.from_seed, a.seeds + 1)), a.until) for p in presets}
     lines = []
     for p, (seeds, until) in plan.items():
         for s in seeds:
