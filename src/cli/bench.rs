@@ -20,14 +20,14 @@ pub struct BenchArgs {
     /// process's: run one size per process to read it per size.
     #[arg(long, value_delimiter = ',')]
     pub large: Vec<usize>,
-    /// With --large: solvers to time (auto, direct, iterative; comma-separated).
-    #[arg(long, value_delimiter = ',', default_value = "direct,iterative")]
+    /// With --large: solvers to time (comma-separated).
+    #[arg(long, value_delimiter = ',', default_value = "direct,iterative", value_parser = named::<Solver>(&Solver::NAMES))]
     pub solver: Vec<Solver>,
     /// With --large: how the bed starts, random (the preset's start) or packed (at contact).
-    #[arg(long, default_value = "random")]
+    #[arg(long, default_value = "random", value_parser = named::<Bed>(&Bed::NAMES))]
     pub bed: Bed,
-    /// With --large: hydrodynamics tier (full, far-field, free-draining).
-    #[arg(long, default_value = "full")]
+    /// With --large: hydrodynamics tier.
+    #[arg(long, default_value = "full", value_parser = named::<Hydrodynamics>(&Hydrodynamics::NAMES))]
     pub tier: Hydrodynamics,
     /// With --large: far field, as the study labels it ("table 0.25", "direct 1e-8",
     /// "spectral 1e-6").
@@ -40,8 +40,8 @@ pub struct BenchArgs {
     /// (`fidelity.recycled_vectors`; 0 turns the recycling off).
     #[arg(long, default_value_t = stokesbed::parameters::RECYCLED_VECTORS.default as usize)]
     pub recycled_vectors: usize,
-    /// With --large: the stepper (thesis-exponential, backward-euler; the default's when absent).
-    #[arg(long)]
+    /// With --large: the stepper (the default's when absent).
+    #[arg(long, value_parser = named::<Stepper>(&Stepper::NAMES))]
     pub stepper: Option<Stepper>,
     /// With --large: torque-free rotating spheres (`fidelity.rotation`, the dense FT solve).
     #[arg(long)]
@@ -50,6 +50,18 @@ pub struct BenchArgs {
     /// object per line) and exit: scripts/cost_plot.py times each with --large.
     #[arg(long)]
     pub curve_plan: bool,
+}
+
+/// A parser of one closed set of names (`stokesbed::closed_names!`) whose `--help` lists them.
+fn named<T: std::str::FromStr + Clone + Send + Sync + 'static>(
+    names: &'static [&'static str],
+) -> impl clap::builder::TypedValueParser<Value = T> {
+    use clap::builder::TypedValueParser;
+    // The names are the set's own, so each one parses.
+    clap::builder::PossibleValuesParser::new(names).map(|s| match s.parse::<T>() {
+        Ok(v) => v,
+        Err(_) => unreachable!("{s} is one of the set's names"),
+    })
 }
 
 /// Peak resident set size of this process in MB (Linux `VmHWM`; `None` elsewhere).
