@@ -12,9 +12,16 @@ pub struct UnknownName {
     pub names: &'static [&'static str],
 }
 
+impl UnknownName {
+    /// What is wrong, without the set's name: "must be one of a, b; got "x"".
+    fn message(&self) -> String {
+        format!("must be one of {}; got {:?}", self.names.join(", "), self.got)
+    }
+}
+
 impl fmt::Display for UnknownName {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{} must be one of {}; got {:?}", self.what, self.names.join(", "), self.got)
+        write!(f, "{} {}", self.what, self.message())
     }
 }
 
@@ -22,7 +29,7 @@ impl std::error::Error for UnknownName {}
 
 impl From<UnknownName> for crate::Error {
     fn from(e: UnknownName) -> crate::Error {
-        crate::Error::invalid(e.what, format!("must be one of {}; got {:?}", e.names.join(", "), e.got))
+        crate::Error::invalid(e.what, e.message())
     }
 }
 

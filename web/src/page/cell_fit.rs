@@ -7,9 +7,8 @@
 /// caption above (left, right, top, bottom). The renderer draws with the same.
 pub const PAD: [f64; 4] = [26.0, 14.0, 18.0, 18.0];
 
-/// Window widths (CSS px) at and below which the page is two columns, and one (a phone): the
-/// same breakpoints as web/style.css's media queries.
-pub const TWO_COLUMNS: f64 = 1100.0;
+/// Window width (CSS px) at and below which the page is one column (a phone): the breakpoint of
+/// web/style.css's narrowest media query.
 pub const ONE_COLUMN: f64 = 700.0;
 
 /// The share of the window's width the cell column may take beside the side panels.

@@ -48,13 +48,20 @@ fn draw_cell_on(id: &str, page: &Page, f: &crate::page::Frame, history: &History
         projector: d.projector,
         trails: &trails,
     };
-    let [w, h] = fit(&canvas, f.header.cell, d.ghosts, page.compare.is_some());
+    let [w, h] = fit(&canvas, &ctx, f.header.cell, d.ghosts, page.compare.is_some());
     render::draw_cell(&ctx, w, h, &view);
 }
 
 /// Sizes the cell canvas to the window (`cell_fit`): its CSS size, its pixels at the screen's
-/// devicePixelRatio, and the context scaled to draw in CSS px. Returns the CSS size.
-fn fit(canvas: &HtmlCanvasElement, cell: [f64; 3], ghosts: bool, comparing: bool) -> [f64; 2] {
+/// devicePixelRatio, and `ctx` scaled to draw in CSS px; the canvas and its style are written
+/// only when they change. Returns the CSS size.
+fn fit(
+    canvas: &HtmlCanvasElement,
+    ctx: &CanvasRenderingContext2d,
+    cell: [f64; 3],
+    ghosts: bool,
+    comparing: bool,
+) -> [f64; 2] {
     let Some(window) = web_sys::window() else { return [canvas.width() as f64, canvas.height() as f64] };
     let read = |v: Result<wasm_bindgen::JsValue, wasm_bindgen::JsValue>, or: f64| {
         v.ok().and_then(|v| v.as_f64()).unwrap_or(or)
@@ -74,13 +81,13 @@ fn fit(canvas: &HtmlCanvasElement, cell: [f64; 3], ghosts: bool, comparing: bool
         canvas.set_height(ph);
     }
     let style = canvas.style();
-    let _ = style.set_property("width", &format!("{}px", css[0]));
-    let _ = style.set_property("height", &format!("{}px", css[1]));
-    if let Ok(Some(ctx)) = canvas.get_context("2d") {
-        if let Ok(ctx) = ctx.dyn_into::<CanvasRenderingContext2d>() {
-            let _ = ctx.set_transform(pw as f64 / css[0], 0.0, 0.0, ph as f64 / css[1], 0.0, 0.0);
+    for (key, px) in [("width", css[0]), ("height", css[1])] {
+        let value = format!("{px}px");
+        if style.get_property_value(key).ok().as_deref() != Some(value.as_str()) {
+            let _ = style.set_property(key, &value);
         }
     }
+    let _ = ctx.set_transform(pw as f64 / css[0], 0.0, 0.0, ph as f64 / css[1], 0.0, 0.0);
     css
 }
 
