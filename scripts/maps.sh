@@ -7,7 +7,7 @@
 #   JOBS=2 UNTIL=500 RUNS=runs/maps BIN=target/release/stokesbed scripts/maps.sh
 # TIER=… sets the hydrodynamic tier (default full: scripts/fidelity_labels.py shows the cheaper
 # tiers change the labels, assets/maps/README.md); STEPPER=… the stepper (default the presets',
-# backward-euler; the maps shipped now were made with thesis-exponential).
+# backward-euler); with STEPPER=thesis-exponential the map goes to assets/maps/<name>-thesis/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 JOBS=${JOBS:-$(nproc)}
@@ -17,6 +17,8 @@ STEPPER=${STEPPER:-backward-euler}
 RUNS=${RUNS:-runs/maps}
 BIN=${BIN:-target/release/stokesbed}
 SEEDS=${SEEDS:-2}
+SUFFIX=""
+[ "$STEPPER" = thesis-exponential ] && SUFFIX="-thesis"
 [ -x "$BIN" ] || cargo build --release --features analysis
 # u* 0–0.6, resolved near the onset of fluidization.
 U="0,0.04,0.08,0.12,0.2,0.3,0.45,0.6"
@@ -35,11 +37,11 @@ names=("$@")
 [ ${#names[@]} -gt 0 ] || names=(bubbling slugging spout cohesion)
 for name in "${names[@]}"; do
   args=$(sweep_args "$name")
-  dir="$RUNS/$name"
+  dir="$RUNS/$name$SUFFIX"
   # shellcheck disable=SC2086
   "$BIN" sweep $args --set "fidelity.hydrodynamics=$TIER" --set "fidelity.stepper=$STEPPER" --seeds "$SEEDS" --until "$UNTIL" --out "$dir" --jobs \
     | parallel -j "$JOBS" --bar
   "$BIN" map "$dir"
-  mkdir -p "assets/maps/$name"
-  cp "$dir/map.json" "$dir/map.csv" "$dir/map.png" "assets/maps/$name/"
+  mkdir -p "assets/maps/$name$SUFFIX"
+  cp "$dir/map.json" "$dir/map.csv" "$dir/map.png" "assets/maps/$name$SUFFIX/"
 done

@@ -276,3 +276,23 @@ fn without_a_cohesive_force_no_bed_is_agglomerated() {
     let w = classify(&s, &pos, &jiggle(pos.len(), 0.2, 6));
     assert_eq!(w.label, Regime::Agglomerated, "{w:?}");
 }
+
+#[test]
+fn a_still_cohesive_network_held_high_is_agglomerated_and_resting_is_packed() {
+    // The mixed-cohesive bed frozen on the full R: one cluster at rest, its centre of mass far
+    // above a packed bed's. Resting on the distributor, the same still network is packed.
+    let s = Scene::preset("mixed-cohesive").expect("preset");
+    let resting = bed(25.0, |_, _| false);
+    let still = vec![[0.0, 0.0]; resting.len()];
+    let w = classify(&s, &resting, &still);
+    assert_eq!(w.label, Regime::Packed, "{w:?}");
+    assert!(w.evidence.expansion.expect("floor") < regime::AGGLOMERATE_EXPANSION);
+    let high: Vec<[f64; 2]> = resting.iter().map(|p| [p[0], p[1] + 18.0]).collect();
+    let w = classify(&s, &high, &still);
+    assert!(w.evidence.kinetic_energy < regime::PACKED_KINETIC_ENERGY);
+    assert!(w.evidence.expansion.expect("floor") >= regime::AGGLOMERATE_EXPANSION, "{w:?}");
+    assert_eq!(w.label, Regime::Agglomerated, "{w:?}");
+    // Without cohesion the same held plug is not an agglomerate.
+    let w = classify(&scene(Gas::Uniform { u: 0.25 }), &high, &still);
+    assert_eq!(w.label, Regime::Packed, "{w:?}");
+}

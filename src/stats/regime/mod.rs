@@ -14,7 +14,7 @@ use super::Observer;
 pub use measures::{clusters, period};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
-use window::{column_contrast, median, sample_into, spouting, Acc};
+use window::{column_contrast, held_open, median, sample_into, spouting, Acc};
 
 /// Window length in time units a/u_t: 500 steps at the presets' dt = 0.1, long enough for
 /// two or more slug periods and several bubble rises through a 50-radius cell.
@@ -45,6 +45,12 @@ pub const PACKED_KINETIC_ENERGY: f64 = 1e-3;
 pub const CLUSTER_GAP: f64 = 0.2;
 /// Agglomerated (cohesive scenes only): number-weighted mean cluster size Σs²/Σs at least this.
 pub const AGGLOMERATE_CLUSTER_SIZE: f64 = 8.0;
+/// A still cohesive bed of such clusters whose expansion (h − floor)/(H_p/2) is at least this is
+/// an open network that cohesion holds up (voids a bed without cohesion would close, whether or
+/// not the gas carries it), not a bed packed on the distributor: beds at rest there stand at
+/// 0.9–1.35, the settled cohesive-sedimentation bed at 1.1–1.26, the mixed-cohesive bed frozen on
+/// the full R at 1.7–3.0 (docs/REGIMES.md, row 3).
+pub const AGGLOMERATE_EXPANSION: f64 = 1.5;
 /// Spouting (spout gas only): jet minus annulus mean vertical velocity of spheres at least this (u_t).
 pub const SPOUT_VELOCITY_CONTRAST: f64 = 0.2;
 /// Spouting with no sphere in the jet: jet minus annulus void fraction (1 − area fraction, inside
@@ -321,7 +327,7 @@ impl RegimeClassifier {
             Regime::Transport
         } else if self.bed.floor.is_some() && e.mean_uz < -SETTLING_VELOCITY && self.still_settling() {
             Regime::Settling
-        } else if e.kinetic_energy < PACKED_KINETIC_ENERGY {
+        } else if e.kinetic_energy < PACKED_KINETIC_ENERGY && !held_open(&e) {
             Regime::Packed
         } else if e.cluster_size.is_some_and(|c| c >= AGGLOMERATE_CLUSTER_SIZE) {
             Regime::Agglomerated

@@ -56,6 +56,13 @@ pub(super) fn spouting(e: &Evidence) -> bool {
     }
 }
 
+/// A still cohesive bed held open: clusters of at least `AGGLOMERATE_CLUSTER_SIZE` with the
+/// bed's centre of mass at an expansion of at least `AGGLOMERATE_EXPANSION` (row 3's exception).
+pub(super) fn held_open(e: &Evidence) -> bool {
+    e.cluster_size.is_some_and(|c| c >= AGGLOMERATE_CLUSTER_SIZE)
+        && e.expansion.is_some_and(|x| x >= AGGLOMERATE_EXPANSION)
+}
+
 pub(super) fn sample_into(
     acc: &mut Acc,
     sample: &Sample,
