@@ -52,7 +52,7 @@ enum Command {
         scene: String,
     },
     /// Run a scene; stream DIR/series.csv (t, kinetic_energy, com_height, std_ux, std_uz, std_speed,
-    /// running means, probe volume fraction, slug height, porosity, bubbles) and write the profile,
+    /// running means, probe volume fraction, slug height, porosity, bubbles, rms ω) and write the profile,
     /// histograms, spectrum, G(r), bubbles, summary.json, final.json (resumable) and PNG plots.
     /// Ctrl-C stops and keeps everything written so far.
     Run(cli::run::RunArgs),

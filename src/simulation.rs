@@ -79,6 +79,8 @@ pub struct Simulation {
     /// `fidelity.rotation`).
     omega: Vec<f64>,
     omega0: Vec<f64>,
+    /// Each mobile sphere's turn about +y since the start, θ = ∫ω dt (rad, in [0, 2π)).
+    angle: Vec<f64>,
     /// Per-cell hydrodynamic precomputation, shared by clones (the worker keeps a last good copy).
     hydro: Option<Arc<Hydro>>,
     /// The iterative solver's warm start and its last report.
@@ -132,6 +134,7 @@ impl Simulation {
             u0: vec![[0.0; 2]; n],
             omega: scene.initial_omega(),
             omega0: vec![0.0; n],
+            angle: vec![0.0; n],
             solver: SolverState::default(),
             hydro: None,
             cohesion: None,
@@ -296,6 +299,14 @@ impl Simulation {
     /// `fidelity.rotation`).
     pub fn omega(&self) -> &[f64] {
         &self.omega
+    }
+
+    /// Each mobile sphere's orientation θ = ∫ω dt about +y since the run started (rad, in
+    /// [0, 2π); ω > 0 turns +z toward +x), advanced by h ω each step with the step's ω. The cell
+    /// view draws it as a spin mark; nothing in the dynamics depends on it (smooth spheres). A
+    /// rewind keeps it, a new run starts it at 0.
+    pub fn orientation(&self) -> &[f64] {
+        &self.angle
     }
 
     /// Direct forces on the mobile spheres: gravity (0, −1) plus cohesion (thesis eqs 8, 10).
@@ -464,10 +475,11 @@ impl Simulation {
     pub fn step(&mut self) -> Result<()> {
         let (pos0, vel0, u00, solver0) = (self.pos.clone(), self.vel.clone(), self.u0.clone(), self.solver.clone());
         let (forces0, omega0, omega00) = (self.forces, self.omega.clone(), self.omega0.clone());
+        let angle0 = self.angle.clone();
         let result = self.try_step(&pos0);
         if let Err(e) = result {
             (self.pos, self.vel, self.u0, self.solver, self.forces) = (pos0, vel0, u00, solver0, forces0);
-            (self.omega, self.omega0) = (omega0, omega00);
+            (self.omega, self.omega0, self.angle) = (omega0, omega00, angle0);
             return Err(match e {
                 Error::BlowUp { message, .. } => Error::BlowUp { step: self.step, message },
                 other => other,
@@ -502,6 +514,11 @@ impl Simulation {
                 let r = self.mobile_resistance()?;
                 let f = if stepper == Stepper::Exponential { integrate::exponential } else { integrate::rk4 };
                 f(&mut self.pos, &mut self.vel, &self.u0, &r, h, st)?;
+            }
+        }
+        if self.scene.fidelity.rotation {
+            for (a, w) in self.angle.iter_mut().zip(&self.omega) {
+                *a = (*a + h * w).rem_euclid(std::f64::consts::TAU);
             }
         }
         let stepped = mean_z(&self.vel);

@@ -89,7 +89,9 @@ pub fn run(opts: RunArgs) -> Result<PathBuf, String> {
     let mut observer = Observer::new(ObserverConfig::default(), scene.cell, &scene.fixed);
     let mut series = create(&dir, "series.csv")?;
     let io = |e: std::io::Error| format!("series.csv: {e}");
-    writeln!(series, "{},regime", Row::HEADER).map_err(io)?;
+    // omega_rms: the spheres' rms angular velocity (0 without `fidelity.rotation`).
+    writeln!(series, "{},omega_rms,regime", Row::HEADER).map_err(io)?;
+    let line = |row: &Row, sim: &Simulation| format!("{},{}", row.to_csv_line(), stokesbed::stats::rms(sim.omega()));
     // Rows wait for their window's label (at most one window of lines, docs/REGIMES.md).
     let mut classifier = RegimeClassifier::new(scene.bed(), scene.time);
     let mut pending: Vec<String> = Vec::new();
@@ -114,7 +116,7 @@ pub fn run(opts: RunArgs) -> Result<PathBuf, String> {
     let mut pressure = PressureDrop::from(0.5 * (scene.time + opts.until));
     let row = observer.record(sim.time(), sim.positions(), sim.velocities());
     classifier.record(&observer, sim.positions(), sim.velocities());
-    pending.push(row.to_csv_line());
+    pending.push(line(&row, &sim));
     rows.push(row);
     // A failed write of the series stops the run; the rest is still written after the loop.
     let mut written: Result<(), String> = Ok(());
@@ -137,7 +139,7 @@ pub fn run(opts: RunArgs) -> Result<PathBuf, String> {
         if let Some(w) = classifier.record(&observer, sim.positions(), sim.velocities()) {
             written = flush_window(&mut series, &mut pending, &w).map_err(io);
         }
-        pending.push(row.to_csv_line());
+        pending.push(line(&row, &sim));
         if (i + 1) % keep_every == 0 {
             rows.push(row);
         }

@@ -72,6 +72,11 @@ impl Sample {
     }
 }
 
+/// Root mean square √(Σv²/N); 0 for no values.
+pub fn rms(values: &[f64]) -> f64 {
+    (values.iter().map(|v| v * v).sum::<f64>() / values.len().max(1) as f64).sqrt()
+}
+
 /// Population standard deviation.
 pub fn std_dev(values: impl Iterator<Item = f64> + Clone) -> f64 {
     let n = values.clone().count();

@@ -251,3 +251,29 @@ fn a_run_rewound_to_an_earlier_state_repeats_itself_and_its_clock() {
         assert_eq!(sim.positions(), pos10.as_slice(), "a refused rewind changes nothing");
     }
 }
+
+/// The orientation the cell view marks is ∫ω dt: each step turns a sphere by h ω with the step's
+/// ω (ω > 0 turns +z toward +x), kept in [0, 2π); without rotation it stays 0.
+#[test]
+fn orientation_is_the_integral_of_the_angular_velocity() {
+    for rotation in [false, true] {
+        let mut scene = Scene::preset("bubbling").unwrap();
+        scene.mobile = Mobile::Random { count: 30, z_range: Some([3.0, 30.0]) };
+        scene.fidelity.rotation = rotation;
+        let mut sim = Simulation::new(&scene).unwrap();
+        assert!(sim.orientation().iter().all(|a| *a == 0.0));
+        let mut turned = vec![0.0; 30];
+        for _ in 0..8 {
+            sim.step().unwrap();
+            for (a, w) in turned.iter_mut().zip(sim.omega()) {
+                *a += scene.dt * w;
+            }
+        }
+        for (a, want) in sim.orientation().iter().zip(&turned) {
+            assert!((0.0..std::f64::consts::TAU).contains(a), "{a}");
+            let d = (a - want).rem_euclid(std::f64::consts::TAU);
+            assert!(d.min(std::f64::consts::TAU - d) < 1e-12, "θ {a} against ∫ω dt {want}");
+        }
+        assert_eq!(sim.orientation().iter().any(|a| *a != 0.0), rotation);
+    }
+}

@@ -248,7 +248,7 @@ fn run_writes_the_regime_and_classify_prints_the_same() {
     assert!(regime["agreement"].as_f64().unwrap() > 0.0 && regime["evidence"]["windows"].as_u64().unwrap() >= 1);
     let csv = std::fs::read_to_string(dir.join("series.csv")).unwrap();
     let mut lines = csv.lines();
-    assert!(lines.next().unwrap().ends_with(",bubbles,regime"));
+    assert!(lines.next().unwrap().ends_with(",bubbles,omega_rms,regime"));
     let rows: Vec<&str> = lines.collect();
     assert_eq!(rows.len(), 601, "t = 0 … 60 at dt 0.1");
     // Rows of t < 50 carry window 0's label, the rest window 1's (10 rows of which vote nothing).

@@ -103,7 +103,12 @@ mod cli {
     use std::process::Command;
 
     fn run(scene: &str, until: &str, out: &Path) {
-        let sets = ["mobile.random.count=30", "mobile.random.z_range=[3,20]"];
+        run_with(scene, until, out, &[]);
+    }
+
+    /// The same with more `--set`s on the preset.
+    fn run_with(scene: &str, until: &str, out: &Path, extra: &[&str]) {
+        let sets = [&["mobile.random.count=30", "mobile.random.z_range=[3,20]"][..], extra].concat();
         let mut args = vec!["run", scene, "--until", until, "--out", out.to_str().unwrap()];
         if !scene.ends_with(".json") {
             sets.iter().for_each(|s| args.extend(["--set", s]));
@@ -145,6 +150,30 @@ mod cli {
         // The running statistics do start again: h's spread is 0 over the one row at the start.
         assert_eq!(resumed[0][column("com_std")].parse::<f64>().unwrap(), 0.0);
         assert_ne!(whole[13][column("com_std")], resumed[0][column("com_std")]);
+        assert!(whole.iter().all(|r| r[column("omega_rms")] == "0"), "no spin without rotation");
+        let _ = std::fs::remove_dir_all(&root);
+    }
+
+    /// With rotating spheres final.json holds ω too: the resumed run's rms ω (series.csv
+    /// `omega_rms`) and every other state column repeat the uninterrupted run's.
+    #[test]
+    fn a_rotating_run_resumed_from_final_json_continues_its_spin() {
+        let root = std::env::temp_dir().join(format!("stokesbed-resume-spin-{}", std::process::id()));
+        let (whole, first, second) = (root.join("whole"), root.join("first"), root.join("second"));
+        let spin = ["fidelity.rotation=true"];
+        run_with("bubbling", "1.5", &whole, &spin);
+        run_with("bubbling", "0.7", &first, &spin);
+        run(first.join("final.json").to_str().unwrap(), "1.5", &second);
+        let (header, whole) = series(&whole);
+        let (_, resumed) = series(&second);
+        let column = |name: &str| header.iter().position(|h| h == name).unwrap();
+        let omega = column("omega_rms");
+        assert!(whole[7..].iter().all(|r| r[omega].parse::<f64>().unwrap() > 0.0), "spinning");
+        for (row, (a, b)) in whole[7..].iter().zip(&resumed).enumerate() {
+            for name in ["t", "kinetic_energy", "com_height", "std_speed", "omega_rms"] {
+                assert_eq!(a[column(name)], b[column(name)], "row {row} of the resumed run, column {name}");
+            }
+        }
         let _ = std::fs::remove_dir_all(&root);
     }
 }

@@ -472,3 +472,22 @@ fn the_curve_plan_keeps_the_dense_methods_within_their_limit() {
         assert_eq!(dense.count(), 2 * CURVE_SIZES.iter().filter(|&&n| n <= CURVE_DENSE_MAX).count());
     }
 }
+
+/// Frames carry each mobile sphere's orientation while the spheres rotate (the cell view's spin
+/// marks), the core's own, and nothing while they do not.
+#[test]
+fn frames_carry_the_spin_only_when_the_spheres_rotate() {
+    for rotation in [false, true] {
+        let mut scene = Scene::preset("bubbling").unwrap();
+        scene.fidelity.rotation = rotation;
+        let mut e = Engine::default();
+        e.send(ToWorker::Init { version: PROTOCOL_VERSION, preset: None, scene: Some(Box::new(scene)), seed: None });
+        e.send(ToWorker::Step { n: 5 });
+        let out = e.send(ToWorker::FrameAck);
+        let f = frames(&out);
+        let sim = e.simulation().unwrap();
+        let want: Option<Vec<f32>> = rotation.then(|| sim.orientation().iter().map(|&a| a as f32).collect());
+        assert_eq!(f.last().expect("a frame").spin, want, "rotation {rotation}");
+        assert_eq!(sim.orientation().iter().any(|a| *a != 0.0), rotation);
+    }
+}

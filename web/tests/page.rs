@@ -186,6 +186,7 @@ fn the_cell_is_filled_one_path_per_colour_however_many_spheres() {
         arrows: false,
         projector: false,
         trails: &[],
+        spin: None,
     };
     let disks = || (0..n + 10).map(|i| (i, positions[2 * i] as f64, positions[2 * i + 1] as f64));
     let roles = colour_batches(&view, disks());
@@ -201,4 +202,17 @@ fn the_cell_is_filled_one_path_per_colour_however_many_spheres() {
         stokesbed_web::page::cell_colours::speed_colour(1.0),
         "the fastest at the ramp's end"
     );
+}
+
+#[test]
+fn the_spin_mark_points_up_and_turns_clockwise_on_screen_with_positive_omega() {
+    use stokesbed_web::page::cell_colours::{spin_mark, SPIN_MARK};
+    let close = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).abs() < 1e-12 && (a[1] - b[1]).abs() < 1e-12;
+    let [c, up] = spin_mark([5.0, 7.0], 0.0);
+    assert!(close(c, [5.0, 7.0]) && close(up, [5.0, 7.0 + SPIN_MARK]), "{up:?}");
+    // A quarter turn with ω > 0 brings +z to +x (docs/MODEL.md §Rotation): right of the centre.
+    let [_, right] = spin_mark([5.0, 7.0], std::f64::consts::FRAC_PI_2);
+    assert!(close(right, [5.0 + SPIN_MARK, 7.0]), "{right:?}");
+    let [_, down] = spin_mark([5.0, 7.0], std::f64::consts::PI);
+    assert!(close(down, [5.0, 7.0 - SPIN_MARK]), "{down:?}");
 }

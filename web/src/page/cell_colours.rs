@@ -26,6 +26,18 @@ pub struct View<'a> {
     pub projector: bool,
     /// Earlier positions of the mobile spheres, oldest first (empty: no trails).
     pub trails: &'a [Vec<f32>],
+    /// Orientation θ of each mobile sphere when the spheres rotate: a spin mark on each.
+    pub spin: Option<&'a [f32]>,
+}
+
+/// Length of the spin mark, from the centre, in radii.
+pub const SPIN_MARK: f64 = 0.8;
+
+/// The spin mark of a sphere at (x, z) turned by θ about +y: a radius from the centre that points
+/// up (+z) at θ = 0 and turns with the sphere (ω > 0 turns +z toward +x, clockwise on screen).
+/// Its two ends, in the cell's coordinates.
+pub fn spin_mark([x, z]: [f64; 2], theta: f64) -> [[f64; 2]; 2] {
+    [[x, z], [x + SPIN_MARK * theta.sin(), z + SPIN_MARK * theta.cos()]]
 }
 
 /// Viridis-like ramp (perceptually uniform, colour-blind safe), `f` in [0, 1].

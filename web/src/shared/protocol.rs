@@ -9,8 +9,9 @@ use stokesbed::{Sample, Scene};
 /// Bumped whenever a message changes shape (3: far field and cutoff in `Params`, `Cost`; 4: the
 /// regime windows in frames, `Sweep`; 5: the solver in `Params` and its report in frames; 6:
 /// `Rewind`, the bench's scope; 7: the worker's memory in frames; 8: the far field run in frames;
-/// 9: a sweep point's label a regime or null, no longer the string "unclassified").
-pub const PROTOCOL_VERSION: u32 = 9;
+/// 9: a sweep point's label a regime or null, no longer the string "unclassified"; 10: the
+/// spheres' orientation in frames when they rotate).
+pub const PROTOCOL_VERSION: u32 = 10;
 /// The preset a page without a share link opens, and an `Init` naming no scene or preset.
 pub const DEFAULT_PRESET: &str = "sedimentation";
 
@@ -256,6 +257,10 @@ pub struct FrameHeader {
     /// The worker's wasm linear memory in bytes (`crate::shared::memory`; none natively).
     #[serde(default)]
     pub memory: Option<u64>,
+    /// With `fidelity.rotation`, each mobile sphere's orientation θ about +y
+    /// (`Simulation::orientation`): the cell view's spin marks.
+    #[serde(default)]
+    pub spin: Option<Vec<f32>>,
 }
 
 /// One classified window of the run: the core's `WindowLabel`, its evidence in words.

@@ -47,6 +47,7 @@ fn draw_cell_on(id: &str, page: &Page, f: &crate::page::Frame, history: &History
         arrows: d.arrows,
         projector: d.projector,
         trails: &trails,
+        spin: f.header.spin.as_deref(),
     };
     let [w, h] = fit(&canvas, &ctx, f.header.cell, d.ghosts, page.compare.is_some());
     render::draw_cell(&ctx, w, h, &view);

@@ -5,7 +5,9 @@ use stokesbed::scene::Gas;
 use web_sys::CanvasRenderingContext2d;
 
 use crate::page::cell_colours::colour_batches;
-pub use crate::page::cell_colours::{speed_colour, View, COHESIVE, FIXED, MOBILE, SPEED_LEVELS, SPEED_SCALE};
+pub use crate::page::cell_colours::{
+    speed_colour, spin_mark, View, COHESIVE, FIXED, MOBILE, SPEED_LEVELS, SPEED_SCALE,
+};
 
 use crate::page::cell_fit::{self, PAD};
 
@@ -88,6 +90,9 @@ pub fn draw_cell(ctx: &CanvasRenderingContext2d, width: f64, height: f64, view: 
             ctx.stroke();
         }
     }
+    if let Some(spin) = view.spin {
+        draw_spin(ctx, view, spin, scale, &px, &py, copies(0.0));
+    }
     if view.arrows {
         draw_arrows(ctx, view, scale, &px, &py);
     }
@@ -96,6 +101,28 @@ pub fn draw_cell(ctx: &CanvasRenderingContext2d, width: f64, height: f64, view: 
     ctx.set_line_width(if view.projector { 3.0 } else { 1.5 });
     ctx.stroke_rect(px(0.0), py(l3), scale * l1, scale * l3);
     draw_axes(ctx, view, &px, &py, [width, height]);
+}
+
+/// A spin mark on every drawn copy of a mobile sphere (`cell_colours::spin_mark`), one path.
+fn draw_spin(
+    ctx: &CanvasRenderingContext2d,
+    view: &View,
+    spin: &[f32],
+    scale: f64,
+    px: &dyn Fn(f64) -> f64,
+    py: &dyn Fn(f64) -> f64,
+    copies: impl Iterator<Item = (usize, f64, f64)>,
+) {
+    ctx.set_stroke_style_str(if view.projector { OUTLINE } else { "#ffffff" });
+    ctx.set_line_width((0.18 * scale).clamp(1.0, 3.0));
+    ctx.begin_path();
+    for (i, cx, cz) in copies.filter(|c| c.0 < view.n_mobile) {
+        let Some(&theta) = spin.get(i) else { continue };
+        let [a, b] = spin_mark([cx, cz], theta as f64);
+        ctx.move_to(px(a[0]), py(a[1]));
+        ctx.line_to(px(b[0]), py(b[1]));
+    }
+    ctx.stroke();
 }
 
 /// Ticks in radii (z every 10, x at both walls of the cell) and the gas's direction and speed.

@@ -375,6 +375,7 @@ impl Engine {
             solver: sim.solve_info(),
             far_field_used: sim.hydro_choice().map(|c| c.far_field),
             memory: crate::shared::memory::wasm_bytes(),
+            spin: sim.scene().fidelity.rotation.then(|| sim.orientation().iter().map(|&a| a as f32).collect()),
         };
         self.cohesion_changed = false;
         let kept = Kept {
