@@ -8,6 +8,14 @@ use stokesbed::integrate::thesis_exponential;
 use stokesbed::scene::{Hydrodynamics, Mobile, Scene};
 use stokesbed::Simulation;
 
+/// 30 spheres over the bubbling preset's distributor, turning or not.
+fn small_bed(rotation: bool) -> Scene {
+    let mut scene = Scene::preset("bubbling").unwrap();
+    scene.mobile = Mobile::Random { count: 30, z_range: Some([3.0, 30.0]) };
+    scene.fidelity.rotation = rotation;
+    scene
+}
+
 fn lone_sphere(st: f64, dt: f64) -> Scene {
     let mut s = Scene::preset("sedimentation").unwrap();
     s.st = st;
@@ -215,9 +223,7 @@ fn only_the_listed_spheres_cohere() {
 fn a_run_rewound_to_an_earlier_state_repeats_itself_and_its_clock() {
     // With rotating spheres too: their angular velocities are part of the state.
     for rotation in [false, true] {
-        let mut scene = Scene::preset("bubbling").unwrap();
-        scene.mobile = Mobile::Random { count: 30, z_range: Some([3.0, 30.0]) };
-        scene.fidelity.rotation = rotation;
+        let scene = small_bed(rotation);
         let mut sim = Simulation::new(&scene).unwrap();
         for _ in 0..5 {
             sim.step().unwrap();
@@ -257,9 +263,7 @@ fn a_run_rewound_to_an_earlier_state_repeats_itself_and_its_clock() {
 #[test]
 fn orientation_is_the_integral_of_the_angular_velocity() {
     for rotation in [false, true] {
-        let mut scene = Scene::preset("bubbling").unwrap();
-        scene.mobile = Mobile::Random { count: 30, z_range: Some([3.0, 30.0]) };
-        scene.fidelity.rotation = rotation;
+        let scene = small_bed(rotation);
         let mut sim = Simulation::new(&scene).unwrap();
         assert!(sim.orientation().iter().all(|a| *a == 0.0));
         let mut turned = vec![0.0; 30];
