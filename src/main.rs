@@ -74,6 +74,10 @@ enum Command {
         #[arg(long)]
         windows: bool,
     },
+    /// Run a preset ahead to a time and save its spheres as a prepared start,
+    /// OUT/NAME.json (default assets/states/), which a scene or a lesson step starts from by
+    /// name (`"mobile": {"prepared": NAME}`, a step's `"start"`); the file records this command.
+    Prepare(cli::prepare::PrepareArgs),
     /// Terminal velocities of a case (JSON file or - for stdin): prints {"velocities": [[ux, uz], …]},
     /// with "rotation": true also {"omega": [ω, …]} of the torque-free rotating spheres.
     Solve {
@@ -152,6 +156,7 @@ fn main() -> ExitCode {
         Command::Sweep(args) => cli::sweep::sweep(args),
         Command::Map { dir } => cli::map::map(&dir).map(|d| eprintln!("wrote {}", d.join("map.json").display())),
         Command::Classify { dir, windows } => cli::classify::classify(&dir, windows),
+        Command::Prepare(args) => cli::prepare::prepare(args).map(|p| eprintln!("wrote {}", p.display())),
         Command::Solve { case, mobility, resistance } => solve(&case, mobility, resistance),
         Command::Bench(args) => cli::bench::bench(args),
         Command::Study(args) => cli::study::study(args),

@@ -132,7 +132,7 @@ impl Simulation {
             pos,
             vel,
             u0: vec![[0.0; 2]; n],
-            omega: scene.initial_omega(),
+            omega: scene.initial_omega()?,
             omega0: vec![0.0; n],
             angle: vec![0.0; n],
             solver: SolverState::default(),

@@ -3,6 +3,7 @@ pub mod bench;
 pub mod classify;
 pub mod map;
 pub mod plots;
+pub mod prepare;
 pub mod run;
 pub mod study;
 pub mod sweep;

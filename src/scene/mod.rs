@@ -2,6 +2,7 @@
 //! `assets/scenes/`, validation and seeded initial placement.
 use crate::cell::Cell;
 use crate::error::{Error, Result};
+pub mod prepared;
 mod set;
 mod validate;
 
@@ -27,6 +28,9 @@ pub enum Mobile {
         #[serde(default, skip_serializing_if = "Option::is_none")]
         omega: Option<Vec<f64>>,
     },
+    /// A prepared start by name (assets/states/NAME.json, [`prepared::PreparedState`]): the
+    /// spheres of a run of a preset made ahead, at rest or moving.
+    Prepared(String),
 }
 
 /// The hydrodynamics' own configuration types, part of the scene schema (src/hydro/config.rs).
@@ -226,12 +230,26 @@ impl Scene {
         serde_json::to_string_pretty(self).expect("a scene always serialises")
     }
 
-    /// Initial angular velocities of the mobile spheres (a resumed state's, else at rest).
-    pub fn initial_omega(&self) -> Vec<f64> {
-        match &self.mobile {
+    /// Initial angular velocities of the mobile spheres (a resumed or prepared state's, else at
+    /// rest).
+    pub fn initial_omega(&self) -> Result<Vec<f64>> {
+        Ok(match &self.mobile {
             Mobile::Positions { omega: Some(w), .. } => w.clone(),
             Mobile::Positions { positions, .. } => vec![0.0; positions.len()],
             Mobile::Random { count, .. } => vec![0.0; *count],
+            Mobile::Prepared(name) => {
+                let state = prepared::PreparedState::find(name)?;
+                state.omega.unwrap_or_else(|| vec![0.0; state.mobile])
+            }
+        })
+    }
+
+    /// The number of mobile spheres (0 when a prepared start named is not shipped).
+    pub fn mobile_count(&self) -> usize {
+        match &self.mobile {
+            Mobile::Random { count, .. } => *count,
+            Mobile::Positions { positions, .. } => positions.len(),
+            Mobile::Prepared(name) => prepared::PreparedState::find(name).map_or(0, |s| s.mobile),
         }
     }
 
@@ -242,6 +260,11 @@ impl Scene {
             Mobile::Positions { positions, velocities, .. } => {
                 let v = velocities.clone().unwrap_or_else(|| vec![[0.0; 2]; positions.len()]);
                 Ok((positions.clone(), v))
+            }
+            Mobile::Prepared(name) => {
+                let state = prepared::PreparedState::find(name)?;
+                state.check_scene(self)?;
+                Ok((state.positions, state.velocities))
             }
             Mobile::Random { count, z_range } => {
                 let [lo, hi] = z_range.unwrap_or([0.0, self.cell[2]]);

@@ -50,6 +50,12 @@ impl Scene {
                 }
                 positions.len()
             }
+            Mobile::Prepared(name) => {
+                let state = prepared::PreparedState::find(name)?;
+                state.check_scene(self)?;
+                check_points("mobile.prepared", &state.positions, &cell)?;
+                state.mobile
+            }
         };
         check_points("fixed", &self.fixed, &cell)?;
         if mobile == 0 {

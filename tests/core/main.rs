@@ -18,6 +18,7 @@ mod names;
 mod neighbors;
 mod parameters;
 mod point_run;
+mod prepared;
 mod pressure_drop;
 mod regime;
 mod reproducibility;

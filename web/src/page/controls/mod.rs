@@ -231,10 +231,7 @@ pub fn values_of(scene: &Scene, previous: &Values, steps_per_frame: u32) -> Valu
 
 /// Number of mobile spheres of a scene.
 pub fn count(scene: &Scene) -> usize {
-    match &scene.mobile {
-        Mobile::Random { count, .. } => *count,
-        Mobile::Positions { positions, .. } => positions.len(),
-    }
+    scene.mobile_count()
 }
 
 fn gas(u: f64, width: f64) -> Gas {
@@ -308,7 +305,7 @@ pub fn apply(id: Control, v: f64, scene: &Scene, values: &Values) -> Result<Chan
             if let Gas::Spout { width, .. } = &mut next.gas {
                 *width = width.min(v);
             }
-            if let Mobile::Positions { .. } = next.mobile {
+            if !matches!(next.mobile, Mobile::Random { .. }) {
                 next.mobile = Mobile::Random { count: count(scene), z_range: None };
             }
             return restart(next, format!("cell width L1 = {}", fmt(v)));
@@ -323,7 +320,9 @@ pub fn apply(id: Control, v: f64, scene: &Scene, values: &Values) -> Result<Chan
                     }
                 }
                 Mobile::Random { .. } => {}
-                Mobile::Positions { .. } => next.mobile = Mobile::Random { count: count(scene), z_range: None },
+                Mobile::Positions { .. } | Mobile::Prepared(_) => {
+                    next.mobile = Mobile::Random { count: count(scene), z_range: None }
+                }
             }
             return restart(next, format!("cell height L3 = {}", fmt(v)));
         }
