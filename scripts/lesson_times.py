@@ -8,7 +8,8 @@ load, as a student's first click), and reports:
 - first frame: `window.stokesbedFirstFrameMs`, ms after navigation start, when the cell is first
   drawn;
 - first window: ms after navigation start when the regime badge first carries a label (the first
-  50-time-unit window closed), and that label.
+  50-time-unit window closed), that label and the regimes the step's `expect` names (the script
+  exits 1 when one differs).
 
 Usage: python3 scripts/lesson_times.py [--only NAME] [--json PATH]   (build first: trunk build --release)
 """
@@ -56,8 +57,8 @@ def main():
     try:
         base = f"http://127.0.0.1:{httpd.server_address[1]}/"
         lessons = sorted(glob.glob(os.path.join(helpers.ROOT, "assets", "lessons", "*.json")))
-        print("| lesson | step | first frame (s) | first window (s) | its label |")
-        print("|---|---|---|---|---|")
+        print("| lesson | step | first frame (s) | first window (s) | its label | the step names |")
+        print("|---|---|---|---|---|---|")
         for path in lessons:
             name = os.path.splitext(os.path.basename(path))[0]
             if only and name != only:
@@ -66,9 +67,11 @@ def main():
                 steps = json.load(f)["steps"]
             for k in range(1, len(steps) + 1):
                 first, at, label = step_times(f"{base}#lesson={name}&step={k}")
+                named = steps[k - 1]["expect"]["regime"]
                 rows.append({"lesson": name, "step": k, "first_frame_ms": first, "first_window_ms": at,
-                             "label": label})
-                print(f"| {name} | {k} | {first / 1000:.1f} | {at / 1000:.1f} | `{label}` |", flush=True)
+                             "label": label, "named": named})
+                names = " or ".join(f"`{n}`" for n in named)
+                print(f"| {name} | {k} | {first / 1000:.1f} | {at / 1000:.1f} | `{label}` | {names} |", flush=True)
     finally:
         httpd.shutdown()
     if out:
@@ -76,7 +79,10 @@ def main():
             json.dump(rows, f, indent=1)
     worst = max(r["first_frame_ms"] for r in rows)
     print(f"\nslowest first frame: {worst / 1000:.1f} s over {len(rows)} steps")
-    return 0
+    wrong = [r for r in rows if r["label"] not in r["named"]]
+    for r in wrong:
+        print(f"{r['lesson']} step {r['step']}: the first window reads {r['label']}, the step names {r['named']}")
+    return 1 if wrong else 0
 
 
 if __name__ == "__main__":

@@ -78,3 +78,26 @@ def test_lesson_screenshots(tab):
     path, wide = d.phone_screenshot("lesson-phone.png")
     d.note(f"lesson step, phone: {path}")
     assert wide <= 390, f"the phone layout scrolls sideways ({wide}px wide at a 390 px window)"
+
+
+def first_label(d, timeout):
+    """The regime badge's first label after the page opened (the first 50-time-unit window)."""
+    import re
+    label = re.compile(r"^(packed|settling|homogeneous|bubbling|slugging|channeling|spouting|transport|agglomerated): ")
+    return d.wait_for(lambda: (m := label.match(d.text("regime").strip())) and m.group(1), timeout, "a regime label")
+
+
+def test_a_lesson_step_opens_on_the_regime_its_text_names(tab):
+    """The issue's two links: a resting bed under slow gas, and the 800-sphere wide bed started
+    from its prepared state; the label each step's `expect` names (web/tests/lesson_claims.rs
+    runs every step natively, both ways)."""
+    import json
+    import os
+    d = tab
+    root = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "assets", "lessons")
+    for name, k, timeout in [("fluidization-onset", 2, 60), ("bubbling-slugging", 4, 240)]:
+        expect = json.load(open(os.path.join(root, f"{name}.json")))["steps"][k - 1]["expect"]["regime"]
+        d.fresh(f"#lesson={name}&step={k}")
+        d.wait_for(lambda: f"step {k} of" in d.text("lesson-step"), 15, "the lesson panel")
+        label = first_label(d, timeout)
+        assert label in expect, f"{name} step {k}: the first window reads {label}, the step names {expect}"

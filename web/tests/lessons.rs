@@ -66,7 +66,8 @@ fn a_broken_lesson_is_refused_naming_what_is_wrong() {
     let step = |extra: &str| {
         format!(
             r#"{{"title": "t", "order": 1, "intro": "i", "steps": [{{"title": "s", "preset": "bubbling",
-            "text": "look", "controls": ["st"], "plots": ["com"], "view": "basics"{extra}}}]}}"#
+            "text": "look", "controls": ["st"], "plots": ["com"], "view": "basics",
+            "expect": {{"regime": ["settling"]}}{extra}}}]}}"#
         )
     };
     assert!(Lesson::parse("ok", &step("")).is_ok());
@@ -76,6 +77,8 @@ fn a_broken_lesson_is_refused_naming_what_is_wrong() {
         (r#", "preset": "nope""#, "duplicate field"),
         (r#", "question": "why?""#, "needs an answer"),
         (r#", "colour": "red""#, "unknown field"),
+        (r#", "start": "nope""#, "no prepared start \"nope\""),
+        (r#", "start": "slugging-developed""#, "has cell [17.5, 2.0, 50.0] and 0 fixed spheres"),
     ] {
         let e = Lesson::parse("bad", &step(extra)).unwrap_err();
         assert!(e.starts_with("lesson bad") && e.contains(needle), "{extra}: {e}");
@@ -84,6 +87,43 @@ fn a_broken_lesson_is_refused_naming_what_is_wrong() {
     assert!(Lesson::parse("bad", &no_preset).unwrap_err().contains("step 1 must load a preset"));
     let e = Lesson::parse("bad", &step("").replace(r#""plots": ["com"]"#, r#""plots": ["cell"]"#)).unwrap_err();
     assert!(e.contains("unknown variant"), "{e}");
+    // Every step states its claims: the regime it opens on, and h and E by name.
+    let unclaimed = step("").replace(
+        r#"",
+            "expect": {"regime": ["settling"]}"#,
+        "\"",
+    );
+    assert!(Lesson::parse("bad", &unclaimed).unwrap_err().contains("missing field `expect`"));
+    for (expect, needle) in [
+        (r#"{"regime": []}"#, "expect.regime must name at least one regime"),
+        (r#"{"regime": ["boiling"]}"#, "unknown variant"),
+        (r#"{"regime": ["packed"], "h": "up"}"#, "unknown variant"),
+    ] {
+        let text = step("").replace(r#"{"regime": ["settling"]}"#, expect);
+        let e = Lesson::parse("bad", &text).unwrap_err();
+        assert!(e.contains(needle), "{expect}: {e}");
+    }
+}
+
+#[test]
+fn a_step_with_a_prepared_start_opens_on_it_by_its_link_and_by_next() {
+    use stokesbed::scene::Mobile;
+    let prepared = |page: &Page| match &page.scene.mobile {
+        Mobile::Prepared(name) => Some(name.clone()),
+        _ => None,
+    };
+    let (mut page, effects) = Page::open("#lesson=cohesion&step=2", now).unwrap();
+    assert!(restarted(&effects));
+    assert_eq!(prepared(&page).as_deref(), Some("mixed-cohesive-developed"));
+    // Step 3 changes a slider live; step 4 starts again from its own prepared state.
+    let live = page.update(Event::Lesson(LessonEvent::Next));
+    assert!(!restarted(&live) && prepared(&page).is_some(), "the run goes on");
+    let next = page.update(Event::Lesson(LessonEvent::Next));
+    assert!(restarted(&next), "a step with a start restarts on Next too");
+    let by_link = Lesson::find("cohesion").unwrap().scene_at(3).unwrap();
+    assert_eq!(page.scene, by_link, "by Next as by its link");
+    assert_eq!(page.scene.time, 0.0);
+    assert_eq!(page.scene.cohesion.as_ref().map_or(0.0, |c| c.f_max), 0.0, "F_max = 0: no attraction");
 }
 
 #[test]

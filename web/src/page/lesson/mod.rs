@@ -7,6 +7,7 @@
 use crate::page::controls::{self, Change, Control, Values};
 use crate::page::ids::Chart;
 use serde::Deserialize;
+use stokesbed::scene::Mobile;
 use stokesbed::Scene;
 
 include!(concat!(env!("OUT_DIR"), "/lessons.rs"));
@@ -46,6 +47,9 @@ struct StepFile {
     title: String,
     #[serde(default)]
     preset: Option<String>,
+    /// A prepared start by name (assets/states/): the step starts from it.
+    #[serde(default)]
+    start: Option<String>,
     /// Slider values, in order (serde names of `Control`).
     #[serde(default)]
     set: Vec<(Control, f64)>,
@@ -57,6 +61,7 @@ struct StepFile {
     controls: Vec<Control>,
     plots: Vec<Chart>,
     view: ViewMode,
+    expect: Expect,
 }
 
 /// One step of a lesson.
@@ -65,6 +70,9 @@ pub struct Step {
     pub title: String,
     /// Loads this preset (a restart) before `set`.
     pub preset: Option<String>,
+    /// Starts from this prepared state (a restart, by its link and by Next alike), after
+    /// `preset` and before `set`; later steps opened by their link start from it too.
+    pub start: Option<String>,
     pub set: Vec<(Control, f64)>,
     /// What to look for.
     pub text: String,
@@ -75,6 +83,8 @@ pub struct Step {
     /// The plots shown.
     pub plots: Vec<Chart>,
     pub view: ViewMode,
+    /// What the page shows once the step opens: checked by web/tests/lesson_claims.rs.
+    pub expect: Expect,
 }
 
 /// A lesson, read and checked.
@@ -122,10 +132,15 @@ impl Lesson {
                 }
                 let mut controls = s.controls;
                 controls.sort();
+                if s.expect.regime.is_empty() {
+                    return Err(at("expect.regime must name at least one regime"));
+                }
                 let preset = s.preset;
                 Ok(Step {
                     title: s.title,
                     preset,
+                    start: s.start,
+                    expect: s.expect,
                     set: s.set,
                     text: s.text,
                     question,
@@ -142,13 +157,18 @@ impl Lesson {
         Ok(lesson)
     }
 
-    /// The scene of step `k` (0-based): the last preset loaded at or before it with every
-    /// slider value set since, in order.
+    /// The scene of step `k` (0-based): the last preset loaded at or before it, started from the
+    /// last prepared start named since, with every slider value set since, in order.
     pub fn scene_at(&self, k: usize) -> Result<Scene, String> {
         let mut scene: Option<Scene> = None;
         for step in self.steps.iter().take(k + 1) {
             if let Some(p) = &step.preset {
                 scene = Some(Scene::preset(p).map_err(|e| e.to_string())?);
+            }
+            if let (Some(name), Some(s)) = (&step.start, &mut scene) {
+                s.mobile = Mobile::Prepared(name.clone());
+                s.time = 0.0;
+                s.validate().map_err(|e| e.to_string())?;
             }
             let current = scene.take().ok_or("no preset loaded")?;
             scene = Some(apply_sets(current, &step.set)?.0);
@@ -220,5 +240,7 @@ pub fn parse_fragment(fragment: &str) -> Result<Option<(String, usize)>, String>
     Ok(Some((name.to_string(), step - 1)))
 }
 
+mod claims;
 mod state;
+pub use claims::{measure, trend, Expect, Trend, E_RELATIVE, E_STILL, H_STILL, H_TOLERANCE};
 pub use state::{Layout, LessonEvent, LessonState, LessonText};

@@ -85,14 +85,14 @@ impl Page {
     }
 
     /// Goes to step `k`. Moving on by one applies only that step's changes (live, the run goes
-    /// on, unless it loads a preset or changes the configuration); any other move starts the
-    /// step's scene afresh. The run plays.
+    /// on, unless it loads a preset or a prepared start or changes the configuration); any other
+    /// move starts the step's scene afresh. The run plays.
     fn enter_step(&mut self, k: usize, onward: bool, out: &mut Vec<Effect>) {
         let Some(state) = &mut self.lesson else { return };
         state.step = k;
         state.answer_shown = false;
         let (lesson, step) = (state.lesson.clone(), state.lesson.steps[k].clone());
-        let live = onward && step.preset.is_none();
+        let live = onward && step.preset.is_none() && step.start.is_none();
         let applied = match live {
             true => lesson::apply_sets(self.scene.clone(), &step.set).map(|(scene, restart)| (scene, !restart)),
             false => lesson.scene_at(k).map(|scene| (scene, false)),
