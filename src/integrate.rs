@@ -126,39 +126,81 @@ pub fn exponential(
     h: f64,
     st: f64,
 ) -> Result<()> {
-    let n = 2 * vel.len();
-    let m = faer::Mat::<f64>::from_fn(n, n, |i, j| r[i * n + j]);
-    let eig = m
-        .self_adjoint_eigen(faer::Side::Lower)
-        .map_err(|e| Error::BlowUp { step: 0, message: format!("eigendecomposition of R failed: {e:?}") })?;
-    let (q, s) = (eig.U(), eig.S().column_vector());
-    let w: Vec<f64> = vel.iter().zip(u0).flat_map(|(u, u0)| [u[0] - u0[0], u[1] - u0[1]]).collect();
-    let c: Vec<f64> = (0..n).map(|k| (0..n).map(|i| q[(i, k)] * w[i]).sum()).collect();
-    let (mut du, mut dx) = (vec![0.0; n], vec![0.0; n]);
-    for k in 0..n {
-        let lambda = s[k];
-        let decay = (-h * lambda / st).exp();
-        let drift = if lambda.abs() * h / st > 1e-8 { st * (1.0 - decay) / lambda } else { h };
-        for i in 0..n {
-            du[i] += q[(i, k)] * decay * c[k];
-            dx[i] += q[(i, k)] * drift * c[k];
-        }
-    }
-    for (a, (x, u)) in pos.iter_mut().zip(vel.iter_mut()).enumerate() {
-        for comp in 0..2 {
-            x[comp] += h * u0[a][comp] + dx[2 * a + comp];
-            u[comp] = u0[a][comp] + du[2 * a + comp];
-        }
-    }
-    Ok(())
+    translate(pos, vel, u0, st, |v, v0, mass| exponential_relaxation(v, v0, r, mass, h))
 }
 
 /// Explicit RK4 on St dU/dt = −R (U − U0), dX/dt = U with R and U0 frozen over the step (the
 /// article's scheme). Refuses the step, with the reason, when h λ_max(R)/St exceeds the RK4
 /// stability limit instead of blowing up.
 pub fn rk4(pos: &mut [[f64; 2]], vel: &mut [[f64; 2]], u0: &[[f64; 2]], r: &[f64], h: f64, st: f64) -> Result<()> {
-    let n = 2 * vel.len();
-    let ratio = rk4_stiffness(h, largest_eigenvalue(r, n), st);
+    translate(pos, vel, u0, st, |v, v0, mass| rk4_relaxation(v, v0, r, mass, h))
+}
+
+/// The translations-only step: every degree of freedom has the mass St.
+fn translate(
+    pos: &mut [[f64; 2]],
+    vel: &mut [[f64; 2]],
+    u0: &[[f64; 2]],
+    st: f64,
+    relax: impl FnOnce(&mut [f64], &[f64], &[f64]) -> Result<Vec<f64>>,
+) -> Result<()> {
+    let mut v = flat(vel);
+    let mass = vec![st; v.len()];
+    let moved = relax(&mut v, &flat(u0), &mass)?;
+    unflat(&v, vel);
+    for (x, d) in pos.iter_mut().zip(moved.chunks_exact(2)) {
+        x[0] += d[0];
+        x[1] += d[1];
+    }
+    Ok(())
+}
+
+/// The masses of the FT degrees of freedom (U_x, U_z, ω) of `n` spheres in these units: St for
+/// a translation, the moment of inertia 2St/5 for the rotation (docs/MODEL.md §Rotation).
+pub fn ft_masses(n: usize, st: f64) -> Vec<f64> {
+    (0..n).flat_map(|_| [st, st, 0.4 * st]).collect()
+}
+
+/// The exact step of M dV/dt = −R (V − V0), dX/dt = V for frozen R and V0, with a mass per
+/// degree of freedom (M diagonal): A = M^(−1/2) R M^(−1/2) = QΛQᵀ gives
+/// V' = V0 + M^(−1/2) Q e^(−hΛ) Qᵀ M^(1/2) (V − V0) and the displacement
+/// h V0 + M^(−1/2) Q [(1 − e^(−hλ))/λ] Qᵀ M^(1/2) (V − V0), which it returns; `v` becomes V'.
+/// With M = St I this is [`exponential`]'s step.
+pub fn exponential_relaxation(v: &mut [f64], v0: &[f64], r: &[f64], mass: &[f64], h: f64) -> Result<Vec<f64>> {
+    let n = v.len();
+    let s: Vec<f64> = mass.iter().map(|m| 1.0 / m.sqrt()).collect();
+    let a = faer::Mat::<f64>::from_fn(n, n, |i, j| s[i] * r[i * n + j] * s[j]);
+    let eig = a
+        .self_adjoint_eigen(faer::Side::Lower)
+        .map_err(|e| Error::BlowUp { step: 0, message: format!("eigendecomposition of R failed: {e:?}") })?;
+    let (q, lambdas) = (eig.U(), eig.S().column_vector());
+    let w: Vec<f64> = (0..n).map(|i| (v[i] - v0[i]) / s[i]).collect();
+    let c: Vec<f64> = (0..n).map(|k| (0..n).map(|i| q[(i, k)] * w[i]).sum()).collect();
+    let (mut dv, mut dx) = (vec![0.0; n], vec![0.0; n]);
+    for k in 0..n {
+        let lambda = lambdas[k];
+        let decay = (-h * lambda).exp();
+        let drift = if lambda.abs() * h > 1e-8 { (1.0 - decay) / lambda } else { h };
+        for i in 0..n {
+            dv[i] += q[(i, k)] * decay * c[k];
+            dx[i] += q[(i, k)] * drift * c[k];
+        }
+    }
+    for i in 0..n {
+        v[i] = v0[i] + s[i] * dv[i];
+    }
+    Ok((0..n).map(|i| h * v0[i] + s[i] * dx[i]).collect())
+}
+
+/// Explicit RK4 on M dV/dt = −R (V − V0), dX/dt = V with R and V0 frozen over the step, a mass
+/// per degree of freedom; returns the displacement, `v` becomes V'. Refuses the step when
+/// h λ_max(M^(−1/2) R M^(−1/2)) (h λ_max(R)/St for translations alone) exceeds the RK4 stability
+/// limit.
+pub fn rk4_relaxation(v: &mut [f64], v0: &[f64], r: &[f64], mass: &[f64], h: f64) -> Result<Vec<f64>> {
+    let n = v.len();
+    let s: Vec<f64> = mass.iter().map(|m| 1.0 / m.sqrt()).collect();
+    let scaled: Vec<f64> = (0..n * n).map(|k| s[k / n] * r[k] * s[k % n]).collect();
+    let ratio = h * largest_eigenvalue(&scaled, n);
     if ratio > RK4_STABILITY_LIMIT {
         return Err(Error::BlowUp {
             step: 0,
@@ -168,10 +210,10 @@ pub fn rk4(pos: &mut [[f64; 2]], vel: &mut [[f64; 2]], u0: &[[f64; 2]], r: &[f64
             ),
         });
     }
-    let (u, u0f) = (flat(vel), flat(u0));
+    let u = v.to_vec();
     let accel = |u: &[f64]| -> Vec<f64> {
-        let w: Vec<f64> = u.iter().zip(&u0f).map(|(a, b)| a - b).collect();
-        matvec(r, &w).into_iter().map(|v| -v / st).collect()
+        let w: Vec<f64> = u.iter().zip(v0).map(|(a, b)| a - b).collect();
+        matvec(r, &w).into_iter().zip(mass).map(|(f, m)| -f / m).collect()
     };
     let add = |a: &[f64], b: &[f64], s: f64| -> Vec<f64> { a.iter().zip(b).map(|(a, b)| a + s * b).collect() };
     let k1 = accel(&u);
@@ -181,13 +223,11 @@ pub fn rk4(pos: &mut [[f64; 2]], vel: &mut [[f64; 2]], u0: &[[f64; 2]], r: &[f64
     let k3 = accel(&u3);
     let u4 = add(&u, &k3, h);
     let k4 = accel(&u4);
-    let mut unew = u.clone();
+    let mut moved = vec![0.0; n];
     for i in 0..n {
-        unew[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-        // Position: X' = X + h/6 (U1 + 2U2 + 2U3 + U4) with the stage velocities.
-        let dx = h / 6.0 * (u[i] + 2.0 * u2[i] + 2.0 * u3[i] + u4[i]);
-        pos[i / 2][i % 2] += dx;
+        v[i] = u[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        // Displacement h/6 (U1 + 2U2 + 2U3 + U4) with the stage velocities.
+        moved[i] = h / 6.0 * (u[i] + 2.0 * u2[i] + 2.0 * u3[i] + u4[i]);
     }
-    unflat(&unew, vel);
-    Ok(())
+    Ok(moved)
 }

@@ -471,6 +471,27 @@ impl Simulation {
         }
     }
 
+    /// R_mm at the FT level (3N × 3N over (U_x, U_z, ω) per mobile sphere; docs/MODEL.md
+    /// §Rotation), for the exponential and RK4 steppers.
+    fn mobile_ft_resistance(&self) -> Result<Vec<f64>> {
+        crate::hydro::resistance::dense_fits(self.pos.len() + self.scene.fixed.len())?;
+        let nm = 3 * self.pos.len();
+        match &self.hydro {
+            None => Ok((0..nm * nm)
+                .map(|k| match (k / nm == k % nm, k % 3) {
+                    (true, 2) => 4.0 / 3.0,
+                    (true, _) => 1.0,
+                    _ => 0.0,
+                })
+                .collect()),
+            Some(h) => {
+                let r = h.ft_resistance_matrix(&self.pos, &self.scene.fixed)?;
+                let n = nm + 3 * self.scene.fixed.len();
+                Ok((0..nm).flat_map(|i| r[i * n..i * n + nm].to_vec()).collect())
+            }
+        }
+    }
+
     /// Advances one time step; on any error the state is left as it was before the step.
     pub fn step(&mut self) -> Result<()> {
         let (pos0, vel0, u00, solver0) = (self.pos.clone(), self.vel.clone(), self.u0.clone(), self.solver.clone());
@@ -507,6 +528,26 @@ impl Simulation {
                 for (x, u) in self.pos.iter_mut().zip(&self.vel) {
                     x[0] += h * u[0];
                     x[1] += h * u[1];
+                }
+            }
+            stepper if self.scene.fidelity.rotation => {
+                self.update_terminal_velocities()?;
+                let r = self.mobile_ft_resistance()?;
+                let f = match stepper {
+                    Stepper::Exponential => integrate::exponential_relaxation,
+                    _ => integrate::rk4_relaxation,
+                };
+                let pack = |u: &[[f64; 2]], w: &[f64]| -> Vec<f64> {
+                    u.iter().zip(w).flat_map(|(u, w)| [u[0], u[1], *w]).collect()
+                };
+                let mut v = pack(&self.vel, &self.omega);
+                let mass = integrate::ft_masses(self.pos.len(), st);
+                let moved = f(&mut v, &pack(&self.u0, &self.omega0), &r, &mass, h)?;
+                for (i, x) in self.pos.iter_mut().enumerate() {
+                    self.vel[i] = [v[3 * i], v[3 * i + 1]];
+                    self.omega[i] = v[3 * i + 2];
+                    x[0] += moved[3 * i];
+                    x[1] += moved[3 * i + 1];
                 }
             }
             stepper => {

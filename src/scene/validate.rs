@@ -90,11 +90,6 @@ impl Scene {
             FarField::Direct { tolerance } => par::TOLERANCE.check(tolerance)?,
             FarField::Spectral { tolerance } => par::SPECTRAL_TOLERANCE.check(tolerance)?,
         };
-        if f.rotation && matches!(f.stepper, Stepper::Exponential | Stepper::Rk4) {
-            let why =
-                format!("rotating spheres run under thesis-exponential and backward-euler, not {}", f.stepper.name());
-            return Err(Error::invalid("fidelity.rotation", why));
-        }
         if f.rotation && mobile + self.fixed.len() > par::MAX_DENSE_SPHERES {
             return Err(Error::invalid(
                 "fidelity.rotation",

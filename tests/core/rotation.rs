@@ -386,10 +386,66 @@ fn thesis_stepper_relaxes_the_spin_at_its_lone_sphere_rate() {
 }
 
 #[test]
-fn rotation_refuses_the_steppers_that_do_not_integrate_it() {
-    for stepper in [stokesbed::scene::Stepper::Exponential, stokesbed::scene::Stepper::Rk4] {
-        let e = rotating_bed(stepper).validate().unwrap_err().to_string();
-        assert!(e.contains("fidelity.rotation") && e.contains(stepper.name()), "{e}");
+fn a_lone_spinning_sphere_relaxes_at_its_exact_rate_under_the_exponential_and_rk4() {
+    // Free-draining, no gas: (2/5) St dω/dt = −(4/3) ω, so ω(t) = ω(0) e^(−10t/(3St)); the
+    // exponential step is exact for it, and RK4 multiplies ω by its stability polynomial
+    // 1 − z + z²/2 − z³/6 + z⁴/24 at z = 10h/(3St) each step
+    use stokesbed::scene::{Hydrodynamics, Stepper};
+    let z: f64 = 10.0 * 0.05 / (3.0 * 2.0);
+    let rk4_factor = 1.0 - z + z * z / 2.0 - z.powi(3) / 6.0 + z.powi(4) / 24.0;
+    for stepper in [Stepper::Exponential, Stepper::Rk4] {
+        let mut s = stokesbed::Scene::preset("sedimentation").unwrap();
+        s.fixed.clear();
+        s.gas = Gas::None;
+        s.mobile = stokesbed::scene::Mobile::Positions {
+            positions: vec![[5.0, 25.0]],
+            velocities: None,
+            omega: Some(vec![1.0]),
+        };
+        (s.st, s.dt) = (2.0, 0.05);
+        s.fidelity.hydrodynamics = Hydrodynamics::FreeDraining;
+        (s.fidelity.stepper, s.fidelity.rotation) = (stepper, true);
+        let mut sim = stokesbed::Simulation::new(&s).unwrap();
+        for _ in 0..20 {
+            sim.step().unwrap();
+        }
+        let want = match stepper {
+            Stepper::Rk4 => rk4_factor.powi(20),
+            _ => (-10.0 * sim.time() / (3.0 * s.st)).exp(),
+        };
+        assert!((sim.omega()[0] - want).abs() < 1e-13, "{stepper:?}: ω = {} against {want}", sim.omega()[0]);
+    }
+}
+
+#[test]
+fn every_full_r_stepper_integrates_rotation_and_they_converge_together() {
+    // The 12 turning spheres over the distributor to t = 0.4: RK4 and the exponential freeze R and
+    // (U0, ω0) over a step alike, so they agree closely; backward Euler differs by O(h), halving
+    // with the step
+    use stokesbed::scene::Stepper;
+    let run = |stepper, dt: f64| {
+        let mut scene = rotating_bed(stepper);
+        scene.dt = dt;
+        let mut sim = stokesbed::Simulation::new(&scene).unwrap();
+        sim.run_until(0.4, u64::MAX).unwrap();
+        let x: Vec<f64> = sim.positions().iter().flatten().copied().collect();
+        (x, sim.omega().to_vec())
+    };
+    let gap = |a: &(Vec<f64>, Vec<f64>), b: &(Vec<f64>, Vec<f64>)| {
+        let d = |p: &[f64], q: &[f64]| p.iter().zip(q).map(|(p, q)| (p - q).abs()).fold(0.0, f64::max);
+        (d(&a.0, &b.0), d(&a.1, &b.1))
+    };
+    let exact = run(Stepper::Exponential, 0.01);
+    assert!(exact.1.iter().any(|w| w.abs() > 1e-3), "the spheres turn: {:?}", exact.1);
+    let (dx, dw) = gap(&run(Stepper::Rk4, 0.01), &exact);
+    assert!(dx < 1e-6 && dw < 1e-5, "RK4 against the exponential: {dx:.1e} in X, {dw:.1e} in ω");
+    let coarse = gap(&run(Stepper::BackwardEuler, 0.02), &run(Stepper::Exponential, 0.02));
+    let fine = gap(&run(Stepper::BackwardEuler, 0.01), &exact);
+    for (what, c, f) in [("X", coarse.0, fine.0), ("ω", coarse.1, fine.1)] {
+        assert!(
+            f < 0.7 * c && f > 0.3 * c,
+            "backward Euler's O(h) gap in {what}: {c:.2e} at h = 0.02, {f:.2e} at 0.01"
+        );
     }
 }
 

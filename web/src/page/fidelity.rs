@@ -126,12 +126,15 @@ pub fn stepper_warning(fidelity: &Fidelity, dt: f64, st: f64) -> Option<String> 
     if fidelity.stepper != Stepper::Rk4 {
         return None;
     }
-    let ratio = rk4_stiffness(dt, 1.0, st);
+    // A lone sphere's relaxation rate: 1 for its translation, (4/3)/(2/5) = 10/3 for its spin.
+    let lone = if fidelity.rotation { 10.0 / 3.0 } else { 1.0 };
+    let ratio = rk4_stiffness(dt, lone, st);
     let contact = contact_lambda_max(fidelity.xi_min);
     let at_contact = rk4_stiffness(dt, contact, st);
     if ratio >= RK4_LIMIT {
         Some(format!(
-            "RK4 is explicit and unstable here even without contacts: dt/St = {ratio:.3} ≥ {RK4_LIMIT}. \
+            "RK4 is explicit and unstable here even without contacts: dt·λ/St = {ratio:.3} ≥ {RK4_LIMIT} \
+             (λ = 1 for a lone sphere's translation, 10/3 for its spin). \
              Each step will be refused; use backward Euler or the exponential stepper, or a smaller dt."
         ))
     } else if at_contact >= RK4_LIMIT {
@@ -210,6 +213,10 @@ mod tests {
         assert!(stepper_warning(&rk4, 0.1, 10.0).unwrap().contains("once spheres touch"));
         // dt/St = 1e-4: 0.5 at a contact at ξ_min = 1e-4, below 2.785.
         assert!(stepper_warning(&rk4, 0.1, 1000.0).is_none());
+        // A spin relaxes 10/3 as fast as a translation: stiffer with rotation on.
+        let spinning = Fidelity { rotation: true, ..rk4 };
+        assert!(!stepper_warning(&rk4, 0.1, 0.1).unwrap().contains("even without contacts"));
+        assert!(stepper_warning(&spinning, 0.1, 0.1).unwrap().contains("even without contacts"));
         assert!(parse_far_field("table").is_err() && parse_far_field("direct -1").is_err());
     }
 }
