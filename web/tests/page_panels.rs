@@ -148,15 +148,13 @@ fn rotating_spheres_turn_on_mid_run_and_say_what_they_change() {
     l.frame();
     assert!(l.page.scene.fidelity.rotation);
     assert!(l.page.fidelity_text().0.starts_with("Rotating spheres"), "{}", l.page.fidelity_text().0);
-    // refused under RK4, with the reason, and nothing sent
+    // every stepper integrates the spin: under RK4 too it is sent and runs
     l.send(Event::Rotation(false));
     l.send(Event::Choose { choice: Choice::Stepper, value: "rk4".into() });
     let effects = l.send(Event::Rotation(true));
-    assert!(
-        posts(&effects).is_empty() && l.page.status_text().contains("rotating spheres run under"),
-        "{}",
-        l.page.status_text()
-    );
+    assert!(posts(&effects).iter().any(|m| matches!(m, ToWorker::Set { key, .. } if key == "fidelity.rotation")));
+    l.frame();
+    assert!(l.page.scene.fidelity.rotation && l.page.error.is_none(), "{}", l.page.status_text());
 }
 
 #[test]
