@@ -21,8 +21,9 @@ until=${3:-100}
 base_dir=${BASE_DIR:-/tmp/base}
 new_dir=${NEW_DIR:-/tmp/after}
 
-# Preset names: the first word of each line of `stokesbed scenes`.
-presets=$("$base_bin" scenes | awk '{print $1}')
+# Preset names: the first word of each line of `stokesbed scenes` before its blank line (the
+# prepared starts follow it).
+presets=$("$base_bin" scenes | awk 'NF == 0 {exit} {print $1}')
 status=0
 for name in $presets; do
     for side in base new; do

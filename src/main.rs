@@ -38,7 +38,7 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// List the preset scenes (from assets/scenes/).
+    /// List the preset scenes (from assets/scenes/) and the prepared starts (assets/states/).
     Scenes,
     /// List the scene parameters --set takes: key, range, default, unit, live or restart.
     Params {
@@ -109,6 +109,20 @@ fn solve(case: &str, mobility: bool, resistance: bool) -> Result<(), String> {
     Ok(())
 }
 
+/// `stokesbed scenes`: the presets, then the prepared starts a scene can begin from.
+fn scenes() -> Result<(), String> {
+    for (name, _) in stokesbed::scene::PRESETS {
+        let scene = Scene::preset(name).map_err(|e| e.to_string())?;
+        outln!("{name:16} {}", scene.description);
+    }
+    outln!("\nPrepared starts (assets/states/; a scene begins from one with \"mobile\": {{\"prepared\": NAME}}):");
+    for (name, _) in stokesbed::scene::prepared::PREPARED {
+        let state = stokesbed::scene::prepared::PreparedState::find(name).map_err(|e| e.to_string())?;
+        outln!("{name:26} {} at t = {}, {} spheres: {}", state.preset, state.time, state.mobile, state.command);
+    }
+    Ok(())
+}
+
 /// `stokesbed params`: the table of `stokesbed::parameters`.
 fn params(json: bool) -> Result<(), String> {
     use stokesbed::parameters::{fmt, PARAMETERS};
@@ -143,13 +157,7 @@ fn params(json: bool) -> Result<(), String> {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Scenes => {
-            for (name, _) in stokesbed::scene::PRESETS {
-                let scene = Scene::preset(name).expect("presets are valid");
-                outln!("{name:16} {}", scene.description);
-            }
-            Ok(())
-        }
+        Command::Scenes => scenes(),
         Command::Params { json } => params(json),
         Command::Show { scene } => cli::run::load_scene(&scene).map(|s| outln!("{}", s.to_json())),
         Command::Run(args) => cli::run::run(args).map(|dir| eprintln!("wrote {}", dir.display())),

@@ -95,4 +95,11 @@ fn a_prepared_start_is_remade_by_its_command() {
         .map(|(a, b)| (a[0] - b[0]).abs().max((a[1] - b[1]).abs()))
         .fold(0.0, f64::max);
     assert!(worst < 1e-6, "the remade bed differs by {worst} radii");
+    // `stokesbed scenes` lists every prepared start with the command that makes it.
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_stokesbed")).arg("scenes").output().unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    for (name, _) in PREPARED {
+        let state = PreparedState::find(name).unwrap();
+        assert!(text.lines().any(|l| l.starts_with(name) && l.ends_with(&state.command)), "{name}: {text}");
+    }
 }
