@@ -471,25 +471,26 @@ impl Simulation {
         }
     }
 
-    /// R_mm at the FT level (3N × 3N over (U_x, U_z, ω) per mobile sphere; docs/MODEL.md
-    /// §Rotation), for the exponential and RK4 steppers.
-    fn mobile_ft_resistance(&self) -> Result<Vec<f64>> {
-        crate::hydro::resistance::dense_fits(self.pos.len() + self.scene.fixed.len())?;
-        let nm = 3 * self.pos.len();
-        match &self.hydro {
-            None => Ok((0..nm * nm)
+    /// The rotating terminal velocities (U0, ω0) and the FT R_mm they were solved with (3N × 3N
+    /// over (U_x, U_z, ω) per mobile sphere; docs/MODEL.md §Rotation), for the exponential and
+    /// RK4 steppers; free-draining, R = diag(1, 1, 4/3) and ω0 = 0.
+    fn update_rotating_terminal_velocities(&mut self) -> Result<Vec<f64>> {
+        let Some(h) = self.hydro.clone() else {
+            self.update_terminal_velocities()?;
+            let nm = 3 * self.pos.len();
+            return Ok((0..nm * nm)
                 .map(|k| match (k / nm == k % nm, k % 3) {
                     (true, 2) => 4.0 / 3.0,
                     (true, _) => 1.0,
                     _ => 0.0,
                 })
-                .collect()),
-            Some(h) => {
-                let r = h.ft_resistance_matrix(&self.pos, &self.scene.fixed)?;
-                let n = nm + 3 * self.scene.fixed.len();
-                Ok((0..nm).flat_map(|i| r[i * n..i * n + nm].to_vec()).collect())
-            }
-        }
+                .collect());
+        };
+        let forces = self.forces()?;
+        self.forces.applied = mean_z(&forces);
+        let (r, rmm) = h.solve_rotating_with_resistance(&self.pos, &self.scene.fixed, &forces, &self.scene.gas)?;
+        (self.u0, self.omega0) = (r.velocities, r.omega);
+        Ok(rmm)
     }
 
     /// Advances one time step; on any error the state is left as it was before the step.
@@ -531,8 +532,7 @@ impl Simulation {
                 }
             }
             stepper if self.scene.fidelity.rotation => {
-                self.update_terminal_velocities()?;
-                let r = self.mobile_ft_resistance()?;
+                let r = self.update_rotating_terminal_velocities()?;
                 let f = match stepper {
                     Stepper::Exponential => integrate::exponential_relaxation,
                     _ => integrate::rk4_relaxation,

@@ -185,6 +185,15 @@ pub const PRESETS: &[(&str, &str)] = &[
     ("fcc-distributor-021", include_str!("../../assets/scenes/fcc-distributor-021.json")),
 ];
 
+/// A preset's JSON text by name.
+fn preset_json(name: &str) -> Result<&'static str> {
+    let (_, json) = PRESETS.iter().find(|(n, _)| *n == name).ok_or_else(|| {
+        let names: Vec<_> = PRESETS.iter().map(|(n, _)| *n).collect();
+        Error::invalid("scene", format!("unknown preset {name:?}; presets: {}", names.join(", ")))
+    })?;
+    Ok(json)
+}
+
 pub use crate::parameters::MAX_SPHERES;
 /// Range of the Stokes number accepted ([`par::ST`]).
 pub const ST_RANGE: [f64; 2] = par::ST.range();
@@ -209,11 +218,7 @@ impl Scene {
 
     /// A preset by name.
     pub fn preset(name: &str) -> Result<Scene> {
-        let (_, json) = PRESETS.iter().find(|(n, _)| *n == name).ok_or_else(|| {
-            let names: Vec<_> = PRESETS.iter().map(|(n, _)| *n).collect();
-            Error::invalid("scene", format!("unknown preset {name:?}; presets: {}", names.join(", ")))
-        })?;
-        Scene::from_json(json)
+        Scene::from_json(preset_json(name)?)
     }
 
     /// Parses and validates a scene; the error names the offending field (`fidelity.stepper`,
@@ -238,8 +243,8 @@ impl Scene {
             Mobile::Positions { positions, .. } => vec![0.0; positions.len()],
             Mobile::Random { count, .. } => vec![0.0; *count],
             Mobile::Prepared(name) => {
-                let state = prepared::PreparedState::find(name)?;
-                state.omega.unwrap_or_else(|| vec![0.0; state.mobile])
+                let state = prepared::PreparedState::shipped(name)?;
+                state.omega.clone().unwrap_or_else(|| vec![0.0; state.mobile])
             }
         })
     }
@@ -249,7 +254,7 @@ impl Scene {
         match &self.mobile {
             Mobile::Random { count, .. } => *count,
             Mobile::Positions { positions, .. } => positions.len(),
-            Mobile::Prepared(name) => prepared::PreparedState::find(name).map_or(0, |s| s.mobile),
+            Mobile::Prepared(name) => prepared::PreparedState::shipped(name).map_or(0, |s| s.mobile),
         }
     }
 
@@ -262,9 +267,9 @@ impl Scene {
                 Ok((positions.clone(), v))
             }
             Mobile::Prepared(name) => {
-                let state = prepared::PreparedState::find(name)?;
+                let state = prepared::PreparedState::shipped(name)?;
                 state.check_scene(self)?;
-                Ok((state.positions, state.velocities))
+                Ok((state.positions.clone(), state.velocities.clone()))
             }
             Mobile::Random { count, z_range } => {
                 let [lo, hi] = z_range.unwrap_or([0.0, self.cell[2]]);

@@ -34,11 +34,21 @@ pub struct PreparedState {
 impl PreparedState {
     /// The shipped prepared start `name`, read and checked against its preset.
     pub fn find(name: &str) -> Result<PreparedState> {
-        let (_, text) = PREPARED.iter().find(|(n, _)| *n == name).ok_or_else(|| {
+        PreparedState::shipped(name).cloned()
+    }
+
+    /// The shipped prepared start `name`, checked against its preset; each file is read once per
+    /// process (scenes naming one are validated and counted on every change of the page's
+    /// settings).
+    pub fn shipped(name: &str) -> Result<&'static PreparedState> {
+        static READ: std::sync::OnceLock<Vec<Result<PreparedState>>> = std::sync::OnceLock::new();
+        let read = READ.get_or_init(|| PREPARED.iter().map(|(n, text)| PreparedState::parse(n, text)).collect());
+        let Some(k) = PREPARED.iter().position(|(n, _)| *n == name) else {
             let names: Vec<_> = PREPARED.iter().map(|(n, _)| *n).collect();
-            Error::invalid("mobile.prepared", format!("no prepared start {name:?}; there are: {}", names.join(", ")))
-        })?;
-        let state = PreparedState::parse(name, text)?;
+            let why = format!("no prepared start {name:?}; there are: {}", names.join(", "));
+            return Err(Error::invalid("mobile.prepared", why));
+        };
+        let state = read[k].as_ref().map_err(Clone::clone)?;
         state.check_fits_preset()?;
         Ok(state)
     }
@@ -72,11 +82,13 @@ impl PreparedState {
 
     /// Refuses the state when its preset now has another cell, sphere count or distributor.
     pub fn check_fits_preset(&self) -> Result<()> {
-        let preset = Scene::preset(&self.preset)?;
-        let count = match &preset.mobile {
-            Mobile::Random { count, .. } => *count,
-            Mobile::Positions { positions, .. } => positions.len(),
+        // The preset as written, not validated: a preset that starts from a state (this one
+        // even) fits whatever that state holds.
+        let preset: Scene = serde_json::from_str(super::preset_json(&self.preset)?)
+            .map_err(|e| Error::invalid("scene", format!("preset {}: {e}", self.preset)))?;
+        let count = match preset.mobile {
             Mobile::Prepared(_) => self.mobile,
+            _ => preset.mobile_count(),
         };
         if preset.cell != self.cell || count != self.mobile || preset.fixed.len() != self.fixed {
             return Err(Error::invalid(

@@ -51,7 +51,7 @@ impl Scene {
                 positions.len()
             }
             Mobile::Prepared(name) => {
-                let state = prepared::PreparedState::find(name)?;
+                let state = prepared::PreparedState::shipped(name)?;
                 state.check_scene(self)?;
                 check_points("mobile.prepared", &state.positions, &cell)?;
                 state.mobile

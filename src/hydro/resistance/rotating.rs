@@ -169,7 +169,20 @@ impl Hydro {
         forces: &[[f64; 2]],
         gas: &Gas,
     ) -> Result<Rotating> {
-        self.solve_rotating_general(mobile, fixed, forces, gas, None)
+        Ok(self.solve_rotating_general(mobile, fixed, forces, gas, None, false)?.0)
+    }
+
+    /// [`Hydro::solve_rotating`] and the mobile block R_mm (3N_m × 3N_m) it solved with, for the
+    /// steppers that relax on R itself (exponential, RK4): R is formed once a step.
+    pub fn solve_rotating_with_resistance(
+        &self,
+        mobile: &[[f64; 2]],
+        fixed: &[[f64; 2]],
+        forces: &[[f64; 2]],
+        gas: &Gas,
+    ) -> Result<(Rotating, Vec<f64>)> {
+        let (r, rmm) = self.solve_rotating_general(mobile, fixed, forces, gas, None, true)?;
+        Ok((r, rmm.unwrap_or_default()))
     }
 
     /// One backward-Euler step at the FT level (docs/MODEL.md §Rotation): eq 52 with the drag
@@ -190,7 +203,7 @@ impl Hydro {
         if inertia.velocities.len() != mobile.len() || omega.len() != mobile.len() {
             return Err(Error::invalid("velocities", "needs one velocity and angular velocity per mobile sphere"));
         }
-        self.solve_rotating_general(mobile, fixed, forces, gas, Some((inertia, omega)))
+        Ok(self.solve_rotating_general(mobile, fixed, forces, gas, Some((inertia, omega)), false)?.0)
     }
 
     fn solve_rotating_general(
@@ -200,7 +213,8 @@ impl Hydro {
         forces: &[[f64; 2]],
         gas: &Gas,
         inertia: Option<(Inertia<'_>, &[f64])>,
-    ) -> Result<Rotating> {
+        keep_rmm: bool,
+    ) -> Result<(Rotating, Option<Vec<f64>>)> {
         self.check(mobile, fixed, gas)?;
         if forces.len() != mobile.len() {
             return Err(Error::invalid("forces", "needs one force per mobile sphere"));
@@ -216,6 +230,7 @@ impl Hydro {
             *bi += r[row * n + nm3..(row + 1) * n].iter().zip(&uf).map(|(a, u)| a * u).sum::<f64>();
         }
         let mut rmm: Vec<f64> = (0..nm3).flat_map(|row| r[row * n..row * n + nm3].to_vec()).collect();
+        let kept = keep_rmm.then(|| rmm.clone());
         if let Some((i, omega)) = inertia {
             let c = i.coefficient;
             for k in 0..mobile.len() {
@@ -235,10 +250,11 @@ impl Hydro {
         if b.iter().any(|v| !v.is_finite()) {
             return Err(self.not_pd(mobile, fixed));
         }
-        Ok(Rotating {
+        let rotating = Rotating {
             velocities: b.chunks_exact(3).map(|c| [c[0], c[1]]).collect(),
             omega: b.chunks_exact(3).map(|c| c[2]).collect(),
-        })
+        };
+        Ok((rotating, kept))
     }
 
     /// (0, u(x), 0) per sphere: the gas at the FT level (no vorticity).

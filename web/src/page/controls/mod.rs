@@ -205,7 +205,7 @@ pub fn values_of(scene: &Scene, previous: &Values, steps_per_frame: u32) -> Valu
     };
     let fraction = match c.map(|c| &c.cohesive) {
         Some(Cohesive::Fraction(f)) => *f,
-        Some(Cohesive::Indices(ix)) => ix.len() as f64 / count(scene).max(1) as f64,
+        Some(Cohesive::Indices(ix)) => ix.len() as f64 / scene.mobile_count().max(1) as f64,
         _ => 1.0,
     };
     for (k, x) in [
@@ -218,7 +218,7 @@ pub fn values_of(scene: &Scene, previous: &Values, steps_per_frame: u32) -> Valu
         (Control::Fmax, fmax),
         (Control::Fraction, fraction),
         (Control::Dt, scene.dt),
-        (Control::Count, count(scene) as f64),
+        (Control::Count, scene.mobile_count() as f64),
         (Control::L1, scene.cell[0]),
         (Control::L3, scene.cell[2]),
         (Control::Seed, scene.seed as f64),
@@ -227,11 +227,6 @@ pub fn values_of(scene: &Scene, previous: &Values, steps_per_frame: u32) -> Valu
         v.insert(k, x);
     }
     v
-}
-
-/// Number of mobile spheres of a scene.
-pub fn count(scene: &Scene) -> usize {
-    scene.mobile_count()
 }
 
 fn gas(u: f64, width: f64) -> Gas {
@@ -306,7 +301,7 @@ pub fn apply(id: Control, v: f64, scene: &Scene, values: &Values) -> Result<Chan
                 *width = width.min(v);
             }
             if !matches!(next.mobile, Mobile::Random { .. }) {
-                next.mobile = Mobile::Random { count: count(scene), z_range: None };
+                next.mobile = Mobile::Random { count: scene.mobile_count(), z_range: None };
             }
             return restart(next, format!("cell width L1 = {}", fmt(v)));
         }
@@ -321,7 +316,7 @@ pub fn apply(id: Control, v: f64, scene: &Scene, values: &Values) -> Result<Chan
                 }
                 Mobile::Random { .. } => {}
                 Mobile::Positions { .. } | Mobile::Prepared(_) => {
-                    next.mobile = Mobile::Random { count: count(scene), z_range: None }
+                    next.mobile = Mobile::Random { count: scene.mobile_count(), z_range: None }
                 }
             }
             return restart(next, format!("cell height L3 = {}", fmt(v)));

@@ -242,5 +242,5 @@ pub fn parse_fragment(fragment: &str) -> Result<Option<(String, usize)>, String>
 
 mod claims;
 mod state;
-pub use claims::{measure, trend, Expect, Trend, E_RELATIVE, E_STILL, H_STILL, H_TOLERANCE};
+pub use claims::{measure, Expect, Trend};
 pub use state::{Layout, LessonEvent, LessonState, LessonText};
