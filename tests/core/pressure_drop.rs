@@ -105,10 +105,12 @@ fn batch_means_give_the_mean_and_its_interval() {
     assert!(PressureDrop::from(1.0).summary().is_none());
 }
 
-/// The late pressure drop of the bubbling preset at `u` under backward Euler, t ≤ 300.
+/// The late pressure drop of the bubbling preset at `u` under backward Euler, t ≤ 300, in a
+/// cell `height` tall.
 #[cfg(not(target_arch = "wasm32"))]
-fn late_pressure_drop(u: f64) -> stokesbed::stats::PressureDropSummary {
-    let scene = bubbling(u, Stepper::BackwardEuler);
+fn late_pressure_drop(u: f64, height: f64) -> stokesbed::stats::PressureDropSummary {
+    let mut scene = bubbling(u, Stepper::BackwardEuler);
+    scene.cell[2] = height;
     let mut sim = Simulation::new(&scene).unwrap();
     let mut p = PressureDrop::from(150.0);
     while sim.time() < 300.0 - 1e-9 {
@@ -122,15 +124,19 @@ fn late_pressure_drop(u: f64) -> stokesbed::stats::PressureDropSummary {
 #[cfg(not(target_arch = "wasm32"))]
 #[test]
 fn a_fluidized_bed_carries_its_weight_and_a_packed_one_less() {
-    // Above u_mf ≈ 0.1 the gas carries the free bed: at u* 0.2 at least 0.9 of its weight, the
-    // distributor the few per cent of spheres resting on it, and the two the weight within 0.05
-    // (docs/MODEL.md §Fluidization curve: 0.94 at t ≤ 500). At u* 0.3 the bed rises against the
-    // distributor's periodic image, which takes the excess (contact < 0). At u* 0.05 the
-    // distributor takes half the weight from below.
-    let s = late_pressure_drop(0.2);
-    assert!(s.late_mean >= 0.9 && (s.late_mean + s.contact - 1.0).abs() <= 0.05, "u* 0.2: {s:?}");
-    let s = late_pressure_drop(0.3);
-    assert!(s.contact < -0.02 && (s.late_mean + s.contact - 1.0).abs() <= 0.05, "u* 0.3: {s:?}");
-    let s = late_pressure_drop(0.05);
+    // Above u_mf ≈ 0.11 the gas carries the free bed: at u* 0.2 and 0.3 its weight within 0.05
+    // (docs/MODEL.md §Fluidization curve: 0.98 and 0.99 at t ≤ 500), the distributor (a closed
+    // row the spheres rest on, not in) a few per cent at most, and the 80-tall cell leaves the
+    // bed free of the distributor's periodic image (contact not below −0.02). In the article's
+    // 50-tall cell the bed at u* 0.3 rises against that image, which takes the excess (contact
+    // < 0). At u* 0.05 the distributor takes half the weight from below.
+    for u in [0.2, 0.3] {
+        let s = late_pressure_drop(u, 80.0);
+        assert!((s.late_mean - 1.0).abs() <= 0.05 && s.contact >= -0.02, "u* {u}: {s:?}");
+        assert!((s.late_mean + s.contact - 1.0).abs() <= 0.05, "u* {u}, the balance: {s:?}");
+    }
+    let s = late_pressure_drop(0.3, 50.0);
+    assert!(s.contact < -0.02 && (s.late_mean + s.contact - 1.0).abs() <= 0.05, "u* 0.3, 50 tall: {s:?}");
+    let s = late_pressure_drop(0.05, 80.0);
     assert!(s.late_mean < 0.9 && s.contact > 0.1, "u* 0.05: {s:?}");
 }

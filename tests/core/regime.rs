@@ -17,7 +17,7 @@ const L1: f64 = 17.5;
 const DX: f64 = L1 / 8.0;
 const DZ: f64 = 1.75;
 
-/// The bubbling preset's cell and distributor (5 fixed spheres at z = 1) with this gas.
+/// The bubbling preset's cell and distributor (8 fixed spheres at z = 1) with this gas.
 fn scene(gas: Gas) -> Scene {
     let mut s = Scene::preset("bubbling").expect("preset");
     s.gas = gas;

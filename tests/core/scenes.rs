@@ -24,7 +24,7 @@ fn every_thesis_case_is_a_preset() {
         assert_eq!(Scene::preset(name).unwrap().name, name);
     }
     let bubbling = Scene::preset("bubbling").unwrap();
-    assert_eq!((bubbling.st, bubbling.fixed.len()), (10.0, 5));
+    assert_eq!((bubbling.st, bubbling.fixed.len()), (10.0, 8));
     assert_eq!(bubbling.gas, stokesbed::scene::Gas::Uniform { u: 0.2 });
     let spout = Scene::preset("spouted-bed").unwrap();
     assert_eq!((spout.st, spout.dt, spout.gas), (30.0, 0.025, stokesbed::scene::Gas::Spout { u: 1.3, width: 3.5 }));
@@ -121,16 +121,16 @@ fn a_larger_count_grows_the_cell_below_jamming_and_turns_spectral_past_the_dense
     use stokesbed::hydro::config::LARGE_BED_FAR_FIELD;
     use stokesbed::packing::RESIZE_AREA_FRACTION;
     use stokesbed::scene::Mobile;
-    let bubbling = Scene::preset("bubbling").unwrap(); // 17.5 × 50, band [3, 50], 5 fixed
+    let bubbling = Scene::preset("bubbling").unwrap(); // 17.5 × 80, band [3, 50], 8 fixed
     let same = bubbling.with_count(50).unwrap();
     assert_eq!((same.cell, &same.fixed), (bubbling.cell, &bubbling.fixed), "fewer spheres fit as they are");
     let big = bubbling.with_count(3000).unwrap();
     let Mobile::Random { count: 3000, z_range: Some([lo, hi]) } = big.mobile else { panic!("{:?}", big.mobile) };
     let fraction = 3000.0 * std::f64::consts::PI / (big.cell[0] * (hi - lo));
     assert!(fraction <= RESIZE_AREA_FRACTION * 1.0001, "{fraction}");
-    assert!((big.cell[0] / big.cell[2] - 17.5 / 50.0).abs() < 0.02, "aspect kept: {:?}", big.cell);
+    assert!((big.cell[0] / big.cell[2] - 17.5 / 80.0).abs() < 0.02, "aspect kept: {:?}", big.cell);
     let pitch = |s: &Scene| s.cell[0] / s.fixed.len() as f64;
-    assert!((pitch(&big) - 3.5).abs() < 0.2 && big.fixed.iter().all(|p| p[1] == 1.0), "distributor re-tiled");
+    assert!((pitch(&big) - 17.5 / 8.0).abs() < 0.2 && big.fixed.iter().all(|p| p[1] == 1.0), "distributor re-tiled");
     assert_eq!(big.fidelity.far_field, LARGE_BED_FAR_FIELD);
     assert_eq!(bubbling.with_count(1000).unwrap().fidelity.far_field, bubbling.fidelity.far_field);
     let e = bubbling.with_count(12_001).unwrap_err().to_string();
