@@ -127,7 +127,7 @@ fn u_mf_of_the_pressure_drop_is_where_its_packed_line_reaches_the_weight() {
 }
 
 #[test]
-fn the_shipped_map_gives_the_expansion_and_no_drag() {
+fn the_thesis_stepper_map_has_no_packed_branch() {
     let map = shipped("bubbling-thesis");
     // St 15 reads the nearest row, St 19.31.
     let c = fluidization_curve(&map, &Scene::preset("bubbling").unwrap().with_set("st", "15").unwrap()).unwrap();
@@ -135,13 +135,27 @@ fn the_shipped_map_gives_the_expansion_and_no_drag() {
     assert_eq!(c.u.len(), 8);
     assert_eq!(c.expansion[0], Some(1.0));
     assert!(c.expansion[7].unwrap() > 1.3, "the bed expands at u* 0.6: {:?}", c.expansion);
+    // R replaced by I in the relaxation: the gas carries the packed bed's whole weight at u* 0.04,
+    // where the frozen bed's drag is under half of it (docs/MODEL.md §Fluidization curve).
+    let (pressure, drag) = (c.pressure[1].unwrap(), c.drag[1].unwrap());
+    assert!(pressure > 0.9 && drag < 0.5, "u* 0.04: pressure drop {pressure}, frozen drag {drag}");
+}
+
+#[test]
+fn a_map_made_before_the_drag_was_measured_gives_no_drag() {
+    let map = shipped("spout-thesis");
+    let c = fluidization_curve(&map, &Scene::preset("spouted-bed").unwrap()).unwrap();
+    assert_eq!(c.u.len(), 8);
     assert!(c.drag.iter().all(Option::is_none) && c.u_mf.is_none(), "made before the drag was measured");
     assert!(c.pressure.iter().all(Option::is_none) && !c.held.iter().any(|&h| h), "and before the pressure drop");
 }
 
 /// The backward-Euler bubbling map carries the moving bed's pressure drop. Its St 5.179 row is
-/// held to the momentum balance (gas force + contact force = weight, the bed's momentum change
-/// negligible at that St) and to a packed branch linear in u* (Stokes flow through a fixed bed).
+/// held to the momentum balance (gas force + contact force = weight, up to the bed's momentum
+/// change over the window), to a packed branch that is the gas's Stokes drag on the bed as it stands
+/// (over the resting bed's reading at u* 0, the frozen-bed drag within 10 %: linear in u* for each
+/// packing) and to the plateau at the weight from u_mf up, free of the distributor's periodic
+/// image in the 80-tall cell until u* 0.6 (docs/MODEL.md §Fluidization curve).
 #[test]
 fn the_backward_euler_map_gives_the_pressure_drop_of_the_moving_bed() {
     let map = shipped("bubbling");
@@ -152,18 +166,25 @@ fn the_backward_euler_map_gives_the_pressure_drop_of_the_moving_bed() {
     for (i, u) in c.u.iter().enumerate() {
         let p = map.points.iter().find(|p| p.params["gas.u"] == *u && p.params["st"] == 5.179).unwrap();
         let balance = p.pressure_drop.unwrap() + p.contact.unwrap();
+        // Over the second half (T = 250 of the map's t ≤ 500) the balance is off by St × the
+        // change of the bed's mean velocity / T, which is at most twice its rms speed √(2E).
+        let momentum = 5.179 * 2.0 * (2.0 * p.kinetic_energy.unwrap()).sqrt() / 250.0;
         assert!(
-            (balance - 1.0).abs() < 2e-3,
+            (balance - 1.0).abs() < 2e-3_f64.max(momentum),
             "u* {u}: gas {} + contact {} = {balance}",
             pressure[i],
             p.contact.unwrap()
         );
     }
-    let (d1, d2) = (pressure[1] - pressure[0], pressure[2] - pressure[1]);
-    assert!((d1 - d2).abs() < 0.1 * d1, "the packed branch is linear in u*: {pressure:?}");
+    for i in [1, 2] {
+        let drag = c.drag[i].unwrap();
+        let gas = pressure[i] - pressure[0];
+        assert!((gas - drag).abs() < 0.1 * drag, "u* {}: packed {gas} against the frozen drag {drag}", c.u[i]);
+    }
     let u_mf = c.u_mf.unwrap();
     assert!((0.08..0.2).contains(&u_mf), "u_mf {u_mf} between the last packed point and bubbling");
-    assert!(!c.held[4] && c.held[5..].iter().all(|&h| h), "held from above from u* 0.3: {:?}", c.held);
+    assert!(pressure[3..7].iter().all(|p| (p - 1.0).abs() <= 0.05), "the plateau from u* 0.12: {pressure:?}");
+    assert!(!c.held[..7].iter().any(|&h| h) && c.held[7], "held from above at u* 0.6 only: {:?}", c.held);
 }
 
 #[test]
