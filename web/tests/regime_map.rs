@@ -168,7 +168,7 @@ fn the_backward_euler_map_gives_the_pressure_drop_of_the_moving_bed() {
         let balance = p.pressure_drop.unwrap() + p.contact.unwrap();
         // Over the second half (T = 250 of the map's t ≤ 500) the balance is off by St × the
         // change of the bed's mean velocity / T, which is at most twice its rms speed √(2E).
-        let momentum = 5.179 * 2.0 * (2.0 * p.kinetic_energy.unwrap()).sqrt() / 250.0;
+        let momentum = p.params["st"].as_f64().unwrap() * 2.0 * (2.0 * p.kinetic_energy.unwrap()).sqrt() / 250.0;
         assert!(
             (balance - 1.0).abs() < 2e-3_f64.max(momentum),
             "u* {u}: gas {} + contact {} = {balance}",
