@@ -1,7 +1,8 @@
 """The bed on the big screen: the cell canvas fills the window (a 1920 × 1080 projector with the
 lesson panel shown, the narrow 17.5 × 50 cell and the 70 × 100 wide bed; a 412 px phone), the
 projector profile from its toggle and from `projector=1`, and the release build served from a
-sub-path (`/course/stokesbed/`) by a plain static server, with and without its WebAssembly.
+sub-path (`/course/stokesbed/`) by a plain static server, with and without its WebAssembly; on
+the phone the bubbling bed's view ends a little above the bed (`cell_fit::BedView`).
 Screenshots under target/e2e/ (big-screen-*.png)."""
 import os
 import shutil
@@ -52,6 +53,13 @@ def test_the_cell_fills_a_projector_and_a_phone(tab):
     drawn(d)
     d.wait_for(lambda: cell_share(d)[0] >= 0.9, 5, lambda: f"the cell across the phone: {cell_share(d)}")
     d.screenshot("big-screen-phone.png")
+    # The bubbling bed in its 80-tall cell: the view ends a little above the bed, so the bed fills
+    # the phone's first screen (the canvas is less tall for its width than the cell).
+    d.fresh("#lesson=bubbling-slugging&step=1")
+    drawn(d)
+    aspect = lambda: (lambda r: r[1] / r[0])(d.js(CELL_RECT))
+    d.wait_for(lambda: aspect() < 0.8 * 80 / 17.5, 5, lambda: f"the view fitted to the bed: h/w {aspect():.2f}")
+    d.screenshot("big-screen-phone-bed.png")
     d.size(1280, 900)
 
 

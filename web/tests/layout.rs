@@ -98,3 +98,64 @@ fn the_projector_profile_opens_from_its_link_and_its_toggle() {
     let effects = l.send(Event::Display(DisplayChange::Resized));
     assert!(posts(&effects).is_empty());
 }
+
+#[test]
+fn the_view_fits_the_bed_grows_at_once_and_shrinks_after_a_pause() {
+    use cell_fit::{bed_height, BedView, BED_HEADROOM, SHRINK_AFTER_MS};
+    // The bubbling preset's cell (80 tall): a resting bed's top sphere at 20 is drawn to 30, the
+    // next step of 10 above its top (21) and the headroom.
+    assert_eq!(bed_height(80.0, Some(20.0)), 30.0);
+    assert!(bed_height(80.0, Some(20.0)) >= 20.0 + 1.0 + BED_HEADROOM);
+    assert_eq!(bed_height(80.0, Some(0.5)), 10.0, "at least one step");
+    // A bed that reaches 80 % of the cell, a riser's spheres wrapping through the top, no sphere:
+    // the whole cell.
+    assert_eq!(bed_height(80.0, Some(57.5)), 80.0);
+    assert_eq!(bed_height(80.0, Some(79.9)), 80.0);
+    assert_eq!(bed_height(80.0, None), 80.0);
+    assert_eq!(cell_fit::z_top(&[1.0, 3.0, 5.0, 21.5, 9.0, f32::NAN]), Some(21.5));
+    assert_eq!(cell_fit::z_top(&[]), None);
+
+    let mut v = BedView::default();
+    assert_eq!(v.height(80.0, Some(20.0)), 80.0, "nothing followed yet: the whole cell");
+    assert_eq!(v.follow(80.0, Some(20.0), 0.0), 30.0);
+    // A bubble lifts the top sphere to 27: at once to 40.
+    assert_eq!(v.follow(80.0, Some(27.0), 100.0), 40.0);
+    // It falls back: the view waits, then shrinks; a rise in between restarts the wait.
+    assert_eq!(v.follow(80.0, Some(20.0), 200.0), 40.0);
+    assert_eq!(v.follow(80.0, Some(20.0), 200.0 + 0.5 * SHRINK_AFTER_MS), 40.0);
+    assert_eq!(v.follow(80.0, Some(27.0), 200.0 + 0.8 * SHRINK_AFTER_MS), 40.0);
+    assert_eq!(v.follow(80.0, Some(20.0), 200.0 + 1.5 * SHRINK_AFTER_MS), 40.0);
+    assert_eq!(v.follow(80.0, Some(20.0), 200.0 + 2.0 * SHRINK_AFTER_MS), 40.0);
+    assert_eq!(v.follow(80.0, Some(20.0), 200.0 + 2.6 * SHRINK_AFTER_MS), 30.0);
+    // A replayed frame whose bed stood higher is never cut: drawn to its own height.
+    assert_eq!(v.height(80.0, Some(44.0)), 60.0);
+    assert_eq!(v.height(50.0, Some(20.0)), 30.0);
+    v.reset();
+    assert_eq!(v.height(80.0, Some(20.0)), 80.0);
+}
+
+#[test]
+fn the_page_fits_the_view_to_the_bed_unless_asked_for_the_whole_cell() {
+    use stokesbed::Scene;
+    // The bubbling preset (17.5 × 80), its spheres strewn over z 3–50 at the start.
+    let scene = Scene::preset("bubbling").unwrap().with_set("fidelity.hydrodynamics", "\"free-draining\"").unwrap();
+    let mut l = Loop::open(&paused_link(scene));
+    l.frame();
+    let frame = l.page.shown_frame().cloned().expect("a frame");
+    let l3 = frame.header.cell[2];
+    let top = cell_fit::z_top(&frame.positions).unwrap();
+    let shown = l.page.shown_height(&frame);
+    assert!(shown < l3 && shown >= top + 1.0 + cell_fit::BED_HEADROOM, "shown {shown} of {l3}, top {top}");
+    // The view's canvas keeps the drawn part's aspect: taller than it is wide, less than the cell.
+    let [w, h] = canvas(17.5, shown, 1920.0, 1080.0, 120.0, false);
+    assert!(h / w < l3 / 17.5 && ((h - PAD[2] - PAD[3]) / (w - PAD[0] - PAD[1]) - shown / 17.5).abs() < 0.05);
+    for (change, off) in [
+        (DisplayChange::WholeCell(true), DisplayChange::WholeCell(false)),
+        (DisplayChange::Ghosts(true), DisplayChange::Ghosts(false)),
+    ] {
+        l.send(Event::Display(change));
+        assert_eq!(l.page.shown_height(&frame), l3, "{change:?}: the whole cell");
+        l.send(Event::Display(off));
+        assert_eq!(l.page.shown_height(&frame), shown, "{off:?}");
+    }
+}

@@ -176,6 +176,7 @@ fn the_cell_is_filled_one_path_per_colour_however_many_spheres() {
     let cohesive: Vec<bool> = (0..n).map(|k| k % 7 == 0).collect();
     let mut view = View {
         cell: [210.0, 2.0, 220.0],
+        shown_height: 220.0,
         positions: &positions,
         velocities: &velocities,
         n_mobile: n,

@@ -11,6 +11,9 @@ pub const FIXED: &str = "#6b6b6b";
 /// What to draw and how.
 pub struct View<'a> {
     pub cell: [f64; 3],
+    /// The height of the cell drawn, from its floor (radii; the cell's own height or less,
+    /// `cell_fit::BedView`).
+    pub shown_height: f64,
     /// x, z of the mobile spheres, then the fixed ones.
     pub positions: &'a [f32],
     /// ux, uz of the mobile spheres.

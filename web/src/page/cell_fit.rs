@@ -75,3 +75,78 @@ pub fn pixels([w, h]: [f64; 2], dpr: f64) -> [u32; 2] {
     let dpr = if dpr.is_finite() && dpr > 0.0 { dpr.min(4.0) } else { 1.0 };
     [((w * dpr).round() as u32).max(1), ((h * dpr).round() as u32).max(1)]
 }
+
+/// Room kept above the highest sphere when the view is fitted to the bed (radii).
+pub const BED_HEADROOM: f64 = 6.0;
+/// The fitted view's height moves in steps of this many radii (the z ticks' spacing).
+pub const BED_STEP: f64 = 10.0;
+/// A fitted view that would show this share of the cell or more shows all of it.
+pub const WHOLE_SHARE: f64 = 0.8;
+/// How long (ms) the bed must stay a step lower before the view shrinks to it.
+pub const SHRINK_AFTER_MS: f64 = 2000.0;
+
+/// The highest sphere centre of a frame's x, z pairs (mobile and fixed), or `None` without one.
+pub fn z_top(positions: &[f32]) -> Option<f64> {
+    positions.chunks_exact(2).map(|p| p[1] as f64).filter(|z| z.is_finite()).reduce(f64::max)
+}
+
+/// The height of the cell (radii from its floor) that holds a bed whose highest sphere centre is
+/// at `z_top`, with [`BED_HEADROOM`] above it, rounded up to a [`BED_STEP`]: the whole cell `l3`
+/// when that is [`WHOLE_SHARE`] of it or more (a bed that fills the cell, a riser's spheres that
+/// wrap through the top) or when there is no sphere.
+pub fn bed_height(l3: f64, z_top: Option<f64>) -> f64 {
+    match z_top {
+        Some(z) => {
+            let h = ((z + 1.0 + BED_HEADROOM) / BED_STEP).ceil() * BED_STEP;
+            if h >= WHOLE_SHARE * l3 {
+                l3
+            } else {
+                h.max(BED_STEP)
+            }
+        }
+        None => l3,
+    }
+}
+
+/// The view fitted to the bed: the part of the cell from its floor up to the bed's top and some
+/// room above, so that a bed in a tall cell is drawn large (the bubbling preset's 80-tall cell
+/// holds its bed in the lower 40 %). It grows at once when the bed rises and shrinks a step only
+/// after the bed has stayed lower for [`SHRINK_AFTER_MS`], so it does not breathe with each bubble.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct BedView {
+    shown: Option<f64>,
+    lower_since: Option<f64>,
+}
+
+impl BedView {
+    /// Follows a new frame of a cell `l3` tall whose highest sphere is at `z_top`, at time `now`
+    /// (ms). Returns the height now shown.
+    pub fn follow(&mut self, l3: f64, z_top: Option<f64>, now: f64) -> f64 {
+        let target = bed_height(l3, z_top);
+        match self.shown {
+            Some(shown) if target < shown => {
+                let since = *self.lower_since.get_or_insert(now);
+                if now - since >= SHRINK_AFTER_MS {
+                    self.shown = Some(target);
+                    self.lower_since = None;
+                }
+            }
+            _ => {
+                self.shown = Some(target);
+                self.lower_since = None;
+            }
+        }
+        self.height(l3, z_top)
+    }
+
+    /// The height to draw a frame of a cell `l3` tall whose highest sphere is at `z_top` (a live
+    /// frame or a replayed one): the followed height, never so low that a sphere is cut off.
+    pub fn height(&self, l3: f64, z_top: Option<f64>) -> f64 {
+        self.shown.unwrap_or(l3).max(bed_height(l3, z_top)).min(l3)
+    }
+
+    /// Forgets the bed (a new run): the next frame sets the view.
+    pub fn reset(&mut self) {
+        *self = BedView::default();
+    }
+}

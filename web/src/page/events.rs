@@ -12,6 +12,8 @@ use crate::shared::protocol::{FromWorker, ToWorker};
 pub enum DisplayChange {
     BySpeed(bool),
     Ghosts(bool),
+    /// The whole cell drawn, not the view fitted to the bed.
+    WholeCell(bool),
     Arrows(bool),
     Trails(bool),
     Chart(Chart, bool),

@@ -53,6 +53,7 @@ pub const PROJECTOR: &str = "projector";
 pub const FULLSCREEN: &str = "fullscreen";
 pub const COLOUR: &str = "colour";
 pub const GHOSTS: &str = "ghosts";
+pub const WHOLE_CELL: &str = "whole-cell";
 pub const ARROWS: &str = "arrows";
 pub const TRAILS: &str = "trails";
 pub const PROBE: &str = "probe";

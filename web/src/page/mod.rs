@@ -65,6 +65,8 @@ pub struct Display {
     pub by_speed: bool,
     pub ghosts: bool,
     pub arrows: bool,
+    /// Draw the whole cell, not the view fitted to the bed (`cell_fit::BedView`).
+    pub whole_cell: bool,
     pub trails: bool,
     /// Large mode (projectors): bigger text and plot canvases.
     pub large: bool,
@@ -80,6 +82,7 @@ impl Default for Display {
             by_speed: false,
             ghosts: false,
             arrows: false,
+            whole_cell: false,
             trails: false,
             large: false,
             projector: false,
@@ -134,6 +137,8 @@ pub struct Page {
     pub recording: bool,
     /// Run B of a comparison.
     pub compare: Option<compare::CompareRun>,
+    /// How much of run A's cell the view shows: fitted to its bed.
+    pub bed_view: crate::page::cell_fit::BedView,
     /// The last frames, for the replay slider, and the step of the one shown while scrubbing.
     replay: crate::shared::replay::Replay<Frame>,
     scrub: Option<u64>,
@@ -214,6 +219,7 @@ impl Page {
             lesson: None,
             recording: false,
             compare: None,
+            bed_view: crate::page::cell_fit::BedView::default(),
             replay: crate::shared::replay::Replay::default(),
             scrub: None,
             mode,
@@ -374,6 +380,7 @@ impl Page {
         let now = (self.clock)();
         self.observe_ms = 0.9 * self.observe_ms + 0.1 * (now - started);
         if frame.header.fresh {
+            self.bed_view.reset();
             self.resume = None;
             self.regimes.clear();
             out.push(Effect::View(ViewEffect::ShowRegime));
@@ -385,6 +392,7 @@ impl Page {
             self.sync_from_echo(&frame.header.params);
             out.extend([Effect::View(ViewEffect::ShowScene)]);
         }
+        self.bed_view.follow(frame.header.cell[2], crate::page::cell_fit::z_top(&frame.positions), now);
         let was_running = self.running;
         self.running = frame.header.running;
         self.frame = Some(frame);
@@ -484,6 +492,7 @@ impl Page {
         match change {
             DisplayChange::BySpeed(on) => d.by_speed = on,
             DisplayChange::Ghosts(on) => d.ghosts = on,
+            DisplayChange::WholeCell(on) => d.whole_cell = on,
             DisplayChange::Arrows(on) => d.arrows = on,
             DisplayChange::Trails(on) => d.trails = on,
             DisplayChange::Chart(chart, on) => {

@@ -77,6 +77,19 @@ impl Page {
         self.scrub.and_then(|s| self.replay.find(s)).or(self.frame.as_ref())
     }
 
+    /// How much of frame `f`'s cell the view draws (radii from the floor): fitted to the bed
+    /// (`cell_fit::BedView`), or the whole cell with the ghost images (they show the cells around
+    /// it), while comparing (both cells alike) or when asked for.
+    pub fn shown_height(&self, f: &Frame) -> f64 {
+        let l3 = f.header.cell[2];
+        let d = &self.display;
+        if d.whole_cell || d.ghosts || self.compare.is_some() {
+            l3
+        } else {
+            self.bed_view.height(l3, crate::page::cell_fit::z_top(&f.positions))
+        }
+    }
+
     /// Whether the cell shows a kept frame rather than the newest.
     pub fn scrubbing(&self) -> bool {
         self.scrub.is_some()

@@ -35,8 +35,10 @@ fn draw_cell_on(id: &str, page: &Page, f: &crate::page::Frame, history: &History
         true => history.trails.iter().cloned().collect(),
         false => Vec::new(),
     };
+    let shown_height = if id == ids::CELL { page.shown_height(f) } else { f.header.cell[2] };
     let view = View {
         cell: f.header.cell,
+        shown_height,
         positions: &f.positions,
         velocities: &f.velocities,
         n_mobile: f.header.n_mobile,
@@ -49,17 +51,18 @@ fn draw_cell_on(id: &str, page: &Page, f: &crate::page::Frame, history: &History
         trails: &trails,
         spin: f.header.spin.as_deref(),
     };
-    let [w, h] = fit(&canvas, &ctx, f.header.cell, d.ghosts, page.compare.is_some());
+    let [l1, _, _] = f.header.cell;
+    let [w, h] = fit(&canvas, &ctx, [l1, shown_height], d.ghosts, page.compare.is_some());
     render::draw_cell(&ctx, w, h, &view);
 }
 
-/// Sizes the cell canvas to the window (`cell_fit`): its CSS size, its pixels at the screen's
-/// devicePixelRatio, and `ctx` scaled to draw in CSS px; the canvas and its style are written
-/// only when they change. Returns the CSS size.
+/// Sizes the canvas of a cell `l1` wide drawn `l3` high to the window (`cell_fit`): its CSS
+/// size, its pixels at the screen's devicePixelRatio, and `ctx` scaled to draw in CSS px; the
+/// canvas and its style are written only when they change. Returns the CSS size.
 fn fit(
     canvas: &HtmlCanvasElement,
     ctx: &CanvasRenderingContext2d,
-    cell: [f64; 3],
+    [l1, l3]: [f64; 2],
     ghosts: bool,
     comparing: bool,
 ) -> [f64; 2] {
@@ -74,8 +77,8 @@ fn fit(
         top,
         comparing,
     };
-    let margin = cell_fit::ghost_margin(cell[0], ghosts);
-    let css = cell_fit::canvas_size(cell[0], cell[2], margin, cell_fit::available(space));
+    let margin = cell_fit::ghost_margin(l1, ghosts);
+    let css = cell_fit::canvas_size(l1, l3, margin, cell_fit::available(space));
     let [pw, ph] = cell_fit::pixels(css, window.device_pixel_ratio());
     if canvas.width() != pw || canvas.height() != ph {
         canvas.set_width(pw);

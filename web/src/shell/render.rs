@@ -19,16 +19,20 @@ const OUTLINE: &str = "#111111";
 /// Spheres (radius 1) wrap across the periodic edges: a sphere crossing an edge is drawn on both
 /// sides, in full colour, inside the cell; with ghosts, the neighbouring cells' copies around it
 /// are drawn as dashed outlines, so no copy looks like the gas's tint.
+/// The view shows the cell from its floor up to `view.shown_height` (the bed and some room above
+/// it); a cut top edge is dashed and says where the cell ends.
 pub fn draw_cell(ctx: &CanvasRenderingContext2d, width: f64, height: f64, view: &View) {
     let (l1, l3) = (view.cell[0], view.cell[2]);
+    // The top of the drawn part: the cell's own top unless the view is fitted to the bed.
+    let h = view.shown_height.min(l3);
     let [left, right, top, bottom] = PAD;
     // With ghosts, show this many radii of the neighbouring cells around the cell.
     let margin = cell_fit::ghost_margin(l1, view.ghosts);
-    let scale = cell_fit::scale(l1, l3, margin, [width, height]);
+    let scale = cell_fit::scale(l1, h, margin, [width, height]);
     let ox = left + 0.5 * (width - left - right - scale * l1);
-    let oy = top + 0.5 * (height - top - bottom - scale * l3);
+    let oy = top + 0.5 * (height - top - bottom - scale * h);
     let px = |x: f64| ox + scale * x;
-    let py = |z: f64| oy + scale * (l3 - z);
+    let py = |z: f64| oy + scale * (h - z);
     ctx.set_fill_style_str("#ffffff");
     ctx.fill_rect(0.0, 0.0, width, height);
     let images: &[f64] = &[-1.0, 0.0, 1.0];
@@ -47,7 +51,7 @@ pub fn draw_cell(ctx: &CanvasRenderingContext2d, width: f64, height: f64, view: 
     if view.ghosts {
         ctx.save();
         ctx.begin_path();
-        ctx.rect(px(-margin), py(l3 + margin), scale * (l1 + 2.0 * margin), scale * (l3 + 2.0 * margin));
+        ctx.rect(px(-margin), py(h + margin), scale * (l1 + 2.0 * margin), scale * (h + 2.0 * margin));
         ctx.clip();
         let dash = js_sys::Array::of2(&3.0.into(), &2.0.into());
         let _ = ctx.set_line_dash(&dash);
@@ -66,11 +70,11 @@ pub fn draw_cell(ctx: &CanvasRenderingContext2d, width: f64, height: f64, view: 
     }
     ctx.save();
     ctx.begin_path();
-    ctx.rect(px(0.0), py(l3), scale * l1, scale * l3);
+    ctx.rect(px(0.0), py(h), scale * l1, scale * h);
     ctx.clip();
     ctx.set_fill_style_str("#ffffff");
-    ctx.fill_rect(px(0.0), py(l3), scale * l1, scale * l3);
-    draw_gas(ctx, view, scale, &px, &py);
+    ctx.fill_rect(px(0.0), py(h), scale * l1, scale * h);
+    draw_gas(ctx, view, h, scale, &px, &py);
     if !view.trails.is_empty() {
         draw_trails(ctx, view, &px, &py);
     }
@@ -99,8 +103,30 @@ pub fn draw_cell(ctx: &CanvasRenderingContext2d, width: f64, height: f64, view: 
     ctx.restore();
     ctx.set_stroke_style_str("#222222");
     ctx.set_line_width(if view.projector { 3.0 } else { 1.5 });
-    ctx.stroke_rect(px(0.0), py(l3), scale * l1, scale * l3);
-    draw_axes(ctx, view, &px, &py, [width, height]);
+    if h < l3 {
+        // Walls and floor solid, the cut top dashed, and where the cell goes on.
+        ctx.begin_path();
+        ctx.move_to(px(0.0), py(h));
+        ctx.line_to(px(0.0), py(0.0));
+        ctx.line_to(px(l1), py(0.0));
+        ctx.line_to(px(l1), py(h));
+        ctx.stroke();
+        let _ = ctx.set_line_dash(&js_sys::Array::of2(&6.0.into(), &4.0.into()));
+        ctx.begin_path();
+        ctx.move_to(px(0.0), py(h));
+        ctx.line_to(px(l1), py(h));
+        ctx.stroke();
+        let _ = ctx.set_line_dash(&js_sys::Array::new());
+        ctx.set_fill_style_str(if view.projector { "#000000" } else { "#444444" });
+        ctx.set_font(if view.projector { "bold 11px sans-serif" } else { "10px sans-serif" });
+        ctx.set_text_align("center");
+        let caption = format!("↑ cell goes on to z = {}", stokesbed::parameters::fmt(l3));
+        let _ = ctx.fill_text(&caption, px(0.5 * l1), py(h) + 12.0);
+        ctx.set_text_align("left");
+    } else {
+        ctx.stroke_rect(px(0.0), py(l3), scale * l1, scale * l3);
+    }
+    draw_axes(ctx, view, h, &px, &py, [width, height]);
 }
 
 /// A spin mark on every drawn copy of a mobile sphere (`cell_colours::spin_mark`), one path.
@@ -129,17 +155,18 @@ fn draw_spin(
 fn draw_axes(
     ctx: &CanvasRenderingContext2d,
     view: &View,
+    h: f64,
     px: &dyn Fn(f64) -> f64,
     py: &dyn Fn(f64) -> f64,
     [width, height]: [f64; 2],
 ) {
-    let (l1, l3) = (view.cell[0], view.cell[2]);
+    let l1 = view.cell[0];
     let fmt = stokesbed::parameters::fmt;
     ctx.set_fill_style_str(if view.projector { "#000000" } else { "#222222" });
     ctx.set_font(if view.projector { "bold 11px sans-serif" } else { "10px sans-serif" });
     ctx.set_text_align("right");
     let mut z = 0.0;
-    while z <= l3 + 1e-9 {
+    while z <= h + 1e-9 {
         // In the left pad, clear of the ghost images.
         let _ = ctx.fill_text(&fmt(z), PAD[0] - 4.0, py(z) + 3.5);
         z += 10.0;
@@ -159,9 +186,17 @@ fn draw_axes(
     ctx.set_text_align("left");
 }
 
-/// The gas: a tinted band where it blows (the spout, or the whole width) and upward chevrons.
-fn draw_gas(ctx: &CanvasRenderingContext2d, view: &View, scale: f64, px: &dyn Fn(f64) -> f64, py: &dyn Fn(f64) -> f64) {
-    let (l1, l3) = (view.cell[0], view.cell[2]);
+/// The gas: a tinted band where it blows (the spout, or the whole width) and upward chevrons, up
+/// to the drawn height `h`.
+fn draw_gas(
+    ctx: &CanvasRenderingContext2d,
+    view: &View,
+    h: f64,
+    scale: f64,
+    px: &dyn Fn(f64) -> f64,
+    py: &dyn Fn(f64) -> f64,
+) {
+    let l1 = view.cell[0];
     let (u, lo, hi) = match view.gas {
         Gas::None => return,
         Gas::Uniform { u } => (u, 0.0, l1),
@@ -176,12 +211,12 @@ fn draw_gas(ctx: &CanvasRenderingContext2d, view: &View, scale: f64, px: &dyn Fn
         false => ("rgba(86, 180, 233, 0.18)", "rgba(0, 114, 178, 0.55)"),
     };
     ctx.set_fill_style_str(tint);
-    ctx.fill_rect(px(lo), py(l3), scale * (hi - lo), scale * l3);
+    ctx.fill_rect(px(lo), py(h), scale * (hi - lo), scale * h);
     ctx.set_stroke_style_str(chevron);
     ctx.set_line_width(if view.projector { 2.5 } else { 1.5 });
     let x = 0.5 * (lo + hi);
     let mut z = 4.0;
-    while z < l3 {
+    while z < h {
         ctx.begin_path();
         ctx.move_to(px(x - 0.8), py(z - 0.6));
         ctx.line_to(px(x), py(z));

@@ -126,6 +126,7 @@ fn wire_display(dispatch: fn(Event)) {
         listen_id(id, "change", move |_| dispatch(Event::Display(change(dom::checked(id)))));
     };
     checkbox(ids::GHOSTS, DisplayChange::Ghosts);
+    checkbox(ids::WHOLE_CELL, DisplayChange::WholeCell);
     checkbox(ids::ARROWS, DisplayChange::Arrows);
     checkbox(ids::TRAILS, DisplayChange::Trails);
     for chart in Chart::ALL {
