@@ -117,16 +117,22 @@ fn the_view_fits_the_bed_grows_at_once_and_shrinks_after_a_pause() {
 
     let mut v = BedView::default();
     assert_eq!(v.height(80.0, Some(20.0)), 80.0, "nothing followed yet: the whole cell");
-    assert_eq!(v.follow(80.0, Some(20.0), 0.0), 30.0);
+    assert_eq!(v.follow(80.0, Some(20.0), 0.0, true), 30.0);
     // A bubble lifts the top sphere to 27: at once to 40.
-    assert_eq!(v.follow(80.0, Some(27.0), 100.0), 40.0);
+    assert_eq!(v.follow(80.0, Some(27.0), 100.0, true), 40.0);
     // It falls back: the view waits, then shrinks; a rise in between restarts the wait.
-    assert_eq!(v.follow(80.0, Some(20.0), 200.0), 40.0);
-    assert_eq!(v.follow(80.0, Some(20.0), 200.0 + 0.5 * SHRINK_AFTER_MS), 40.0);
-    assert_eq!(v.follow(80.0, Some(27.0), 200.0 + 0.8 * SHRINK_AFTER_MS), 40.0);
-    assert_eq!(v.follow(80.0, Some(20.0), 200.0 + 1.5 * SHRINK_AFTER_MS), 40.0);
-    assert_eq!(v.follow(80.0, Some(20.0), 200.0 + 2.0 * SHRINK_AFTER_MS), 40.0);
-    assert_eq!(v.follow(80.0, Some(20.0), 200.0 + 2.6 * SHRINK_AFTER_MS), 30.0);
+    assert_eq!(v.follow(80.0, Some(20.0), 200.0, true), 40.0);
+    assert_eq!(v.follow(80.0, Some(20.0), 200.0 + 0.5 * SHRINK_AFTER_MS, true), 40.0);
+    assert_eq!(v.follow(80.0, Some(27.0), 200.0 + 0.8 * SHRINK_AFTER_MS, true), 40.0);
+    assert_eq!(v.follow(80.0, Some(20.0), 200.0 + 1.5 * SHRINK_AFTER_MS, true), 40.0);
+    assert_eq!(v.follow(80.0, Some(20.0), 200.0 + 2.0 * SHRINK_AFTER_MS, true), 40.0);
+    assert_eq!(v.follow(80.0, Some(20.0), 200.0 + 2.6 * SHRINK_AFTER_MS, true), 30.0);
+    // While a clip is recorded the view only grows: the clip keeps its size.
+    assert_eq!(v.follow(80.0, Some(27.0), 10_000.0, false), 40.0);
+    assert_eq!(v.follow(80.0, Some(20.0), 10_000.0 + 5.0 * SHRINK_AFTER_MS, false), 40.0);
+    assert_eq!(v.follow(80.0, Some(44.0), 10_000.0 + 5.0 * SHRINK_AFTER_MS, false), 60.0);
+    assert_eq!(v.follow(80.0, Some(20.0), 20_000.0, true), 60.0);
+    assert_eq!(v.follow(80.0, Some(20.0), 20_000.0 + SHRINK_AFTER_MS, true), 30.0);
     // A replayed frame whose bed stood higher is never cut: drawn to its own height.
     assert_eq!(v.height(80.0, Some(44.0)), 60.0);
     assert_eq!(v.height(50.0, Some(20.0)), 30.0);

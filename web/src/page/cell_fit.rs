@@ -120,10 +120,12 @@ pub struct BedView {
 
 impl BedView {
     /// Follows a new frame of a cell `l3` tall whose highest sphere is at `z_top`, at time `now`
-    /// (ms). Returns the height now shown.
-    pub fn follow(&mut self, l3: f64, z_top: Option<f64>, now: f64) -> f64 {
+    /// (ms); without `may_shrink` (a clip being recorded keeps its size) it only grows. Returns
+    /// the height now shown.
+    pub fn follow(&mut self, l3: f64, z_top: Option<f64>, now: f64, may_shrink: bool) -> f64 {
         let target = bed_height(l3, z_top);
         match self.shown {
+            Some(shown) if target < shown && !may_shrink => self.lower_since = None,
             Some(shown) if target < shown => {
                 let since = *self.lower_since.get_or_insert(now);
                 if now - since >= SHRINK_AFTER_MS {

@@ -392,7 +392,8 @@ impl Page {
             self.sync_from_echo(&frame.header.params);
             out.extend([Effect::View(ViewEffect::ShowScene)]);
         }
-        self.bed_view.follow(frame.header.cell[2], crate::page::cell_fit::z_top(&frame.positions), now);
+        let top = crate::page::cell_fit::z_top(&frame.positions);
+        self.bed_view.follow(frame.header.cell[2], top, now, !self.recording);
         let was_running = self.running;
         self.running = frame.header.running;
         self.frame = Some(frame);
