@@ -8,6 +8,8 @@
 # TIER=… sets the hydrodynamic tier (default full: scripts/fidelity_labels.py shows the cheaper
 # tiers change the labels, assets/maps/README.md); STEPPER=… the stepper (default the presets',
 # backward-euler); with STEPPER=thesis-exponential the map goes to assets/maps/<name>-thesis/.
+# DT=… sets every run's step instead of the preset's (recorded in map.json's sets): the
+# thesis-stepper spout map runs at 0.1, where the preset's 0.025 is for the full R.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 JOBS=${JOBS:-$(nproc)}
@@ -17,6 +19,7 @@ STEPPER=${STEPPER:-backward-euler}
 RUNS=${RUNS:-runs/maps}
 BIN=${BIN:-target/release/stokesbed}
 SEEDS=${SEEDS:-2}
+DT=${DT:-}
 SUFFIX=""
 [ "$STEPPER" = thesis-exponential ] && SUFFIX="-thesis"
 [ -x "$BIN" ] || cargo build --release --features analysis
@@ -38,6 +41,7 @@ names=("$@")
 for name in "${names[@]}"; do
   args=$(sweep_args "$name")
   dir="$RUNS/$name$SUFFIX"
+  [ -n "$DT" ] && args="$args --set dt=$DT"
   # shellcheck disable=SC2086
   "$BIN" sweep $args --set "fidelity.hydrodynamics=$TIER" --set "fidelity.stepper=$STEPPER" --seeds "$SEEDS" --until "$UNTIL" --out "$dir" --jobs \
     | parallel -j "$JOBS" --bar

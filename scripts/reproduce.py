@@ -169,7 +169,8 @@ MAPS = [  # (directory under assets/maps, title, what the thesis reports there)
      "carry one label: where it does not, the runs differ only by rounding, amplified by the chaotic "
      "dynamics, which shows how robust a label is"),
     ("spout", "spout u* × spout width (spouted-bed family)",
-     "the thesis: a spout with circulation for u* 0.2–1.3 in a 3.5-wide band (§3.4)"),
+     "the thesis: a spout with circulation for u* 0.2–1.3 in a 3.5-wide band at St 10 (§3.4). Both maps run "
+     "the preset's St 30 (§Steppers has the thesis's St 10 point)"),
     ("cohesion", "cohesion F_max × u* (all spheres cohesive, St 10)",
      "the thesis: cohesion suppresses fluidization (§3.5); the model's Geldart C. The `agglomerated` label counts "
      "contact clusters, which dense beds form without cohesion too (docs/REGIMES.md, row 4), so its cells at small "

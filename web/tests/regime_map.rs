@@ -143,8 +143,8 @@ fn the_thesis_stepper_map_has_no_packed_branch() {
 
 #[test]
 fn a_map_made_before_the_drag_was_measured_gives_no_drag() {
-    let map = shipped("spout-thesis");
-    let c = fluidization_curve(&map, &Scene::preset("spouted-bed").unwrap()).unwrap();
+    let map = shipped("slugging-thesis");
+    let c = fluidization_curve(&map, &Scene::preset("slugging").unwrap()).unwrap();
     assert_eq!(c.u.len(), 8);
     assert!(c.drag.iter().all(Option::is_none) && c.u_mf.is_none(), "made before the drag was measured");
     assert!(c.pressure.iter().all(Option::is_none) && !c.held.iter().any(|&h| h), "and before the pressure drop");
