@@ -5,11 +5,12 @@ Runs a sample of map points (presets and --set values below) under each setting 
 through GNU parallel, then prints one markdown row per point: the label and agreement of each
 setting's run per seed. `--knob tier` (seeds 1 and 2): full, far-field, free-draining; the shipped
 maps (assets/maps/README.md) use the cheapest tier this shows to keep the labels. `--knob stepper`
-(seeds 1–3): the thesis stepper, backward Euler and the exact exponential on the full R, and
-backward Euler at dt 0.05 and 0.025 (its convergence in dt); docs/REPRODUCTION.md §Steppers.
+(seeds 1–3): the thesis stepper, backward Euler and the exact exponential on the full R at dt 0.1,
+and backward Euler at dt 0.05 and 0.025 (its convergence in dt); docs/REPRODUCTION.md §Steppers.
 `--knob rotation` (seeds 1–3): backward Euler at dt 0.1 with and without rotating spheres;
 docs/REPRODUCTION.md §Rotation.
-`--details FILE` also writes every run's late pressure drop and last-window evidence as JSON.
+`--details FILE` also writes every run's late pressure drop and last-window evidence as JSON;
+`--report` runs nothing and tables the runs already there ("—" for the others).
 
     python3 scripts/fidelity_labels.py [--knob tier|stepper|rotation] [--until 500] [--jobs 2] [--out DIR]
 """
@@ -20,7 +21,8 @@ import shlex
 import subprocess
 import sys
 
-# knob → [(column name, [--set KEY=VALUE, …])], the first the reference the others are counted against.
+# knob → [(column name, [--set KEY=VALUE, …])], the first the reference the others are counted
+# against, but for the steppers the last (backward Euler at the finest dt, nearest to eq 57).
 KNOBS = {
     "tier": [
         ("full", ["fidelity.hydrodynamics=full"]),
@@ -28,9 +30,10 @@ KNOBS = {
         ("free-draining", ["fidelity.hydrodynamics=free-draining"]),
     ],
     "stepper": [
-        ("backward-euler", ["fidelity.hydrodynamics=full", "fidelity.stepper=backward-euler"]),
-        ("thesis", ["fidelity.hydrodynamics=full", "fidelity.stepper=thesis-exponential"]),
-        ("exponential", ["fidelity.hydrodynamics=full", "fidelity.stepper=exponential"]),
+        # dt 0.1 named: the spouted presets ship dt 0.025, which is the last column's
+        ("backward-euler dt 0.1", ["fidelity.hydrodynamics=full", "fidelity.stepper=backward-euler", "dt=0.1"]),
+        ("thesis dt 0.1", ["fidelity.hydrodynamics=full", "fidelity.stepper=thesis-exponential", "dt=0.1"]),
+        ("exponential dt 0.1", ["fidelity.hydrodynamics=full", "fidelity.stepper=exponential", "dt=0.1"]),
         ("backward-euler dt 0.05", ["fidelity.hydrodynamics=full", "fidelity.stepper=backward-euler", "dt=0.05"]),
         ("backward-euler dt 0.025", ["fidelity.hydrodynamics=full", "fidelity.stepper=backward-euler", "dt=0.025"]),
     ],
@@ -59,6 +62,8 @@ SAMPLE = [
     ("mixed-cohesive", ["cohesion.cohesive.fraction=1", "cohesion.f_max=20", "gas.u=0.3"]),
     ("mixed-cohesive", ["cohesion.cohesive.fraction=1", "cohesion.f_max=2", "gas.u=0.2"]),
     ("mixed-cohesive", ["cohesion.cohesive.fraction=1", "cohesion.f_max=100", "gas.u=0.6"]),
+    # the thesis's own spout (§3.4 at St 10); the spout map's points above run the preset's St 30
+    ("spouted-bed", ["st=10", "gas.u=1", "gas.width=3.5"]),
 ]
 
 
@@ -97,6 +102,7 @@ def main():
     ap.add_argument("--details", default=None, help="write every run's details here (JSON)")
     ap.add_argument("--only", nargs="*", default=None, help="run only these settings from point --only-from on")
     ap.add_argument("--only-from", type=int, default=0)
+    ap.add_argument("--report", action="store_true", help="run nothing: the table of the runs already in --out")
     a = ap.parse_args()
     settings, seeds = KNOBS[a.knob], SEEDS[a.knob]
     out = a.out or {"tier": "runs/fidelity-labels", "stepper": "runs/stepper-labels"}.get(a.knob, f"runs/{a.knob}-labels")
@@ -113,7 +119,7 @@ def main():
                 for s in sets + knob_sets:
                     args += ["--set", s]
                 lines.append(" ".join(shlex.quote(x) for x in args) + " > /dev/null")
-    if lines:
+    if lines and not a.report:
         subprocess.run(["parallel", "--will-cite", "-j", str(a.jobs), "--bar"], input="\n".join(lines) + "\n",
                        text=True, check=True)
     print("| preset | point | " + " | ".join(n for n, _ in settings) + " |")
@@ -135,12 +141,13 @@ def main():
                 labels[(name, seed)] = r["label"]
             cells.append(", ".join(got))
         print(f"| {preset} | {' '.join(sets)} | " + " | ".join(cells) + " |")
-        reference = settings[0][0]
+        reference = settings[-1 if a.knob == "stepper" else 0][0]
         for (name, seed), lab in labels.items():
             same[name] += lab == labels.get((reference, seed))
     runs = len(SAMPLE) * len(seeds)
-    print(f"\nruns with the {settings[0][0]} label (same point, same seed; of those run): "
-          + ", ".join(f"{n} {same[n]}" for n, _ in settings[1:]) + f", of {runs} each")
+    reference = settings[-1 if a.knob == "stepper" else 0][0]
+    print(f"\nruns with the {reference} label (same point, same seed; of those run): "
+          + ", ".join(f"{n} {same[n]}" for n, _ in settings if n != reference) + f", of {runs} each")
     if a.details:
         with open(a.details, "w") as f:
             json.dump(record, f, indent=1)
