@@ -125,6 +125,7 @@ def main():
     print("| preset | point | " + " | ".join(n for n, _ in settings) + " |")
     print("|---|---|" + "---|" * len(settings))
     same = {n: 0 for n, _ in settings}
+    reference = settings[-1 if a.knob == "stepper" else 0][0]
     record = []
     for i, (preset, sets) in enumerate(SAMPLE):
         cells, labels = [], {}
@@ -141,11 +142,9 @@ def main():
                 labels[(name, seed)] = r["label"]
             cells.append(", ".join(got))
         print(f"| {preset} | {' '.join(sets)} | " + " | ".join(cells) + " |")
-        reference = settings[-1 if a.knob == "stepper" else 0][0]
         for (name, seed), lab in labels.items():
             same[name] += lab == labels.get((reference, seed))
     runs = len(SAMPLE) * len(seeds)
-    reference = settings[-1 if a.knob == "stepper" else 0][0]
     print(f"\nruns with the {reference} label (same point, same seed; of those run): "
           + ", ".join(f"{n} {same[n]}" for n, _ in settings if n != reference) + f", of {runs} each")
     if a.details:

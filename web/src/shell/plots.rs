@@ -35,7 +35,8 @@ fn draw_cell_on(id: &str, page: &Page, f: &crate::page::Frame, history: &History
         true => history.trails.iter().cloned().collect(),
         false => Vec::new(),
     };
-    let shown_height = if id == ids::CELL { page.shown_height(f) } else { f.header.cell[2] };
+    // Run B draws only while comparing, when both cells are drawn whole.
+    let shown_height = page.shown_height(f);
     let view = View {
         cell: f.header.cell,
         shown_height,
