@@ -101,13 +101,79 @@ pub fn scatter(path: &Path, title: &str, x_label: &str, y_label: &str, points: &
     let mut front: Vec<(f64, f64)> = ok.iter().filter(|p| p.front).map(|p| (p.x, p.y)).collect();
     front.sort_by(|a, b| a.0.total_cmp(&b.0));
     chart.draw_series(LineSeries::new(front, LINES[1].stroke_width(2))).map_err(|e| e.to_string())?;
+    let font: TextStyle = ("sans-serif", 14).into();
+    let mut anchors = Vec::with_capacity(ok.len());
+    let mut sizes = Vec::with_capacity(ok.len());
     for p in &ok {
         let colour = if p.front { LINES[1] } else { LINES[0] };
         let style = if p.front { colour.filled() } else { colour.stroke_width(2) };
         chart.draw_series(std::iter::once(Circle::new((p.x, p.y), 5, style))).map_err(|e| e.to_string())?;
-        chart
-            .draw_series(std::iter::once(Text::new(p.label.clone(), (p.x * 1.06, p.y * 1.06), ("sans-serif", 14))))
-            .map_err(|e| e.to_string())?;
+        anchors.push(chart.backend_coord(&(p.x, p.y)));
+        let (w, h) = root.estimate_text_size(&p.label, &font).map_err(|e| e.to_string())?;
+        sizes.push((w as i32, h as i32));
+    }
+    for (((p, &(ax, ay)), &(w, h)), (lx, ly)) in ok.iter().zip(&anchors).zip(&sizes).zip(place_labels(&anchors, &sizes))
+    {
+        if (ly + h / 2 - ay).abs() > h / 2 {
+            // moved off its point's line: a leader to the label's near edge
+            let ex = if lx > ax { lx } else { lx + w };
+            root.draw(&PathElement::new(vec![(ax, ay), (ex, ly + h / 2)], RGBColor(150, 150, 150)))
+                .map_err(|e| e.to_string())?;
+        }
+        root.draw(&Text::new(p.label.clone(), (lx, ly), font.clone())).map_err(|e| e.to_string())?;
     }
     root.present().map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// Where to draw each label (top-left corner, pixels) so that no two overlap, nor a label a
+/// marker (`MARK` px around each anchor): beside its point to the right, else to the left, else
+/// a line lower or higher, up to four lines away; a label with no free place stays to the right.
+fn place_labels(anchors: &[(i32, i32)], sizes: &[(i32, i32)]) -> Vec<(i32, i32)> {
+    const GAP: i32 = 8;
+    const MARK: i32 = 6;
+    let overlaps = |a: (i32, i32, i32, i32), b: (i32, i32, i32, i32)| {
+        a.0 < b.0 + b.2 && b.0 < a.0 + a.2 && a.1 < b.1 + b.3 && b.1 < a.1 + a.3
+    };
+    let marks: Vec<_> = anchors.iter().map(|&(x, y)| (x - MARK, y - MARK, 2 * MARK, 2 * MARK)).collect();
+    let mut placed: Vec<(i32, i32, i32, i32)> = Vec::with_capacity(anchors.len());
+    for (&(x, y), &(w, h)) in anchors.iter().zip(sizes) {
+        let top = y - h / 2;
+        let candidates = [0, 1, -1, 2, -2, 3, -3, 4, -4]
+            .into_iter()
+            .flat_map(|k| [(x + GAP, top + k * (h + 2)), (x - GAP - w, top + k * (h + 2))]);
+        let free = |&(cx, cy): &(i32, i32)| !placed.iter().chain(&marks).any(|&r| overlaps(r, (cx, cy, w, h)));
+        let (cx, cy) = candidates.clone().find(free).unwrap_or((x + GAP, top));
+        placed.push((cx, cy, w, h));
+    }
+    placed.into_iter().map(|(x, y, _, _)| (x, y)).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::place_labels;
+
+    #[test]
+    fn labels_of_nearby_points_do_not_overlap() {
+        // three points 10 px apart on a line (default, table 0.1, table 0.5 in the Pareto plot)
+        let anchors = [(100, 200), (110, 200), (120, 200), (400, 50)];
+        let sizes = [(60, 14), (60, 14), (60, 14), (40, 14)];
+        let at = place_labels(&anchors, &sizes);
+        assert_eq!(at[0], (32, 193), "the first goes left of its neighbours' markers");
+        assert_eq!(at[3], (408, 43), "a lone point keeps its place");
+        for i in 0..at.len() {
+            for j in 0..i {
+                let (a, b) = ((at[i], sizes[i]), (at[j], sizes[j]));
+                let apart = a.0 .0 >= b.0 .0 + b.1 .0
+                    || b.0 .0 >= a.0 .0 + a.1 .0
+                    || a.0 .1 >= b.0 .1 + b.1 .1
+                    || b.0 .1 >= a.0 .1 + a.1 .1;
+                assert!(apart, "labels {i} and {j} overlap: {at:?}");
+            }
+            for (k, &(mx, my)) in anchors.iter().enumerate() {
+                let ((x, y), (w, h)) = (at[i], sizes[i]);
+                let clear = x >= mx + 6 || mx - 6 >= x + w || y >= my + 6 || my - 6 >= y + h;
+                assert!(clear, "label {i} covers marker {k}: {at:?}");
+            }
+        }
+    }
 }

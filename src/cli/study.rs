@@ -14,6 +14,9 @@ pub struct StudyArgs {
     /// page's "Measure cost here" does in wasm; prints a table, writes nothing.
     #[arg(long)]
     pub cost: bool,
+    /// Only redraw OUT/pareto.png from OUT/study.json: no runs.
+    #[arg(long)]
+    pub replot: bool,
     /// Presets of the long-run statistics (comma-separated; default sedimentation,bubbling).
     #[arg(long, value_delimiter = ',')]
     pub scenes: Vec<String>,
@@ -48,6 +51,15 @@ pub fn study(args: StudyArgs) -> Result<(), String> {
     if args.cost {
         return cost(args.steps);
     }
+    if args.replot {
+        let path = args.out.join("study.json");
+        let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let file: study::StudyFile =
+            serde_json::from_str(&text).map_err(|e| format!("{}: not a study: {e}", path.display()))?;
+        pareto(&args.out, &file.report)?;
+        eprintln!("wrote {}", args.out.join("pareto.png").display());
+        return Ok(());
+    }
     run_study(args).map(|dir| eprintln!("wrote {}", dir.display()))
 }
 
@@ -78,6 +90,13 @@ fn run_study(opts: StudyArgs) -> Result<PathBuf, String> {
     let file = study::StudyFile { machine: machine.clone(), report: report.clone() };
     write(&opts.out, "study.json", &serde_json::to_string_pretty(&file).map_err(|e| e.to_string())?)?;
     write(&opts.out, "study.csv", &report.to_csv())?;
+    pareto(&opts.out, &report)?;
+    out!("{md}");
+    Ok(opts.out)
+}
+
+/// The Pareto plot: trajectory error against native cost per unit of simulated time.
+fn pareto(out: &Path, report: &Report) -> Result<(), String> {
     let points: Vec<Point> = report
         .rows
         .iter()
@@ -91,14 +110,12 @@ fn run_study(opts: StudyArgs) -> Result<PathBuf, String> {
         })
         .collect();
     plots::scatter(
-        &opts.out.join("pareto.png"),
+        &out.join("pareto.png"),
         &format!("trajectory error (t ≤ {}) against cost", report.config.trajectory_time),
         "native ms per unit of simulated time (a/u_t)",
         "RMS centre deviation from the reference (radii)",
         &points,
-    )?;
-    out!("{md}");
-    Ok(opts.out)
+    )
 }
 
 /// `stokesbed study --cost`: the cost of every setting, natively, as the page measures it in wasm.
