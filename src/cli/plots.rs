@@ -138,11 +138,11 @@ fn place_labels(anchors: &[(i32, i32)], sizes: &[(i32, i32)]) -> Vec<(i32, i32)>
     let mut placed: Vec<(i32, i32, i32, i32)> = Vec::with_capacity(anchors.len());
     for (&(x, y), &(w, h)) in anchors.iter().zip(sizes) {
         let top = y - h / 2;
-        let candidates = [0, 1, -1, 2, -2, 3, -3, 4, -4]
+        let mut candidates = [0, 1, -1, 2, -2, 3, -3, 4, -4]
             .into_iter()
             .flat_map(|k| [(x + GAP, top + k * (h + 2)), (x - GAP - w, top + k * (h + 2))]);
         let free = |&(cx, cy): &(i32, i32)| !placed.iter().chain(&marks).any(|&r| overlaps(r, (cx, cy, w, h)));
-        let (cx, cy) = candidates.clone().find(free).unwrap_or((x + GAP, top));
+        let (cx, cy) = candidates.find(free).unwrap_or((x + GAP, top));
         placed.push((cx, cy, w, h));
     }
     placed.into_iter().map(|(x, y, _, _)| (x, y)).collect()

@@ -15,7 +15,7 @@ pub struct StudyArgs {
     #[arg(long)]
     pub cost: bool,
     /// Only redraw OUT/pareto.png from OUT/study.json: no runs.
-    #[arg(long)]
+    #[arg(long, conflicts_with_all = ["cost", "quick", "scenes"])]
     pub replot: bool,
     /// Presets of the long-run statistics (comma-separated; default sedimentation,bubbling).
     #[arg(long, value_delimiter = ',')]
